@@ -1,0 +1,13 @@
+add_library(rl_agents
+  planning.cpp
+  tabular_agent.cpp
+  tabular_evaluation.cpp
+  tabular_factory.cpp
+  td_control.cpp
+  torch_runtime.cpp
+)
+add_library(rl::agents ALIAS rl_agents)
+set_target_properties(rl_agents PROPERTIES EXPORT_NAME agents)
+target_link_libraries(rl_agents PUBLIC rl::core "${TORCH_LIBRARIES}")
+rl_target_warnings(rl_agents)
+rl_target_torch_pch(rl_agents)

@@ -1,0 +1,3 @@
+add_subdirectory(rl_env)
+add_subdirectory(frozen_lake)
+add_subdirectory(workshop)

@@ -1,0 +1,22 @@
+# install(EXPORT): another CMake project finds us with find_package(rl) and links
+# rl::core, rl::envs and rl::agents.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+install(TARGETS rl_core rl_envs rl_agents EXPORT rlTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(dir rl envs agents)
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${dir}/" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+
+set(RL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rl)
+install(EXPORT rlTargets NAMESPACE rl:: DESTINATION ${RL_CMAKE_DIR})
+configure_package_config_file(cmake/rlConfig.cmake.in "${PROJECT_BINARY_DIR}/rlConfig.cmake"
+                              INSTALL_DESTINATION ${RL_CMAKE_DIR})
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/rlConfigVersion.cmake"
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/rlConfig.cmake" "${PROJECT_BINARY_DIR}/rlConfigVersion.cmake"
+              cmake/FindMathGL.cmake DESTINATION ${RL_CMAKE_DIR})

@@ -1,0 +1,10 @@
+add_library(rl_envs
+  frozen_lake.cpp
+  frozen_lake_registration.cpp
+  registry.cpp
+)
+add_library(rl::envs ALIAS rl_envs)
+set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)
+# Envs are plain C++: they see only the torch-free core.
+target_link_libraries(rl_envs PUBLIC rl::core)
+rl_target_warnings(rl_envs)

@@ -1,0 +1,63 @@
+#pragma once
+// The env registry: `rl::make("FrozenLake-v1", {{"map_name", "8x8"}})` builds an env
+// by its Gymnasium ID, with Gymnasium's keyword names and registered episode limits,
+// wrapped in TimeLimit. Every env accepts the keyword `max_episode_steps`, which
+// overrides the registered limit.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rl/env.hpp"
+#include "rl/parse.hpp"
+
+namespace rl {
+
+/// One keyword an env accepts.
+struct KeywordSpec {
+  std::string name;
+  std::string default_value;  ///< as text; empty when the default is "unset"
+  std::string help;
+};
+
+/// What the registry knows about one ID.
+struct EnvSpec {
+  std::string id;
+  std::string summary;
+  std::vector<KeywordSpec> keywords;
+  Kwargs preset;                         ///< keywords this ID fixes (FrozenLake8x8-v1: map_name=8x8)
+  std::optional<int> max_episode_steps;  ///< Gymnasium's registered limit
+  std::optional<double> reward_threshold;
+  /// Builds the unwrapped env from the (checked) keywords.
+  std::function<std::unique_ptr<AnyEnv>(const KwargReader&)> build;
+  /// Wraps the env in TimeLimit (the factory knows the env's types).
+  std::function<std::unique_ptr<AnyEnv>(std::unique_ptr<AnyEnv>, int)> limit;
+};
+
+/// All registered IDs, sorted.
+std::vector<std::string> registered_ids();
+
+/// The spec of `id`; throws std::invalid_argument listing the registered IDs if unknown.
+const EnvSpec& spec(const std::string& id);
+
+/// Builds `id` with `kwargs`. Unknown IDs, unknown keywords and malformed values are
+/// std::invalid_argument errors that say what is valid.
+std::unique_ptr<AnyEnv> make(const std::string& id, const Kwargs& kwargs = {});
+
+/// As make(), typed: throws std::invalid_argument if the env's observation or
+/// action type is not `Obs` / `Act`.
+template <class Obs, class Act>
+std::unique_ptr<Env<Obs, Act>> make_env(const std::string& id, const Kwargs& kwargs = {}) {
+  auto env = make(id, kwargs);
+  if (auto* typed = dynamic_cast<Env<Obs, Act>*>(env.get())) {
+    env.release();
+    return std::unique_ptr<Env<Obs, Act>>(typed);
+  }
+  throw std::invalid_argument(id + " has observations " + describe(env->observation_space()) +
+                              " and actions " + describe(env->action_space()) +
+                              ", which this program cannot use");
+}
+
+}  // namespace rl

@@ -1,0 +1,23 @@
+# rl::core: the torch-free part of the library, which envs may use.
+add_library(rl_core
+  config.cpp
+  csv_log.cpp
+  env.cpp
+  files.cpp
+  parse.cpp
+  plot.cpp
+  progress.cpp
+  random.cpp
+  schedule.cpp
+  spaces.cpp
+  stats.cpp
+)
+add_library(rl::core ALIAS rl_core)
+set_target_properties(rl_core PROPERTIES EXPORT_NAME core)
+target_include_directories(rl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(rl_core
+  PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp MathGL::mgl)
+target_compile_features(rl_core PUBLIC cxx_std_17)
+rl_target_warnings(rl_core)

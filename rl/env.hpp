@@ -1,0 +1,187 @@
+#pragma once
+// The environment interface, with Gymnasium's semantics in C++ spelling:
+// `reset(seed)` returns the first observation; `step(action)` returns the next
+// observation, the reward, and `terminated` (the MDP reached a terminal state) and
+// `truncated` (the episode was cut short, e.g. by a time limit) kept apart.
+//
+// Two layers:
+// - `Env<Obs, Act>` is typed (`int` for Discrete, `Eigen::VectorXf` for Box). Concrete
+//   envs derive from it and implement `do_reset` / `do_step`; agents are written
+//   against it.
+// - `AnyEnv` is its untyped face, the one the registry returns and generic tools
+//   (the `rl_env` inspector, checkers) use: observations and actions as flat float
+//   vectors, a discrete value as a vector of one element.
+//
+// The base class enforces the episode protocol for every env: `step()` before the
+// first `reset()` or after the episode ended, and an action outside the action
+// space, throw instead of silently continuing.
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "rl/spaces.hpp"
+#include "rl/tabular_model.hpp"
+
+namespace rl {
+
+/// What `step()` returns.
+template <class Obs>
+struct StepResult {
+  Obs observation;
+  double reward = 0.0;
+  bool terminated = false;
+  bool truncated = false;
+
+  bool done() const { return terminated || truncated; }
+};
+
+/// `step()` was called before `reset()` or after the episode had ended.
+class ResetNeeded : public std::logic_error {
+  using std::logic_error::logic_error;
+};
+
+/// The env does not offer what was asked (physical state, model, ...).
+class NotSupported : public std::logic_error {
+  using std::logic_error::logic_error;
+};
+
+/// The untyped face of every env.
+class AnyEnv {
+ public:
+  virtual ~AnyEnv() = default;
+
+  /// Human-readable name used in messages: the registered ID when made through the
+  /// registry, else the class's own name.
+  const std::string& name() const { return name_; }
+  void set_name(std::string name) { name_ = std::move(name); }
+
+  const Space& observation_space() const { return observation_space_; }
+  const Space& action_space() const { return action_space_; }
+
+  virtual Eigen::VectorXf reset_flat(std::optional<std::uint64_t> seed) = 0;
+  virtual StepResult<Eigen::VectorXf> step_flat(const Eigen::VectorXf& action) = 0;
+
+  /// The physical state (Gymnasium's `env.unwrapped.state`), for tests and replays.
+  virtual std::vector<double> state() const { throw unsupported("state()"); }
+  /// Overwrites the physical state after a reset; throws if `state` is invalid.
+  virtual void set_state(const std::vector<double>& /*state*/) { throw unsupported("set_state()"); }
+  /// The full transition model, for envs that have one (FrozenLake); else nullptr.
+  virtual const TabularModel* model() const { return nullptr; }
+  /// The episode limit a TimeLimit wrapper imposes, if any.
+  virtual std::optional<int> max_episode_steps() const { return std::nullopt; }
+
+  /// True once an episode has ended and until the next reset.
+  bool needs_reset() const { return needs_reset_; }
+
+ protected:
+  AnyEnv(std::string name, Space observation_space, Space action_space)
+      : name_(std::move(name)),
+        observation_space_(std::move(observation_space)),
+        action_space_(std::move(action_space)) {}
+
+  NotSupported unsupported(const std::string& what) const {
+    return NotSupported(name_ + " does not support " + what);
+  }
+
+  // The episode protocol, shared by both layers.
+  void begin_episode() { needs_reset_ = false, has_reset_ = true; }
+  void check_can_step() const;
+  void end_episode_if(bool done) { needs_reset_ = needs_reset_ || done; }
+
+ private:
+  std::string name_;
+  Space observation_space_;
+  Space action_space_;
+  bool needs_reset_ = true;
+  bool has_reset_ = false;
+};
+
+/// The typed env. `Obs` and `Act` are `int` (Discrete) or `Eigen::VectorXf` (Box).
+template <class Obs, class Act>
+class Env : public AnyEnv {
+  static_assert(std::is_same_v<Obs, int> || std::is_same_v<Obs, Eigen::VectorXf>,
+                "observations are int (Discrete) or Eigen::VectorXf (Box)");
+  static_assert(std::is_same_v<Act, int> || std::is_same_v<Act, Eigen::VectorXf>,
+                "actions are int (Discrete) or Eigen::VectorXf (Box)");
+
+ public:
+  using Observation = Obs;
+  using Action = Act;
+  using Step = StepResult<Obs>;
+
+  /// Starts an episode. With a seed, the env's generator is reseeded first (so the
+  /// same seed gives the same episode); without one it continues its stream.
+  Obs reset(std::optional<std::uint64_t> seed = std::nullopt) {
+    Obs first = do_reset(seed);
+    begin_episode();
+    return first;
+  }
+
+  /// Applies `action`. Throws ResetNeeded before the first reset or after the
+  /// episode ended, and std::invalid_argument for an action outside the space.
+  Step step(const Act& action) {
+    check_can_step();
+    check_action(action);
+    Step result = do_step(action);
+    end_episode_if(result.done());
+    return result;
+  }
+
+  Eigen::VectorXf reset_flat(std::optional<std::uint64_t> seed) final { return flat(reset(seed)); }
+  StepResult<Eigen::VectorXf> step_flat(const Eigen::VectorXf& action) final {
+    Step result = step(typed_action(action));
+    return {flat(result.observation), result.reward, result.terminated, result.truncated};
+  }
+
+ protected:
+  using AnyEnv::AnyEnv;
+
+  virtual Obs do_reset(std::optional<std::uint64_t> seed) = 0;
+  virtual Step do_step(const Act& action) = 0;
+
+ private:
+  void check_action(const Act& action) const;
+  static Eigen::VectorXf flat(const Obs& obs);
+  Act typed_action(const Eigen::VectorXf& action) const;
+};
+
+/// A wrapper forwards everything to the env it owns; subclasses change what they
+/// need (see TimeLimit and EpisodeStatistics).
+template <class Obs, class Act>
+class Wrapper : public Env<Obs, Act> {
+ public:
+  explicit Wrapper(std::unique_ptr<Env<Obs, Act>> inner)
+      : Env<Obs, Act>(checked(inner)->name(), inner->observation_space(), inner->action_space()),
+        inner_(std::move(inner)) {}
+
+  Env<Obs, Act>& inner() { return *inner_; }
+  const Env<Obs, Act>& inner() const { return *inner_; }
+
+  std::vector<double> state() const override { return inner_->state(); }
+  void set_state(const std::vector<double>& state) override { inner_->set_state(state); }
+  const TabularModel* model() const override { return inner_->model(); }
+  std::optional<int> max_episode_steps() const override { return inner_->max_episode_steps(); }
+
+ protected:
+  Obs do_reset(std::optional<std::uint64_t> seed) override { return inner_->reset(seed); }
+  typename Env<Obs, Act>::Step do_step(const Act& action) override { return inner_->step(action); }
+
+ private:
+  static const std::unique_ptr<Env<Obs, Act>>& checked(const std::unique_ptr<Env<Obs, Act>>& env) {
+    if (!env) throw std::invalid_argument("Wrapper: the wrapped env is null");
+    return env;
+  }
+
+  std::unique_ptr<Env<Obs, Act>> inner_;
+};
+
+using DiscreteEnv = Env<int, int>;
+
+}  // namespace rl
+
+#include "rl/env_impl.hpp"

@@ -1,0 +1,49 @@
+#pragma once
+// Template definitions for rl/env.hpp; include that header, not this one.
+
+#include <cmath>
+#include <string>
+
+namespace rl {
+
+template <class Obs, class Act>
+void Env<Obs, Act>::check_action(const Act& action) const {
+  if constexpr (std::is_same_v<Act, int>) {
+    const auto& space = std::get<Discrete>(action_space());
+    if (!space.contains(action)) {
+      throw std::invalid_argument(name() + ": action " + std::to_string(action) + " is outside " +
+                                  describe(action_space()));
+    }
+  } else {
+    const auto& space = std::get<Box>(action_space());
+    if (action.size() != space.size()) {
+      throw std::invalid_argument(name() + ": action has " + std::to_string(action.size()) +
+                                  " elements, the action space " + describe(action_space()) +
+                                  " has " + std::to_string(space.size()));
+    }
+    if (!action.allFinite()) throw std::invalid_argument(name() + ": action is not finite");
+  }
+}
+
+template <class Obs, class Act>
+Eigen::VectorXf Env<Obs, Act>::flat(const Obs& obs) {
+  if constexpr (std::is_same_v<Obs, int>) {
+    return Eigen::VectorXf::Constant(1, static_cast<float>(obs));
+  } else {
+    return obs;
+  }
+}
+
+template <class Obs, class Act>
+Act Env<Obs, Act>::typed_action(const Eigen::VectorXf& action) const {
+  if constexpr (std::is_same_v<Act, int>) {
+    if (action.size() != 1 || action[0] != std::round(action[0])) {
+      throw std::invalid_argument(name() + ": a discrete action must be one integer");
+    }
+    return static_cast<int>(action[0]);
+  } else {
+    return action;
+  }
+}
+
+}  // namespace rl

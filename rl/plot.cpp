@@ -1,0 +1,174 @@
+#include "rl/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <mgl2/mgl.h>
+#include <stdexcept>
+
+#include "rl/files.hpp"
+
+namespace rl {
+namespace {
+
+// MathGL reads '_' and '^' in text as TeX sub- and superscripts.
+std::string plain(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '_' || c == '^' || c == '\\' || c == '{' || c == '}') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+void write_png(mglGraph& graph, const std::filesystem::path& path) {
+  write_via_temporary(path, [&](const std::filesystem::path& temporary) {
+    graph.WritePNG(temporary.c_str(), "", false);
+  });
+}
+
+mglData to_data(const std::vector<double>& values) {
+  mglData data(static_cast<long>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i) data.a[i] = values[i];
+  return data;
+}
+
+// Viridis at five stops, interpolated linearly: readable in grey and for the
+// colour-blind, like matplotlib's default.
+const char* kViridisScheme = "{x440154}{x3B528B}{x21918C}{x5EC962}{xFDE725}";
+std::string viridis(double t) {
+  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98},
+                                     {253, 231, 37}};
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4.0;
+  const int i = std::min(static_cast<int>(t), 3);
+  const double f = t - i;
+  int rgb[3];
+  for (int k = 0; k < 3; ++k) {
+    rgb[k] = static_cast<int>(std::lround(stops[i][k] + f * (stops[i + 1][k] - stops[i][k])));
+  }
+  return fmt::format("{{x{:02X}{:02X}{:02X}}}", rgb[0], rgb[1], rgb[2]);
+}
+
+void fill_cell(mglGraph& graph, double x0, double y0, double x1, double y1, const std::string& colour) {
+  graph.Face(mglPoint(x0, y0), mglPoint(x1, y0), mglPoint(x0, y1), mglPoint(x1, y1),
+             colour.c_str());
+}
+
+}  // namespace
+
+void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
+  double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
+  double y_min = x_min, y_max = -x_min;
+  for (const auto& s : plot.series) {
+    if (s.x.size() != s.y.size()) {
+      throw std::invalid_argument("save_line_plot: series '" + s.label + "' has x and y of different sizes");
+    }
+    for (double v : s.x) x_min = std::min(x_min, v), x_max = std::max(x_max, v);
+    for (double v : s.y) {
+      if (std::isfinite(v)) y_min = std::min(y_min, v), y_max = std::max(y_max, v);
+    }
+  }
+  if (!std::isfinite(x_min)) x_min = 0, x_max = 1, y_min = 0, y_max = 1;
+  if (x_max <= x_min) x_max = x_min + 1;
+  if (y_max <= y_min) y_max = y_min + 1;
+  const double pad = 0.05 * (y_max - y_min);
+
+  mglGraph graph(0, 900, 560);
+  graph.SetFontSize(3);
+  graph.Title(plain(plot.title).c_str(), "", 4.5);
+  graph.SetRanges(x_min, x_max, y_min - pad, y_max + pad);
+  graph.SetOrigin(x_min, y_min - pad);
+  graph.Axis();
+  graph.Grid("xy", "h:");
+  graph.Box();
+  graph.Label('x', plain(plot.x_label).c_str(), 0);
+  graph.Label('y', plain(plot.y_label).c_str(), 0);
+  for (const auto& s : plot.series) {
+    if (s.x.empty()) continue;
+    graph.Plot(to_data(s.x), to_data(s.y), s.style.c_str());
+    graph.AddLegend(plain(s.label).c_str(), s.style.c_str());
+  }
+  graph.Legend(0, "#");
+  write_png(graph, path);
+}
+
+void save_heatmaps(const std::filesystem::path& path, const std::string& title,
+                   const std::vector<Heatmap>& panels, int columns) {
+  if (panels.empty() || columns <= 0) throw std::invalid_argument("save_heatmaps: nothing to draw");
+  const int rows_of_panels = (static_cast<int>(panels.size()) + columns - 1) / columns;
+  mglGraph graph(0, 560 * columns, 520 * rows_of_panels + 40);
+  graph.SetFontSize(2.6);
+  graph.Title(plain(title).c_str(), "", 4);
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    const Heatmap& panel = panels[p];
+    const auto rows = static_cast<int>(panel.values.rows());
+    const auto cols = static_cast<int>(panel.values.cols());
+    graph.SubPlot(columns, rows_of_panels, static_cast<int>(p), "_>");
+    graph.Title(plain(panel.title).c_str(), "", 4);
+    double low = panel.values.minCoeff(), high = panel.values.maxCoeff();
+    if (high - low < 1e-12) high = low + 1.0;
+    graph.SetRanges(0, cols, 0, rows);
+    graph.SetRange('c', low, high);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        const double value = panel.values(r, c);
+        const double y0 = rows - r - 1;  // row 0 at the top, as a map is read
+        fill_cell(graph, c, y0, c + 1, y0 + 1, viridis((value - low) / (high - low)));
+        const bool light = (value - low) / (high - low) > 0.6;
+        const double size = cols > 6 ? 2.0 : 3.0;
+        graph.Puts(mglPoint(c + 0.5, y0 + 0.5), fmt::format("{:.2f}", value).c_str(),
+                   light ? "k:C" : "w:C", size * (rows > 6 ? 0.8 : 1.0));
+      }
+    }
+    graph.Box("k", false);
+    graph.Colorbar(kViridisScheme);
+  }
+  write_png(graph, path);
+}
+
+void save_grid_policy(const std::filesystem::path& path, const std::string& title,
+                      const std::vector<std::string>& tiles, const std::vector<int>& arrows) {
+  if (tiles.empty() || tiles.front().empty()) throw std::invalid_argument("save_grid_policy: empty map");
+  const int rows = static_cast<int>(tiles.size());
+  const int cols = static_cast<int>(tiles.front().size());
+  if (static_cast<int>(arrows.size()) != rows * cols) {
+    throw std::invalid_argument("save_grid_policy: one arrow entry per cell is needed");
+  }
+  const int cell = std::clamp(560 / std::max(rows, cols), 40, 120);
+  mglGraph graph(0, cols * cell + 80, rows * cell + 120);
+  graph.SetFontSize(3);
+  graph.Title(plain(title).c_str(), "", 4);
+  graph.SetRanges(0, cols, 0, rows);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const char letter = tiles[r][c];
+      const std::string colour = letter == 'H'   ? "{x1F3A5F}"
+                                 : letter == 'G' ? "{x2E9E4F}"
+                                 : letter == 'S' ? "{xF2C14E}"
+                                 : letter == 'F' ? "{xDCEBF7}"
+                                 : letter == 'W' ? "{x404040}"
+                                                 : "{xA0A0A0}";
+      const double y0 = rows - r - 1;
+      fill_cell(graph, c, y0, c + 1, y0 + 1, colour);
+      graph.Line(mglPoint(c, y0), mglPoint(c + 1, y0), "k");
+      graph.Line(mglPoint(c, y0), mglPoint(c, y0 + 1), "k");
+      const int direction = arrows[static_cast<std::size_t>(r * cols + c)];
+      const double cx = c + 0.5, cy = y0 + 0.5, half = 0.3;
+      if (direction >= 0 && direction <= 3) {
+        const double dx[] = {-half, 0, half, 0};
+        const double dy[] = {0, -half, 0, half};
+        graph.Line(mglPoint(cx - dx[direction], cy - dy[direction]),
+                   mglPoint(cx + dx[direction], cy + dy[direction]), "r3_A");
+      }
+      if (letter != 'F') {
+        graph.Puts(mglPoint(c + 0.12, y0 + 0.82), std::string(1, letter).c_str(),
+                   letter == 'H' ? "w:L" : "k:L", 3);
+      }
+    }
+  }
+  graph.Box("k", false);
+  write_png(graph, path);
+}
+
+}  // namespace rl

@@ -1,0 +1,47 @@
+#pragma once
+// PNG plots drawn with MathGL, headless: learning curves, annotated heatmaps and
+// grid-world policies. Each function writes its file atomically and throws
+// std::runtime_error naming the file if it cannot.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rl {
+
+/// One line of a line plot.
+struct Series {
+  std::string label;
+  std::vector<double> x;
+  std::vector<double> y;
+  std::string style = "b";  ///< MathGL pen: colour letter, then optional width digit
+};
+
+struct LinePlot {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<Series> series;
+};
+
+void save_line_plot(const std::filesystem::path& path, const LinePlot& plot);
+
+/// One panel of a heatmap figure: values[row][col], row 0 drawn at the top, each
+/// cell labelled with its value.
+struct Heatmap {
+  std::string title;
+  Eigen::MatrixXd values;
+};
+
+/// Draws `panels` in a grid of `columns` columns, one colour bar per panel.
+void save_heatmaps(const std::filesystem::path& path, const std::string& title,
+                   const std::vector<Heatmap>& panels, int columns);
+
+/// A grid world: each tile letter in `tiles` gets a fixed colour (S start, F free,
+/// H hole, G goal, W wall; other letters grey), and cells with a direction in
+/// `arrows` (0 left, 1 down, 2 right, 3 up; -1 none) get an arrow.
+void save_grid_policy(const std::filesystem::path& path, const std::string& title,
+                      const std::vector<std::string>& tiles, const std::vector<int>& arrows);
+
+}  // namespace rl

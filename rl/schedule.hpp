@@ -1,0 +1,40 @@
+#pragma once
+// Schedules for exploration rates and learning rates: a value that moves from
+// `start` toward `end` as steps or episodes go by.
+//
+//   constant     start, always
+//   exponential  max(end, start * decay^t)    (min(end, ...) when growing)
+//   linear       start + (end - start) * min(1, t / duration)
+//
+// t counts env steps or episodes (`unit`). The workshop decays epsilon by 0.995
+// per *step*, which reaches 0.01 after 919 steps: a few FrozenLake episodes.
+
+#include <cstdint>
+#include <string>
+
+namespace rl {
+
+class Config;
+
+struct Schedule {
+  std::string kind = "constant";  ///< constant | exponential | linear
+  std::string unit = "episode";   ///< step | episode: what t counts
+  double start = 1.0;             ///< value at t = 0
+  double end = 1.0;               ///< floor (or ceiling) the value settles at
+  double decay = 1.0;             ///< exponential: factor per unit of t, e.g. 0.995
+  double duration = 1.0;          ///< linear: units of t from start to end, e.g. 10000
+
+  /// The value after `steps` env steps and `episodes` episodes.
+  double value(std::int64_t steps, std::int64_t episodes) const;
+  /// Throws std::invalid_argument naming `name` and the bad field.
+  void validate(const std::string& name) const;
+
+  static Schedule constant(double value);
+  static Schedule exponential(double start, double end, double decay, std::string unit);
+  static Schedule linear(double start, double end, double duration, std::string unit);
+};
+
+/// Binds the fields of `schedule` as `<prefix>.kind`, `<prefix>.start`, ...
+void bind_schedule(Config& config, const std::string& prefix, Schedule* schedule);
+
+}  // namespace rl

@@ -1,0 +1,92 @@
+#pragma once
+// The standard wrappers: TimeLimit (Gymnasium's TimeLimit) and EpisodeStatistics
+// (Gymnasium's RecordEpisodeStatistics).
+
+#include <deque>
+#include <optional>
+
+#include "rl/env.hpp"
+
+namespace rl {
+
+/// Ends an episode with `truncated = true` once it has lasted `max_episode_steps`
+/// steps. A time limit is not a terminal state: agents must still bootstrap from
+/// the last observation, which is why `terminated` is left as the env said.
+template <class Obs, class Act>
+class TimeLimit : public Wrapper<Obs, Act> {
+ public:
+  TimeLimit(std::unique_ptr<Env<Obs, Act>> inner, int max_episode_steps)
+      : Wrapper<Obs, Act>(std::move(inner)), max_episode_steps_(max_episode_steps) {
+    if (max_episode_steps <= 0) {
+      throw std::invalid_argument("TimeLimit: max_episode_steps must be positive, got " +
+                                  std::to_string(max_episode_steps));
+    }
+  }
+
+  std::optional<int> max_episode_steps() const override { return max_episode_steps_; }
+  int elapsed_steps() const { return elapsed_steps_; }
+
+ protected:
+  Obs do_reset(std::optional<std::uint64_t> seed) override {
+    elapsed_steps_ = 0;
+    return Wrapper<Obs, Act>::do_reset(seed);
+  }
+  typename Env<Obs, Act>::Step do_step(const Act& action) override {
+    auto result = Wrapper<Obs, Act>::do_step(action);
+    if (++elapsed_steps_ >= max_episode_steps_) result.truncated = true;
+    return result;
+  }
+
+ private:
+  int max_episode_steps_;
+  int elapsed_steps_ = 0;
+};
+
+/// Return and length of one finished episode.
+struct EpisodeRecord {
+  double episode_return = 0.0;
+  int length = 0;
+  bool terminated = false;
+};
+
+/// Records the return and length of every episode that ends, keeping the last
+/// `window` of them for running means.
+template <class Obs, class Act>
+class EpisodeStatistics : public Wrapper<Obs, Act> {
+ public:
+  explicit EpisodeStatistics(std::unique_ptr<Env<Obs, Act>> inner, std::size_t window = 100)
+      : Wrapper<Obs, Act>(std::move(inner)), window_(window) {}
+
+  /// The episode that ended last, if any did.
+  const std::optional<EpisodeRecord>& last_episode() const { return last_; }
+  const std::deque<EpisodeRecord>& recent() const { return recent_; }
+  long episodes_finished() const { return finished_; }
+
+ protected:
+  Obs do_reset(std::optional<std::uint64_t> seed) override {
+    current_ = {};
+    return Wrapper<Obs, Act>::do_reset(seed);
+  }
+  typename Env<Obs, Act>::Step do_step(const Act& action) override {
+    auto result = Wrapper<Obs, Act>::do_step(action);
+    current_.episode_return += result.reward;
+    current_.length += 1;
+    if (result.done()) {
+      current_.terminated = result.terminated;
+      last_ = current_;
+      recent_.push_back(current_);
+      if (recent_.size() > window_) recent_.pop_front();
+      ++finished_;
+    }
+    return result;
+  }
+
+ private:
+  std::size_t window_;
+  EpisodeRecord current_;
+  std::optional<EpisodeRecord> last_;
+  std::deque<EpisodeRecord> recent_;
+  long finished_ = 0;
+};
+
+}  // namespace rl
