@@ -21,6 +21,7 @@ include(GNUInstallDirs)
 include(RlCcache)
 include(RlWarnings)
 include(RlTorch)
+include(RlShippedConfigs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)

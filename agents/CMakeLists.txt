@@ -1,5 +1,6 @@
 add_library(rl_agents
   planning.cpp
+  q_table_file.cpp
   tabular_agent.cpp
   tabular_evaluation.cpp
   tabular_factory.cpp

@@ -1,6 +1,7 @@
 #include "agents/planning.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace rl {
@@ -72,6 +73,20 @@ ValueIterationResult value_iteration(const TabularModel& model,
     result.policy[s] = chosen;
   }
   return result;
+}
+
+StationaryReference best_stationary_policy(const TabularModel& model, int horizon,
+                                           const std::vector<double>& gammas) {
+  if (gammas.empty()) throw std::invalid_argument("best_stationary_policy: no discounts given");
+  StationaryReference best{0.0, {}, -std::numeric_limits<double>::infinity()};
+  for (double gamma : gammas) {
+    ValueIterationOptions options;
+    options.gamma = gamma;
+    auto result = value_iteration(model, options);
+    const double score = horizon_return(model, one_hot_policy(result.policy, model.num_actions), horizon);
+    if (score > best.horizon_return + 1e-12) best = {gamma, std::move(result.policy), score};
+  }
+  return best;
 }
 
 double finite_horizon_optimum(const TabularModel& model, int horizon) {

@@ -5,8 +5,14 @@
 // With an episode limit H, two references matter:
 // - finite_horizon_optimum: the best any policy can do in H steps, allowed to
 //   depend on the time left (backward induction over H stages);
-// - the H-step return of the best *stationary* policy, which is all a Q-table can
-//   express: value iteration's greedy policy, scored with horizon_return.
+// - the H-step return of a good *stationary* policy, which is all a Q-table can
+//   express: value iteration's greedy policy, scored exactly with horizon_return.
+//   With gamma = 1 that policy maximises the chance of reaching the goal
+//   *eventually*, which can be slow: on slippery FrozenLake8x8 it is certain to
+//   arrive, but within 200 steps only 77% of the time. A slightly smaller gamma
+//   trades certainty for speed and does better within the limit (89%), so
+//   best_stationary_policy scores value iteration's policy over a range of
+//   discounts and keeps the best.
 
 #include <Eigen/Core>
 #include <vector>
@@ -38,6 +44,18 @@ struct ValueIterationOptions {
 /// Bellman optimality iteration; the policy breaks ties as the options say.
 ValueIterationResult value_iteration(const TabularModel& model,
                                      const ValueIterationOptions& options = {});
+
+/// Value iteration's greedy policy at the discount (from `gammas`) whose policy
+/// scores best within `horizon` steps.
+struct StationaryReference {
+  double gamma;
+  std::vector<int> policy;
+  double horizon_return;
+};
+StationaryReference best_stationary_policy(
+    const TabularModel& model, int horizon,
+    const std::vector<double>& gammas = {1.0, 0.99999, 0.9999, 0.999, 0.998, 0.995, 0.99, 0.98,
+                                         0.95, 0.9});
 
 /// Expected H-step return from the initial distribution of the best
 /// time-dependent policy.

@@ -1,3 +1,4 @@
+add_subdirectory(common)
 add_subdirectory(rl_env)
 add_subdirectory(frozen_lake)
 add_subdirectory(workshop)

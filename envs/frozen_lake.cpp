@@ -48,7 +48,11 @@ TabularModel build_model(const FrozenLakeParams& params) {
         if (letter == 'G' || letter == 'H') {
           outcomes.push_back({1.0, s, 0.0, true});
         } else if (params.is_slippery) {
-          const double sideways = (1.0 - params.success_rate) / 2.0;
+          // At the default 1/3, (1 - 1/3) / 2 rounds to 0.33333333333333337; use 1/3
+          // itself so the table equals Gymnasium's to the last bit.
+          const double sideways = params.success_rate == 1.0 / 3.0
+                                      ? 1.0 / 3.0
+                                      : (1.0 - params.success_rate) / 2.0;
           // Gymnasium's order: (a - 1) % 4, a, (a + 1) % 4.
           outcomes.push_back(outcome(row, col, (a + 3) % 4, sideways));
           outcomes.push_back(outcome(row, col, a, params.success_rate));

@@ -2,7 +2,9 @@
 add_library(rl_core
   config.cpp
   csv_log.cpp
+  diagnostics.cpp
   env.cpp
+  env_checker.cpp
   files.cpp
   parse.cpp
   plot.cpp

@@ -74,6 +74,8 @@ class AnyEnv {
   virtual const TabularModel* model() const { return nullptr; }
   /// The episode limit a TimeLimit wrapper imposes, if any.
   virtual std::optional<int> max_episode_steps() const { return std::nullopt; }
+  /// The innermost env, under all wrappers (Gymnasium's `env.unwrapped`).
+  virtual const AnyEnv& unwrapped() const { return *this; }
 
   /// True once an episode has ended and until the next reset.
   bool needs_reset() const { return needs_reset_; }
@@ -166,6 +168,7 @@ class Wrapper : public Env<Obs, Act> {
   void set_state(const std::vector<double>& state) override { inner_->set_state(state); }
   const TabularModel* model() const override { return inner_->model(); }
   std::optional<int> max_episode_steps() const override { return inner_->max_episode_steps(); }
+  const AnyEnv& unwrapped() const override { return inner_->unwrapped(); }
 
  protected:
   Obs do_reset(std::optional<std::uint64_t> seed) override { return inner_->reset(seed); }

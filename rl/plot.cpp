@@ -89,17 +89,16 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
     graph.Plot(to_data(s.x), to_data(s.y), s.style.c_str());
     graph.AddLegend(plain(s.label).c_str(), s.style.c_str());
   }
-  graph.Legend(0, "#");
+  graph.Legend(1, "#");
   write_png(graph, path);
 }
 
-void save_heatmaps(const std::filesystem::path& path, const std::string& title,
-                   const std::vector<Heatmap>& panels, int columns) {
+void save_heatmaps(const std::filesystem::path& path, const std::vector<Heatmap>& panels,
+                   int columns) {
   if (panels.empty() || columns <= 0) throw std::invalid_argument("save_heatmaps: nothing to draw");
   const int rows_of_panels = (static_cast<int>(panels.size()) + columns - 1) / columns;
   mglGraph graph(0, 560 * columns, 520 * rows_of_panels + 40);
   graph.SetFontSize(2.6);
-  graph.Title(plain(title).c_str(), "", 4);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const Heatmap& panel = panels[p];
     const auto rows = static_cast<int>(panel.values.rows());

@@ -35,8 +35,8 @@ struct Heatmap {
 };
 
 /// Draws `panels` in a grid of `columns` columns, one colour bar per panel.
-void save_heatmaps(const std::filesystem::path& path, const std::string& title,
-                   const std::vector<Heatmap>& panels, int columns);
+void save_heatmaps(const std::filesystem::path& path, const std::vector<Heatmap>& panels,
+                   int columns);
 
 /// A grid world: each tile letter in `tiles` gets a fixed colour (S start, F free,
 /// H hole, G goal, W wall; other letters grey), and cells with a direction in

@@ -1,0 +1,39 @@
+#pragma once
+// Watches a tabular training run and says in plain words what looks wrong:
+// exploration that reached its floor before any reward was seen, Q-values that
+// stopped changing, and a greedy policy far below training or below the optimum.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "agents/tabular_agent.hpp"
+#include "rl/diagnostics.hpp"
+
+namespace rl::app {
+
+class TrainingWatch {
+ public:
+  explicit TrainingWatch(TabularConfig config) : config_(std::move(config)) {}
+
+  /// After every training episode.
+  void after_episode(int episode, const TabularAgent& agent, const EpisodeRecord& record);
+  /// The largest |TD error| since the last call, remembered for diagnose().
+  double take_interval_td_error(TabularAgent& agent);
+
+  /// The warnings for the finished run.
+  Diagnostics diagnose(bool eval_only, double eval_success, double train_success_100,
+                       double optimal_success, const TabularAgent& agent) const;
+
+  /// The first training episode with a non-zero return (0-based), if any.
+  std::optional<int> first_reward_episode() const { return first_reward_episode_; }
+
+ private:
+  TabularConfig config_;
+  std::optional<int> first_reward_episode_;
+  std::optional<int> floor_episode_;
+  std::int64_t floor_steps_ = 0;
+  std::vector<double> interval_td_errors_;
+};
+
+}  // namespace rl::app

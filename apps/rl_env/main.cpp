@@ -1,0 +1,232 @@
+// rl_env: the environment inspector, the scripted interface of every registered env.
+//
+//   rl_env list
+//   rl_env info ID [--kw k=v]...
+//   rl_env check ID [--kw k=v]... [--seed N]
+//   rl_env bench ID [--kw k=v]... [--steps N] [--seed N]
+//   rl_env replay ID [--kw k=v]... [--seed N] [--state v1,v2,...] --actions a1,a2,...
+//   rl_env model ID [--kw k=v]...
+//
+// Output is JSON (one object, or one per line for replay), except for list and
+// check, which print lines for people. Exit status 0 on success, 1 with a one-line
+// reason on stderr otherwise.
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fmt/format.h>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "envs/registry.hpp"
+#include "rl/env_checker.hpp"
+#include "rl/random.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+rl::Kwargs parse_kwargs(const std::vector<std::string>& assignments) {
+  rl::Kwargs kwargs;
+  for (const auto& text : assignments) {
+    auto [key, value] = rl::split_assignment(text, "--kw");
+    kwargs[key] = value;
+  }
+  return kwargs;
+}
+
+// Floats printed with their shortest exact decimal form, not as widened doubles.
+json float_list(const Eigen::VectorXf& values) {
+  json out = json::array();
+  for (float v : std::vector<float>(values.data(), values.data() + values.size())) {
+    out.push_back(std::isfinite(v) ? json(std::stod(fmt::format("{}", v))) : json(nullptr));
+  }
+  return out;
+}
+
+int run_list() {
+  for (const auto& id : rl::registered_ids()) std::cout << id << '\n';
+  return 0;
+}
+
+int run_info(const std::string& id, const rl::Kwargs& kwargs) {
+  const auto& spec = rl::spec(id);
+  auto env = rl::make(id, kwargs);
+  json keywords = json::array();
+  for (const auto& k : spec.keywords) {
+    keywords.push_back({{"name", k.name}, {"default", k.default_value}, {"help", k.help}});
+  }
+  keywords.push_back({{"name", "max_episode_steps"},
+                      {"default", spec.max_episode_steps ? std::to_string(*spec.max_episode_steps) : ""},
+                      {"help", "episode limit (TimeLimit); overrides the registered one"}});
+  json info{{"id", id},
+            {"summary", spec.summary},
+            {"observation_space", rl::to_json(env->observation_space())},
+            {"action_space", rl::to_json(env->action_space())},
+            {"max_episode_steps", env->max_episode_steps() ? json(*env->max_episode_steps()) : json(nullptr)},
+            {"reward_threshold", spec.reward_threshold ? json(*spec.reward_threshold) : json(nullptr)},
+            {"has_model", env->model() != nullptr},
+            {"kwargs", kwargs},
+            {"keywords", keywords}};
+  std::cout << info.dump(2) << '\n';
+  return 0;
+}
+
+int run_check(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed) {
+  const auto results = rl::check_env([&] { return rl::make(id, kwargs); }, seed);
+  for (const auto& r : results) {
+    std::cout << fmt::format("{:<5} {:<38} {}\n", rl::to_string(r.status), r.name, r.detail);
+  }
+  const bool passed = rl::all_passed(results);
+  std::cout << (passed ? id + ": all checks passed\n" : id + ": some checks failed\n");
+  return passed ? 0 : 1;
+}
+
+// Steps through the typed interface: the flat one allocates a vector per step.
+template <class Obs, class Act>
+long run_steps(rl::Env<Obs, Act>& env, long steps, rl::Rng& rng) {
+  long episodes = 0;
+  const auto& actions = env.action_space();
+  env.reset(rng());
+  for (long i = 0; i < steps; ++i) {
+    Act action;
+    if constexpr (std::is_same_v<Act, int>) {
+      action = std::get<rl::Discrete>(actions).sample(rng);
+    } else {
+      action = std::get<rl::Box>(actions).sample(rng);
+    }
+    if (env.step(action).done()) env.reset(), ++episodes;
+  }
+  return episodes;
+}
+
+int run_bench(const std::string& id, const rl::Kwargs& kwargs, long steps, std::uint64_t seed) {
+  if (steps <= 0) throw std::invalid_argument("--steps must be positive");
+  auto env = rl::make(id, kwargs);
+  rl::Rng rng(seed);
+  const auto start = std::chrono::steady_clock::now();
+  long episodes;
+  if (auto* discrete = dynamic_cast<rl::Env<int, int>*>(env.get())) {
+    episodes = run_steps(*discrete, steps, rng);
+  } else if (auto* boxed = dynamic_cast<rl::Env<Eigen::VectorXf, int>*>(env.get())) {
+    episodes = run_steps(*boxed, steps, rng);
+  } else if (auto* continuous = dynamic_cast<rl::Env<Eigen::VectorXf, Eigen::VectorXf>*>(env.get())) {
+    episodes = run_steps(*continuous, steps, rng);
+  } else {
+    throw std::invalid_argument(id + ": bench does not know this env's types");
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json result{{"id", id},           {"kwargs", kwargs},           {"steps", steps},
+              {"episodes", episodes}, {"seconds", seconds},
+              {"steps_per_s", steps / seconds}, {"threads", 1},
+              {"note", "random actions (sampling included), one thread"}};
+  std::cout << result.dump(2) << '\n';
+  return 0;
+}
+
+Eigen::VectorXf parse_action(const std::string& text, const rl::Space& space) {
+  std::vector<float> values;
+  for (const auto& part : rl::split_list(text, ':')) {
+    auto value = rl::parse_double(part);
+    if (!value) throw std::invalid_argument("--actions: '" + text + "' is not a number");
+    values.push_back(static_cast<float>(*value));
+  }
+  if (std::holds_alternative<rl::Discrete>(space) && values.size() != 1) {
+    throw std::invalid_argument("--actions: a discrete action is one integer, got '" + text + "'");
+  }
+  return Eigen::Map<Eigen::VectorXf>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+int run_replay(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed,
+               const std::string& state_text, const std::string& actions_text) {
+  auto env = rl::make(id, kwargs);
+  env->reset_flat(seed);
+  if (!state_text.empty()) {
+    std::vector<double> state;
+    for (const auto& part : rl::split_list(state_text)) {
+      auto value = rl::parse_double(part);
+      if (!value) throw std::invalid_argument("--state: '" + part + "' is not a number");
+      state.push_back(*value);
+    }
+    env->set_state(state);
+  }
+  for (const auto& text : rl::split_list(actions_text)) {
+    const auto step = env->step_flat(parse_action(text, env->action_space()));
+    json line{{"obs", float_list(step.observation)},
+              {"reward", step.reward},
+              {"terminated", step.terminated},
+              {"truncated", step.truncated}};
+    std::cout << line.dump() << '\n';
+    if (step.done()) break;
+  }
+  return 0;
+}
+
+int run_model(const std::string& id, const rl::Kwargs& kwargs) {
+  auto env = rl::make(id, kwargs);
+  const rl::TabularModel* model = env->model();
+  if (!model) throw std::invalid_argument(id + " has no known transition model");
+  json table = json::object();
+  for (int s = 0; s < model->num_states; ++s) {
+    json actions = json::object();
+    for (int a = 0; a < model->num_actions; ++a) {
+      json outcomes = json::array();
+      for (const auto& o : model->outcomes(s, a)) {
+        outcomes.push_back({o.probability, o.next_state, o.reward, o.terminated});
+      }
+      actions[std::to_string(a)] = outcomes;
+    }
+    table[std::to_string(s)] = actions;
+  }
+  std::cout << table.dump() << '\n';
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rl_env: inspect, check, benchmark and replay registered environments"};
+  app.require_subcommand(1);
+  std::string id;
+  std::vector<std::string> kw;
+  std::uint64_t seed = 0;
+  long steps = 1000000;
+  std::string state, actions;
+
+  auto with_env = [&](CLI::App* command) {
+    command->add_option("id", id, "environment ID (see rl_env list)")->required();
+    command->add_option("--kw", kw, "env keyword key=value (repeatable)");
+    return command;
+  };
+  auto* list = app.add_subcommand("list", "registered IDs");
+  auto* info = with_env(app.add_subcommand("info", "spaces, episode limit and keywords, as JSON"));
+  auto* check = with_env(app.add_subcommand("check", "check the env contract"));
+  check->add_option("--seed", seed, "seed of the trajectories played");
+  auto* bench = with_env(app.add_subcommand("bench", "raw steps/s with random actions"));
+  bench->add_option("--steps", steps, "steps to time");
+  bench->add_option("--seed", seed, "seed of the env and the actions");
+  auto* replay = with_env(app.add_subcommand("replay", "apply actions, print each step as JSON"));
+  replay->add_option("--seed", seed, "reset seed");
+  replay->add_option("--state", state, "physical state to set after reset: v1,v2,...");
+  replay->add_option("--actions", actions, "actions a1,a2,... (vector actions as x:y)")->required();
+  auto* model = with_env(app.add_subcommand("model", "the transition table as JSON"));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error);
+  }
+  try {
+    const rl::Kwargs kwargs = parse_kwargs(kw);
+    if (*list) return run_list();
+    if (*info) return run_info(id, kwargs);
+    if (*check) return run_check(id, kwargs, seed);
+    if (*bench) return run_bench(id, kwargs, steps, seed);
+    if (*replay) return run_replay(id, kwargs, seed, state, actions);
+    if (*model) return run_model(id, kwargs);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "rl_env: %s\n", error.what());
+    return 1;
+  }
+  return 1;
+}
