@@ -31,7 +31,8 @@ Sweep iterate(const TabularModel& model, double gamma, double tolerance, int max
     ++sweep.iterations;
     double largest_change = 0.0;
     for (int s = 0; s < model.num_states; ++s) {
-      for (int a = 0; a < model.num_actions; ++a) sweep.q(s, a) = backup(model, sweep.values, s, a, gamma);
+      for (int a = 0; a < model.num_actions; ++a)
+        sweep.q(s, a) = backup(model, sweep.values, s, a, gamma);
       const double updated = sweep.q.row(s).maxCoeff();
       largest_change = std::max(largest_change, std::abs(updated - sweep.values[s]));
       sweep.values[s] = updated;  // Gauss-Seidel: later states see this sweep's values
@@ -83,7 +84,8 @@ StationaryReference best_stationary_policy(const TabularModel& model, int horizo
     ValueIterationOptions options;
     options.gamma = gamma;
     auto result = value_iteration(model, options);
-    const double score = horizon_return(model, one_hot_policy(result.policy, model.num_actions), horizon);
+    const double score =
+        horizon_return(model, one_hot_policy(result.policy, model.num_actions), horizon);
     if (score > best.horizon_return + 1e-12) best = {gamma, std::move(result.policy), score};
   }
   return best;
@@ -95,7 +97,8 @@ double finite_horizon_optimum(const TabularModel& model, int horizon) {
   for (int left = 1; left <= horizon; ++left) {
     for (int s = 0; s < model.num_states; ++s) {
       double best = -std::numeric_limits<double>::infinity();
-      for (int a = 0; a < model.num_actions; ++a) best = std::max(best, backup(model, values, s, a, 1.0));
+      for (int a = 0; a < model.num_actions; ++a)
+        best = std::max(best, backup(model, values, s, a, 1.0));
       next[s] = best;
     }
     values.swap(next);
@@ -123,8 +126,10 @@ double horizon_return(const TabularModel& model, const Eigen::MatrixXd& policy, 
 }
 
 Eigen::MatrixXd one_hot_policy(const std::vector<int>& actions, int num_actions) {
-  Eigen::MatrixXd policy = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(actions.size()), num_actions);
-  for (std::size_t s = 0; s < actions.size(); ++s) policy(static_cast<Eigen::Index>(s), actions[s]) = 1.0;
+  Eigen::MatrixXd policy =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(actions.size()), num_actions);
+  for (std::size_t s = 0; s < actions.size(); ++s)
+    policy(static_cast<Eigen::Index>(s), actions[s]) = 1.0;
   return policy;
 }
 

@@ -30,8 +30,8 @@ struct ValueIterationResult {
 };
 
 struct ValueIterationOptions {
-  double gamma = 1.0;       ///< discount; 1 is fine for episodic tasks whose rewards end
-  double tolerance = 1e-12; ///< stop when no value moves more than this
+  double gamma = 1.0;        ///< discount; 1 is fine for episodic tasks whose rewards end
+  double tolerance = 1e-12;  ///< stop when no value moves more than this
   int max_iterations = 1000000;
   /// Actions whose Q is within `tie_tolerance` of the best count as tied...
   double tie_tolerance = 1e-9;
@@ -52,10 +52,10 @@ struct StationaryReference {
   std::vector<int> policy;
   double horizon_return;
 };
-StationaryReference best_stationary_policy(
-    const TabularModel& model, int horizon,
-    const std::vector<double>& gammas = {1.0, 0.99999, 0.9999, 0.999, 0.998, 0.995, 0.99, 0.98,
-                                         0.95, 0.9});
+StationaryReference best_stationary_policy(const TabularModel& model, int horizon,
+                                           const std::vector<double>& gammas = {
+                                               1.0, 0.99999, 0.9999, 0.999, 0.998, 0.995, 0.99,
+                                               0.98, 0.95, 0.9});
 
 /// Expected H-step return from the initial distribution of the best
 /// time-dependent policy.

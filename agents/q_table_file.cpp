@@ -1,6 +1,7 @@
 #include "agents/q_table_file.hpp"
 
 #include <fmt/format.h>
+
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -50,7 +51,8 @@ Eigen::MatrixXd load_q_table(const std::filesystem::path& path) {
     std::vector<double> values;
     for (std::size_t a = 1; a < cells.size(); ++a) {
       const auto value = parse_double(cells[a]);
-      if (!value || !std::isfinite(*value)) fail(number, fmt::format("'{}' is not a finite number", cells[a]));
+      if (!value || !std::isfinite(*value))
+        fail(number, fmt::format("'{}' is not a finite number", cells[a]));
       values.push_back(*value);
     }
     rows.push_back(std::move(values));
@@ -58,7 +60,8 @@ Eigen::MatrixXd load_q_table(const std::filesystem::path& path) {
   if (rows.empty()) fail(number, "no states");
   Eigen::MatrixXd q(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(actions));
   for (std::size_t s = 0; s < rows.size(); ++s) {
-    for (std::size_t a = 0; a < actions; ++a) q(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(a)) = rows[s][a];
+    for (std::size_t a = 0; a < actions; ++a)
+      q(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(a)) = rows[s][a];
   }
   return q;
 }

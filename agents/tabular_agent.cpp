@@ -1,8 +1,9 @@
 #include "agents/tabular_agent.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
-#include <fmt/format.h>
 #include <stdexcept>
 
 #include "rl/config.hpp"
@@ -45,9 +46,9 @@ TabularAgent::TabularAgent(int num_states, int num_actions, TabularConfig config
     : config_(std::move(config)), rng_(seed) {
   config_.validate();
   if (num_states <= 0 || num_actions <= 0) {
-    throw std::invalid_argument(fmt::format(
-        "TabularAgent: needs at least one state and action, got {} and {}", num_states,
-        num_actions));
+    throw std::invalid_argument(
+        fmt::format("TabularAgent: needs at least one state and action, got {} and {}", num_states,
+                    num_actions));
   }
   q_ = Eigen::MatrixXd::Constant(num_states, num_actions, config_.initial_q);
 }
@@ -114,16 +115,17 @@ double TabularAgent::expected_q(int state) const {
 
 void TabularAgent::set_q_table(const Eigen::MatrixXd& q) {
   if (q.rows() != q_.rows() || q.cols() != q_.cols()) {
-    throw std::invalid_argument(fmt::format(
-        "Q-table has shape {}x{}, the agent expects {}x{} (states x actions)", q.rows(), q.cols(),
-        q_.rows(), q_.cols()));
+    throw std::invalid_argument(
+        fmt::format("Q-table has shape {}x{}, the agent expects {}x{} (states x actions)", q.rows(),
+                    q.cols(), q_.rows(), q_.cols()));
   }
   if (!q.allFinite()) throw std::invalid_argument("Q-table has non-finite values");
   q_ = q;
 }
 
 double TabularAgent::learn(const Transition& t, int next_action) {
-  const double bootstrap = t.terminated ? 0.0 : config_.gamma * next_value(t.next_state, next_action);
+  const double bootstrap =
+      t.terminated ? 0.0 : config_.gamma * next_value(t.next_state, next_action);
   return move_toward(q_, t.state, t.action, t.reward + bootstrap);
 }
 

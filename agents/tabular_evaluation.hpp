@@ -14,7 +14,8 @@ struct TabularEvaluation {
   std::vector<int> lengths;
   int successes = 0;  ///< episodes that ended in a state `is_success` accepts
   double success_rate() const {
-    return returns.empty() ? 0.0 : static_cast<double>(successes) / static_cast<double>(returns.size());
+    return returns.empty() ? 0.0
+                           : static_cast<double>(successes) / static_cast<double>(returns.size());
   }
 };
 

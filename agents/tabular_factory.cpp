@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
 #include <stdexcept>
 
 #include "agents/double_q_learning.hpp"
@@ -20,7 +21,8 @@ const std::vector<std::string>& tabular_algorithms() {
 std::unique_ptr<TabularAgent> make_tabular_agent(const std::string& algorithm, int num_states,
                                                  int num_actions, const TabularConfig& config,
                                                  std::uint64_t seed) {
-  if (algorithm == "q_learning") return std::make_unique<QLearning>(num_states, num_actions, config, seed);
+  if (algorithm == "q_learning")
+    return std::make_unique<QLearning>(num_states, num_actions, config, seed);
   if (algorithm == "sarsa") return std::make_unique<Sarsa>(num_states, num_actions, config, seed);
   if (algorithm == "expected_sarsa") {
     return std::make_unique<ExpectedSarsa>(num_states, num_actions, config, seed);

@@ -1,8 +1,9 @@
 #include "agents/torch_runtime.hpp"
 
+#include <torch/torch.h>
+
 #include <stdexcept>
 #include <string>
-#include <torch/torch.h>
 
 #include "rl/random.hpp"
 

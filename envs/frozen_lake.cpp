@@ -1,8 +1,9 @@
 #include "envs/frozen_lake.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
 
 namespace rl {
@@ -10,10 +11,18 @@ namespace {
 
 int move(int row, int col, int action, int rows, int cols) {
   switch (action) {
-    case FrozenLake::kLeft: col = std::max(col - 1, 0); break;
-    case FrozenLake::kDown: row = std::min(row + 1, rows - 1); break;
-    case FrozenLake::kRight: col = std::min(col + 1, cols - 1); break;
-    case FrozenLake::kUp: row = std::max(row - 1, 0); break;
+    case FrozenLake::kLeft:
+      col = std::max(col - 1, 0);
+      break;
+    case FrozenLake::kDown:
+      row = std::min(row + 1, rows - 1);
+      break;
+    case FrozenLake::kRight:
+      col = std::min(col + 1, cols - 1);
+      break;
+    case FrozenLake::kUp:
+      row = std::max(row - 1, 0);
+      break;
   }
   return row * cols + col;
 }
@@ -50,9 +59,8 @@ TabularModel build_model(const FrozenLakeParams& params) {
         } else if (params.is_slippery) {
           // At the default 1/3, (1 - 1/3) / 2 rounds to 0.33333333333333337; use 1/3
           // itself so the table equals Gymnasium's to the last bit.
-          const double sideways = params.success_rate == 1.0 / 3.0
-                                      ? 1.0 / 3.0
-                                      : (1.0 - params.success_rate) / 2.0;
+          const double sideways =
+              params.success_rate == 1.0 / 3.0 ? 1.0 / 3.0 : (1.0 - params.success_rate) / 2.0;
           // Gymnasium's order: (a - 1) % 4, a, (a + 1) % 4.
           outcomes.push_back(outcome(row, col, (a + 3) % 4, sideways));
           outcomes.push_back(outcome(row, col, a, params.success_rate));
@@ -95,8 +103,9 @@ void FrozenLakeParams::validate() const {
     }
     for (char c : desc[r]) {
       if (c != 'S' && c != 'F' && c != 'H' && c != 'G') {
-        throw std::invalid_argument(fmt::format(
-            "FrozenLake: desc row {} ('{}') has tile '{}'; tiles are S, F, H and G", r, desc[r], c));
+        throw std::invalid_argument(
+            fmt::format("FrozenLake: desc row {} ('{}') has tile '{}'; tiles are S, F, H and G", r,
+                        desc[r], c));
       }
       starts += c == 'S';
     }
@@ -107,7 +116,8 @@ void FrozenLakeParams::validate() const {
         fmt::format("FrozenLake: success_rate must be in [0, 1], got {}", success_rate));
   }
   for (double r : reward_schedule) {
-    if (!std::isfinite(r)) throw std::invalid_argument("FrozenLake: reward_schedule must be finite");
+    if (!std::isfinite(r))
+      throw std::invalid_argument("FrozenLake: reward_schedule must be finite");
   }
 }
 
@@ -124,8 +134,8 @@ const std::vector<std::string>& FrozenLake::map_8x8() {
 
 FrozenLake::FrozenLake(FrozenLakeParams params)
     : DiscreteEnv("FrozenLake",
-                  Discrete((params.validate(), static_cast<int>(params.desc.size() *
-                                                                params.desc.front().size()))),
+                  Discrete((params.validate(),
+                            static_cast<int>(params.desc.size() * params.desc.front().size()))),
                   Discrete(kNumActions)),
       params_(std::move(params)),
       model_(build_model(params_)) {}
@@ -140,8 +150,9 @@ int FrozenLake::do_reset(std::optional<std::uint64_t> seed) {
 FrozenLake::Step FrozenLake::do_step(const int& action) {
   const auto& outcomes = model_.outcomes(position_, action);
   const int count = static_cast<int>(outcomes.size());
-  const Outcome& chosen =
-      outcomes[count == 1 ? 0 : categorical(rng_, count, [&](int i) { return outcomes[i].probability; })];
+  const Outcome& chosen = outcomes[count == 1 ? 0 : categorical(rng_, count, [&](int i) {
+    return outcomes[i].probability;
+  })];
   position_ = chosen.next_state;
   return {position_, chosen.reward, chosen.terminated, false};
 }
@@ -149,9 +160,9 @@ FrozenLake::Step FrozenLake::do_step(const int& action) {
 void FrozenLake::set_state(const std::vector<double>& state) {
   if (state.size() != 1 || state[0] != std::floor(state[0]) || state[0] < 0 ||
       state[0] >= model_.num_states) {
-    throw std::invalid_argument(fmt::format(
-        "FrozenLake: state must be one position in [0, {}), got {} values", model_.num_states,
-        state.size()));
+    throw std::invalid_argument(
+        fmt::format("FrozenLake: state must be one position in [0, {}), got {} values",
+                    model_.num_states, state.size()));
   }
   position_ = static_cast<int>(state[0]);
 }
@@ -182,11 +193,14 @@ bool has_path_to_goal(const std::vector<std::string>& desc) {
 }
 
 std::vector<std::string> generate_random_map(int size, double p, Rng& rng) {
-  if (size < 2) throw std::invalid_argument(fmt::format("generate_random_map: size must be at least 2, got {}", size));
+  if (size < 2)
+    throw std::invalid_argument(
+        fmt::format("generate_random_map: size must be at least 2, got {}", size));
   if (!(p > 0.0 && p <= 1.0)) {
     throw std::invalid_argument(fmt::format("generate_random_map: p must be in (0, 1], got {}", p));
   }
-  std::vector<std::string> board(static_cast<std::size_t>(size), std::string(static_cast<std::size_t>(size), 'F'));
+  std::vector<std::string> board(static_cast<std::size_t>(size),
+                                 std::string(static_cast<std::size_t>(size), 'F'));
   do {
     for (auto& row : board) {
       for (char& tile : row) tile = uniform01(rng) < p ? 'F' : 'H';

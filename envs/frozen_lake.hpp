@@ -22,9 +22,9 @@ namespace rl {
 
 /// What defines a lake. The map rows are strings of S, F, H and G.
 struct FrozenLakeParams {
-  std::vector<std::string> desc;            ///< map rows, all the same length
-  bool is_slippery = true;                  ///< slide sideways on the ice
-  double success_rate = 1.0 / 3.0;          ///< probability of the intended move when slippery
+  std::vector<std::string> desc;    ///< map rows, all the same length
+  bool is_slippery = true;          ///< slide sideways on the ice
+  double success_rate = 1.0 / 3.0;  ///< probability of the intended move when slippery
   std::array<double, 3> reward_schedule{1.0, 0.0, 0.0};  ///< rewards for entering G, H, F
 
   /// Throws std::invalid_argument naming what is wrong with the map or a value.

@@ -1,8 +1,9 @@
 #include "envs/registry.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include <algorithm>
 #include <stdexcept>
 
 #include "envs/registry_entries.hpp"

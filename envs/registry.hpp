@@ -27,7 +27,7 @@ struct EnvSpec {
   std::string id;
   std::string summary;
   std::vector<KeywordSpec> keywords;
-  Kwargs preset;                         ///< keywords this ID fixes (FrozenLake8x8-v1: map_name=8x8)
+  Kwargs preset;  ///< keywords this ID fixes (FrozenLake8x8-v1: map_name=8x8)
   std::optional<int> max_episode_steps;  ///< Gymnasium's registered limit
   std::optional<double> reward_threshold;
   /// Builds the unwrapped env from the (checked) keywords.

@@ -1,9 +1,10 @@
 #include "rl/config.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 
 #include "rl/files.hpp"
 
@@ -33,8 +34,8 @@ std::string where_in(const std::string& source, const YAML::Node& node) {
 
 template <class T, class Parse>
 std::function<void(const std::string&, const std::string&)> assigner(const std::string& key,
-                                                                       T* field, Parse parse,
-                                                                       const char* expected) {
+                                                                     T* field, Parse parse,
+                                                                     const char* expected) {
   return [=](const std::string& text, const std::string& where) {
     auto value = parse(text);
     if (!value) {
@@ -109,13 +110,21 @@ void Config::bind(const std::string& key, Kwargs* field, std::string help) {
 }
 
 void Config::unknown_key(const std::string& key, const std::string& where) const {
-  std::string nearest;
+  // Suggest a close key, or a close group of keys ("alpah" -> the "alpha." keys).
+  std::string hint;
   std::size_t best = 3;  // suggest only close matches
   for (const auto& field : fields_) {
     const std::size_t distance = edit_distance(key, field.key);
-    if (distance < best) best = distance, nearest = field.key;
+    if (distance < best) best = distance, hint = fmt::format(" (did you mean '{}'?)", field.key);
+    const auto dot = field.key.find('.');
+    if (dot == std::string::npos) continue;
+    const std::string group = field.key.substr(0, dot);
+    const std::size_t group_distance = edit_distance(key, group);
+    if (group_distance < best) {
+      best = group_distance;
+      hint = fmt::format(" (did you mean one of the '{}.' keys, such as '{}'?)", group, field.key);
+    }
   }
-  const std::string hint = nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest);
   throw ConfigError(fmt::format("{}: unknown key '{}' for {}{}; valid keys: {}", where, key, name_,
                                 hint, fmt::join(keys(), ", ")));
 }
@@ -203,26 +212,52 @@ std::vector<std::string> Config::keys() const {
   return names;
 }
 
-std::string Config::to_yaml() const {
-  YAML::Node root;
-  for (const auto& field : fields_) {
-    // Walk down the dotted path, creating maps as needed.
-    std::vector<std::string> parts = split_list(field.key, '.');
-    YAML::Node node = root;
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-      YAML::Node child = node[parts[i]];
-      node.reset(child);
+namespace {
+// The keys' dotted paths as a tree, so the YAML comes out nested as people write it.
+struct YamlTree {
+  std::string value;
+  const Kwargs* map = nullptr;
+  std::vector<std::pair<std::string, YamlTree>> children;  // in binding order
+
+  YamlTree& child(const std::string& name) {
+    for (auto& [key, node] : children) {
+      if (key == name) return node;
     }
+    children.emplace_back(name, YamlTree{});
+    return children.back().second;
+  }
+  void emit(YAML::Emitter& out) const {
+    out << YAML::BeginMap;
+    for (const auto& [key, node] : children) {
+      out << YAML::Key << key << YAML::Value;
+      if (node.map) {
+        out << YAML::BeginMap;
+        for (const auto& [k, v] : *node.map) out << YAML::Key << k << YAML::Value << v;
+        out << YAML::EndMap;
+      } else if (node.children.empty()) {
+        out << node.value;
+      } else {
+        node.emit(out);
+      }
+    }
+    out << YAML::EndMap;
+  }
+};
+}  // namespace
+
+std::string Config::to_yaml() const {
+  YamlTree root;
+  for (const auto& field : fields_) {
+    YamlTree* node = &root;
+    for (const auto& part : split_list(field.key, '.')) node = &node->child(part);
     if (field.is_map) {
-      YAML::Node map(YAML::NodeType::Map);
-      for (const auto& [k, v] : *field.map) map[k] = v;
-      node[parts.back()] = map;
+      node->map = field.map;
     } else {
-      node[parts.back()] = field.show();
+      node->value = field.show();
     }
   }
   YAML::Emitter out;
-  out << root;
+  root.emit(out);
   return std::string(out.c_str()) + "\n";
 }
 

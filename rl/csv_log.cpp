@@ -1,7 +1,8 @@
 #include "rl/csv_log.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <stdexcept>
 
 #include "rl/files.hpp"
@@ -13,8 +14,8 @@ CsvLog::CsvLog(std::filesystem::path path, std::vector<std::string> columns)
 
 void CsvLog::add_row(const std::vector<double>& values) {
   if (values.size() != columns_.size()) {
-    throw std::invalid_argument(fmt::format("{}: row has {} values for {} columns",
-                                            path_.string(), values.size(), columns_.size()));
+    throw std::invalid_argument(fmt::format("{}: row has {} values for {} columns", path_.string(),
+                                            values.size(), columns_.size()));
   }
   rows_.push_back(values);
 }

@@ -10,8 +10,8 @@
 namespace rl {
 
 struct Warning {
-  std::string code;    ///< stable identifier, e.g. "exploration_floor_before_reward"
-  std::string message; ///< what was seen, and what to try
+  std::string code;     ///< stable identifier, e.g. "exploration_floor_before_reward"
+  std::string message;  ///< what was seen, and what to try
 };
 
 class Diagnostics {

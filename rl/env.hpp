@@ -158,7 +158,8 @@ template <class Obs, class Act>
 class Wrapper : public Env<Obs, Act> {
  public:
   explicit Wrapper(std::unique_ptr<Env<Obs, Act>> inner)
-      : Env<Obs, Act>(checked(inner)->name(), inner->observation_space(), inner->action_space()),
+      : Env<Obs, Act>(checked(inner).name(), checked(inner).observation_space(),
+                      checked(inner).action_space()),
         inner_(std::move(inner)) {}
 
   Env<Obs, Act>& inner() { return *inner_; }
@@ -175,9 +176,9 @@ class Wrapper : public Env<Obs, Act> {
   typename Env<Obs, Act>::Step do_step(const Act& action) override { return inner_->step(action); }
 
  private:
-  static const std::unique_ptr<Env<Obs, Act>>& checked(const std::unique_ptr<Env<Obs, Act>>& env) {
+  static const Env<Obs, Act>& checked(const std::unique_ptr<Env<Obs, Act>>& env) {
     if (!env) throw std::invalid_argument("Wrapper: the wrapped env is null");
-    return env;
+    return *env;
   }
 
   std::unique_ptr<Env<Obs, Act>> inner_;

@@ -1,7 +1,8 @@
 #include "rl/env_checker.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 #include <variant>
 
 namespace rl {
@@ -53,9 +54,12 @@ Trajectory play(AnyEnv& env, std::uint64_t seed, std::uint64_t action_seed, int 
 
 const char* to_string(Status status) {
   switch (status) {
-    case Status::kPass: return "ok";
-    case Status::kWarn: return "warn";
-    case Status::kFail: return "FAIL";
+    case Status::kPass:
+      return "ok";
+    case Status::kWarn:
+      return "warn";
+    case Status::kFail:
+      return "FAIL";
   }
   return "?";
 }
@@ -99,7 +103,8 @@ std::vector<CheckResult> check_env(const std::function<std::unique_ptr<AnyEnv>()
     Rng rng(seed);
     const auto first = env->reset_flat(seed);
     std::string problem;
-    if (!in_space(env->observation_space(), first)) problem = "the reset observation is outside the space";
+    if (!in_space(env->observation_space(), first))
+      problem = "the reset observation is outside the space";
     for (int i = 0; i < kSteps && problem.empty(); ++i) {
       auto step = env->step_flat(sample_flat(env->action_space(), rng));
       if (!in_space(env->observation_space(), step.observation)) {
@@ -144,7 +149,8 @@ std::vector<CheckResult> check_env(const std::function<std::unique_ptr<AnyEnv>()
     env->reset_flat(seed);
     constexpr int kMaxSteps = 1000000;
     int steps = 0;
-    while (steps < kMaxSteps && !env->step_flat(sample_flat(env->action_space(), rng)).done()) ++steps;
+    while (steps < kMaxSteps && !env->step_flat(sample_flat(env->action_space(), rng)).done())
+      ++steps;
     if (steps == kMaxSteps) {
       report("step after the end is an error", false,
              fmt::format("no episode ended within {} random steps", kMaxSteps), Status::kWarn);
@@ -152,7 +158,8 @@ std::vector<CheckResult> check_env(const std::function<std::unique_ptr<AnyEnv>()
     }
     try {
       env->step_flat(sample_flat(env->action_space(), rng));
-      report("step after the end is an error", false, "step() after the episode ended did not throw");
+      report("step after the end is an error", false,
+             "step() after the episode ended did not throw");
     } catch (const ResetNeeded&) {
       report("step after the end is an error", true,
              fmt::format("throws ResetNeeded (episode ended after {} steps)", steps + 1));

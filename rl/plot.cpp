@@ -1,10 +1,11 @@
 #include "rl/plot.hpp"
 
+#include <fmt/format.h>
+#include <mgl2/mgl.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
-#include <mgl2/mgl.h>
 #include <stdexcept>
 
 #include "rl/files.hpp"
@@ -38,8 +39,8 @@ mglData to_data(const std::vector<double>& values) {
 // colour-blind, like matplotlib's default.
 const char* kViridisScheme = "{x440154}{x3B528B}{x21918C}{x5EC962}{xFDE725}";
 std::string viridis(double t) {
-  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98},
-                                     {253, 231, 37}};
+  static const double stops[5][3] = {
+      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4.0;
   const int i = std::min(static_cast<int>(t), 3);
   const double f = t - i;
@@ -50,7 +51,8 @@ std::string viridis(double t) {
   return fmt::format("{{x{:02X}{:02X}{:02X}}}", rgb[0], rgb[1], rgb[2]);
 }
 
-void fill_cell(mglGraph& graph, double x0, double y0, double x1, double y1, const std::string& colour) {
+void fill_cell(mglGraph& graph, double x0, double y0, double x1, double y1,
+               const std::string& colour) {
   graph.Face(mglPoint(x0, y0), mglPoint(x1, y0), mglPoint(x0, y1), mglPoint(x1, y1),
              colour.c_str());
 }
@@ -62,7 +64,8 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
   double y_min = x_min, y_max = -x_min;
   for (const auto& s : plot.series) {
     if (s.x.size() != s.y.size()) {
-      throw std::invalid_argument("save_line_plot: series '" + s.label + "' has x and y of different sizes");
+      throw std::invalid_argument("save_line_plot: series '" + s.label +
+                                  "' has x and y of different sizes");
     }
     for (double v : s.x) x_min = std::min(x_min, v), x_max = std::max(x_max, v);
     for (double v : s.y) {
@@ -128,7 +131,8 @@ void save_heatmaps(const std::filesystem::path& path, const std::vector<Heatmap>
 
 void save_grid_policy(const std::filesystem::path& path, const std::string& title,
                       const std::vector<std::string>& tiles, const std::vector<int>& arrows) {
-  if (tiles.empty() || tiles.front().empty()) throw std::invalid_argument("save_grid_policy: empty map");
+  if (tiles.empty() || tiles.front().empty())
+    throw std::invalid_argument("save_grid_policy: empty map");
   const int rows = static_cast<int>(tiles.size());
   const int cols = static_cast<int>(tiles.front().size());
   if (static_cast<int>(arrows.size()) != rows * cols) {

@@ -1,9 +1,10 @@
 #include "rl/progress.hpp"
 
-#include <algorithm>
-#include <cstdio>
 #include <fmt/format.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
 
 namespace rl {
 
@@ -18,8 +19,8 @@ ProgressLine::ProgressLine(std::string label, std::int64_t total, std::string un
 void ProgressLine::update(std::int64_t done, std::int64_t env_steps, double recent_return) {
   const auto now = std::chrono::steady_clock::now();
   const int tenth = static_cast<int>(10 * done / total_);
-  const bool due = terminal_ ? now - last_print_ > std::chrono::milliseconds(100)
-                             : tenth > last_tenth_;
+  const bool due =
+      terminal_ ? now - last_print_ > std::chrono::milliseconds(100) : tenth > last_tenth_;
   if (!due) return;
   last_print_ = now;
   last_tenth_ = tenth;
@@ -39,10 +40,10 @@ void ProgressLine::print(std::int64_t done, std::int64_t env_steps, double recen
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = seconds > 0 ? env_steps / seconds : 0.0;
-  const std::string line = fmt::format(
-      "{} [{}{}] {:3.0f}%  {}/{} {}  {:.3g} steps/s  recent return {:.3f}", label_,
-      std::string(filled, '#'), std::string(kWidth - filled, '.'), 100 * fraction, done, total_,
-      unit_, rate, recent_return);
+  const std::string line =
+      fmt::format("{} [{}{}] {:3.0f}%  {}/{} {}  {:.3g} steps/s  recent return {:.3f}", label_,
+                  std::string(filled, '#'), std::string(kWidth - filled, '.'), 100 * fraction, done,
+                  total_, unit_, rate, recent_return);
   if (terminal_) {
     std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), final ? "\n" : "");
   } else {

@@ -35,7 +35,8 @@ std::uint64_t entropy_seed() {
 }
 
 int uniform_int(Rng& rng, int n) {
-  if (n <= 0) throw std::invalid_argument("uniform_int: n must be positive, got " + std::to_string(n));
+  if (n <= 0)
+    throw std::invalid_argument("uniform_int: n must be positive, got " + std::to_string(n));
   const auto range = static_cast<std::uint64_t>(n);
   // Multiply-shift maps a 32-bit draw onto [0, n); rejecting the few low products
   // that would make some outcomes one count more likely removes the bias.

@@ -1,8 +1,9 @@
 #include "rl/schedule.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <stdexcept>
 
 #include "rl/config.hpp"
@@ -39,7 +40,9 @@ void Schedule::validate(const std::string& name) const {
   }
 }
 
-Schedule Schedule::constant(double value) { return {"constant", "episode", value, value, 1.0, 1.0}; }
+Schedule Schedule::constant(double value) {
+  return {"constant", "episode", value, value, 1.0, 1.0};
+}
 
 Schedule Schedule::exponential(double start, double end, double decay, std::string unit) {
   return {"exponential", std::move(unit), start, end, decay, 1.0};

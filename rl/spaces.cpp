@@ -1,8 +1,9 @@
 #include "rl/spaces.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -17,8 +18,8 @@ Box::Box(Eigen::VectorXf low_bounds, Eigen::VectorXf high_bounds)
     : low(std::move(low_bounds)), high(std::move(high_bounds)) {
   if (low.size() != high.size() || low.size() == 0) {
     throw std::invalid_argument(
-        fmt::format("Box: low and high must have the same non-zero size, got {} and {}",
-                    low.size(), high.size()));
+        fmt::format("Box: low and high must have the same non-zero size, got {} and {}", low.size(),
+                    high.size()));
   }
   for (Eigen::Index i = 0; i < low.size(); ++i) {
     if (std::isnan(low[i]) || std::isnan(high[i]) || low[i] > high[i]) {
@@ -68,9 +69,9 @@ std::vector<float> to_vector(const Eigen::VectorXf& v) { return {v.data(), v.dat
 
 std::string describe(const Space& space) {
   if (const auto* discrete = std::get_if<Discrete>(&space)) {
-    return discrete->start == 0 ? fmt::format("Discrete({})", discrete->n)
-                                : fmt::format("Discrete({}, start={})", discrete->n,
-                                              discrete->start);
+    return discrete->start == 0
+               ? fmt::format("Discrete({})", discrete->n)
+               : fmt::format("Discrete({}, start={})", discrete->n, discrete->start);
   }
   const auto& box = std::get<Box>(space);
   return fmt::format("Box(low={}, high={}, shape=({},))", to_json(box)["low"].dump(),

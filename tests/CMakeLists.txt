@@ -1,1 +1,51 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# rl_add_test(NAME SOURCES... LIBS... [LABELS ...]): one GoogleTest program, its
+# tests discovered into CTest with the given labels ("unit", "reference",
+# "learning", "app") so a run can pick tiers with ctest -L.
+function(rl_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  rl_target_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+rl_add_test(rl_core_tests
+  SOURCES rl/config_test.cpp rl/files_test.cpp rl/random_test.cpp rl/schedule_test.cpp
+          rl/spaces_test.cpp rl/wrappers_test.cpp rl/env_checker_test.cpp
+  LIBS rl::envs
+  LABELS unit)
+rl_add_test(rl_envs_tests
+  SOURCES envs/frozen_lake_test.cpp envs/registry_test.cpp
+  LIBS rl::envs
+  LABELS reference)
+rl_add_test(rl_agents_tests
+  SOURCES agents/planning_test.cpp agents/tabular_agents_test.cpp agents/q_table_file_test.cpp
+  LIBS rl::agents rl::envs
+  LABELS learning)
+if(RL_BUILD_APPS)
+  rl_add_test(rl_apps_tests
+    SOURCES apps/apps_test.cpp
+    LIBS rl::envs
+    LABELS app)
+  target_compile_definitions(rl_apps_tests PRIVATE
+    RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>")
+  add_dependencies(rl_apps_tests rl_env frozen_lake)
+endif()
+
+# The installed package works for another CMake project: install into a scratch
+# prefix, then configure, build and run a consumer that subclasses an agent.
+add_test(NAME find_package_consumer
+         COMMAND ${CMAKE_COMMAND} -DRL_BINARY_DIR=${PROJECT_BINARY_DIR}
+                 -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DSCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(find_package_consumer PROPERTIES LABELS install TIMEOUT 600)
+
+if(RL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,10 +1,11 @@
 #include "apps/common/app.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "apps/common/shipped_configs.hpp"
 
@@ -41,9 +42,10 @@ void load_config(Config& binder, const std::string& config_arg, const std::strin
   }
   if (!found) {
     if (!std::filesystem::exists(chosen)) {
-      throw ConfigError(fmt::format("--config {}: no such file, and no shipped config of that name "
-                                    "(shipped: {})",
-                                    chosen, fmt::join(shipped_config_names(), ", ")));
+      throw ConfigError(
+          fmt::format("--config {}: no such file, and no shipped config of that name "
+                      "(shipped: {})",
+                      chosen, fmt::join(shipped_config_names(), ", ")));
     }
     binder.load_file(chosen);
   }

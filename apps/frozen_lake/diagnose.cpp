@@ -1,7 +1,8 @@
 #include "apps/frozen_lake/diagnose.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 
 namespace rl::app {
 
@@ -25,7 +26,8 @@ Diagnostics TrainingWatch::diagnose(bool eval_only, double eval_success, double 
                                     double optimal_success, const TabularAgent& agent) const {
   Diagnostics d;
   const bool never_rewarded = !first_reward_episode_;
-  if (!eval_only && floor_episode_ && (never_rewarded || *first_reward_episode_ > *floor_episode_)) {
+  if (!eval_only && floor_episode_ &&
+      (never_rewarded || *first_reward_episode_ > *floor_episode_)) {
     std::string message = fmt::format(
         "exploration reached its floor (epsilon {}) during episode {} (by step {}), before any "
         "non-zero reward was seen ({}). From then on the agent acts greedily {:.0f}% of the time "
@@ -35,11 +37,13 @@ Diagnostics TrainingWatch::diagnose(bool eval_only, double eval_success, double 
                        : fmt::format("first reward in episode {}", *first_reward_episode_ + 1),
         100 * (1 - config_.epsilon.end));
     if (config_.tie_break == "first") {
-      message += ", and with tie_break=first the greedy action of an all-zero row is always "
-                 "action 0 (Left on FrozenLake), so it walks into the wall";
+      message +=
+          ", and with tie_break=first the greedy action of an all-zero row is always "
+          "action 0 (Left on FrozenLake), so it walks into the wall";
     }
-    message += ". Try epsilon.unit=episode (decay per episode, not per step), a slower "
-               "epsilon.decay, or tie_break=random.";
+    message +=
+        ". Try epsilon.unit=episode (decay per episode, not per step), a slower "
+        "epsilon.decay, or tie_break=random.";
     d.warn("exploration_floor_before_reward", message);
   }
   if (!eval_only && (agent.q_table().array() == config_.initial_q).all()) {

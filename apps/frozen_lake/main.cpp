@@ -7,9 +7,10 @@
 // policy.png and q_table.csv (the saved policy; `--eval-only --qtable FILE`
 // evaluates one again).
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "agents/planning.hpp"
@@ -32,9 +33,9 @@ namespace {
 
 // What a Q-table can be measured against (see agents/planning.hpp).
 struct References {
-  double finite_horizon_optimum;  ///< best time-dependent policy within the limit
-  StationaryReference stationary; ///< best value-iteration policy within the limit
-  double gamma1_success;          ///< value iteration's gamma = 1 policy within the limit
+  double finite_horizon_optimum;   ///< best time-dependent policy within the limit
+  StationaryReference stationary;  ///< best value-iteration policy within the limit
+  double gamma1_success;           ///< value iteration's gamma = 1 policy within the limit
   int horizon;
 };
 
@@ -46,7 +47,8 @@ References compute_references(const TabularModel& model, int horizon) {
 }
 
 int run(int argc, char** argv) {
-  CLI::App cli{"frozen_lake: tabular Q-learning (and SARSA, Expected SARSA, Double Q) on FrozenLake"};
+  CLI::App cli{
+      "frozen_lake: tabular Q-learning (and SARSA, Expected SARSA, Double Q) on FrozenLake"};
   CommonOptions options;
   add_common_options(cli, options, /*with_env=*/true);
   bool eval_only = false;
@@ -58,7 +60,8 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     return cli.exit(error);
   }
-  if (eval_only && q_table_file.empty()) throw std::invalid_argument("--eval-only needs --qtable FILE");
+  if (eval_only && q_table_file.empty())
+    throw std::invalid_argument("--eval-only needs --qtable FILE");
 
   // 1. Configuration: the shipped default for the chosen env, a file, overrides.
   const Kwargs cli_kwargs = parse_kwargs(options.kw);
@@ -80,8 +83,9 @@ int run(int argc, char** argv) {
   if (!lake) throw std::invalid_argument(config.env + " is not a FrozenLake env");
   const int horizon = env->max_episode_steps().value_or(100);
   const References references = compute_references(*lake->model(), horizon);
-  auto agent = make_tabular_agent(config.algorithm, lake->model()->num_states, FrozenLake::kNumActions,
-                                  config.agent, derive_seed(options.seed, "agent"));
+  auto agent =
+      make_tabular_agent(config.algorithm, lake->model()->num_states, FrozenLake::kNumActions,
+                         config.agent, derive_seed(options.seed, "agent"));
   const std::string title = fmt::format("{} {} ({}), seed {}", config.env,
                                         lake->params().is_slippery ? "slippery" : "deterministic",
                                         config.algorithm, options.seed);
@@ -100,7 +104,7 @@ int run(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     double interval_success = 0.0, interval_length = 0.0;
     for (int episode = 0; episode < config.episodes; ++episode) {
-        const auto record = agent->train_episode(
+      const auto record = agent->train_episode(
           *env, episode == 0 ? std::optional(derive_seed(options.seed, "env")) : std::nullopt);
       const bool reached_goal = record.terminated && lake->tile(lake->state()[0]) == 'G';
       successes.push_back(reached_goal ? 1.0 : 0.0);
@@ -114,9 +118,9 @@ int run(int argc, char** argv) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double recent = trailing_mean(successes, 100);
         progress.add_row({double(episode + 1), double(agent->steps_done()), agent->epsilon(),
-                          agent->alpha(), interval_success / in_interval, recent, trailing_mean(returns, 100),
-                          interval_length / in_interval, watch.take_interval_td_error(*agent),
-                          seconds});
+                          agent->alpha(), interval_success / in_interval, recent,
+                          trailing_mean(returns, 100), interval_length / in_interval,
+                          watch.take_interval_td_error(*agent), seconds});
         interval_success = interval_length = 0.0;
         line.update(episode + 1, agent->steps_done(), recent);
       }
@@ -131,13 +135,13 @@ int run(int argc, char** argv) {
       *agent, *eval_env, config.eval_episodes, derive_seed(options.seed, "evaluation"),
       [&](int final_state) { return lake->tile(final_state) == 'G'; });
   const MeanStd eval_return = mean_std(evaluation.returns);
-  const double exact_success =
-      horizon_return(*lake->model(), greedy_policy(agent->q_table(), config.agent.tie_break == "random"), horizon);
+  const double exact_success = horizon_return(
+      *lake->model(), greedy_policy(agent->q_table(), config.agent.tie_break == "random"), horizon);
 
   // 5. What looks wrong, in plain words.
-  Diagnostics diagnostics = watch.diagnose(eval_only, evaluation.success_rate(),
-                                           trailing_mean(successes, 100),
-                                           references.stationary.horizon_return, *agent);
+  Diagnostics diagnostics =
+      watch.diagnose(eval_only, evaluation.success_rate(), trailing_mean(successes, 100),
+                     references.stationary.horizon_return, *agent);
 
   // 6. Saved policy, plots, summary.
   save_q_table(run_dir / "q_table.csv", agent->q_table());
@@ -168,7 +172,9 @@ int run(int argc, char** argv) {
       {"steps_per_s", train_seconds > 0 ? agent->steps_done() / train_seconds : 0.0},
       {"threads", 1},
       {"final_epsilon", agent->epsilon()},
-      {"first_reward_episode", watch.first_reward_episode() ? nlohmann::json(*watch.first_reward_episode()) : nlohmann::json(nullptr)},
+      {"first_reward_episode", watch.first_reward_episode()
+                                   ? nlohmann::json(*watch.first_reward_episode())
+                                   : nlohmann::json(nullptr)},
       {"warnings", diagnostics.to_json()},
   };
   write_json_file(run_dir / "summary.json", summary);

@@ -9,14 +9,14 @@ namespace rl::app {
 void plot_learning_curve(const std::filesystem::path& path, const CsvLog& progress,
                          const std::string& title) {
   const auto episodes = progress.column("episode");
-  save_line_plot(path, {title,
-                        "episode",
-                        "success rate / epsilon",
-                        {{"training success (per interval)", episodes,
-                          progress.column("success_rate"), "b"},
-                         {"training success (mean of last 100 episodes)", episodes,
-                          progress.column("success_rate_100"), "r2"},
-                         {"epsilon", episodes, progress.column("epsilon"), "g|"}}});
+  save_line_plot(
+      path, {title,
+             "episode",
+             "success rate / epsilon",
+             {{"training success (per interval)", episodes, progress.column("success_rate"), "b"},
+              {"training success (mean of last 100 episodes)", episodes,
+               progress.column("success_rate_100"), "r2"},
+              {"epsilon", episodes, progress.column("epsilon"), "g|"}}});
 }
 
 void plot_q_table(const std::filesystem::path& path, const Eigen::MatrixXd& q, int rows, int cols,

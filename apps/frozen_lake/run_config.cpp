@@ -1,6 +1,7 @@
 #include "apps/frozen_lake/run_config.hpp"
 
 #include <fmt/format.h>
+
 #include <stdexcept>
 
 #include "agents/tabular_factory.hpp"
@@ -19,7 +20,8 @@ void FrozenLakeRunConfig::bind(Config& binder) {
 
 void FrozenLakeRunConfig::validate() const {
   auto positive = [](const char* key, int value) {
-    if (value <= 0) throw std::invalid_argument(fmt::format("{} must be positive, got {}", key, value));
+    if (value <= 0)
+      throw std::invalid_argument(fmt::format("{} must be positive, got {}", key, value));
   };
   positive("episodes", episodes);
   positive("eval_episodes", eval_episodes);

@@ -12,11 +12,12 @@ namespace rl::app {
 struct FrozenLakeRunConfig {
   std::string env = "FrozenLake-v1";  ///< registered ID
   Kwargs env_kwargs;                  ///< env keywords, as rl_env --kw takes them
-  std::string algorithm = "q_learning";  ///< q_learning | sarsa | expected_sarsa | double_q_learning
-  int episodes = 2000;                ///< training episodes
-  TabularConfig agent;                ///< alpha, gamma, epsilon, tie_break, initial_q
-  int eval_episodes = 10000;          ///< greedy evaluation episodes
-  int log_every = 100;                ///< episodes per progress.csv row
+  std::string algorithm =
+      "q_learning";           ///< q_learning | sarsa | expected_sarsa | double_q_learning
+  int episodes = 2000;        ///< training episodes
+  TabularConfig agent;        ///< alpha, gamma, epsilon, tie_break, initial_q
+  int eval_episodes = 10000;  ///< greedy evaluation episodes
+  int log_every = 100;        ///< episodes per progress.csv row
 
   void bind(Config& binder);
   /// Throws std::invalid_argument naming the bad key.

@@ -11,10 +11,11 @@
 // check, which print lines for people. Exit status 0 on success, 1 with a one-line
 // reason on stderr otherwise.
 
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
-#include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -56,18 +57,21 @@ int run_info(const std::string& id, const rl::Kwargs& kwargs) {
   for (const auto& k : spec.keywords) {
     keywords.push_back({{"name", k.name}, {"default", k.default_value}, {"help", k.help}});
   }
-  keywords.push_back({{"name", "max_episode_steps"},
-                      {"default", spec.max_episode_steps ? std::to_string(*spec.max_episode_steps) : ""},
-                      {"help", "episode limit (TimeLimit); overrides the registered one"}});
-  json info{{"id", id},
-            {"summary", spec.summary},
-            {"observation_space", rl::to_json(env->observation_space())},
-            {"action_space", rl::to_json(env->action_space())},
-            {"max_episode_steps", env->max_episode_steps() ? json(*env->max_episode_steps()) : json(nullptr)},
-            {"reward_threshold", spec.reward_threshold ? json(*spec.reward_threshold) : json(nullptr)},
-            {"has_model", env->model() != nullptr},
-            {"kwargs", kwargs},
-            {"keywords", keywords}};
+  keywords.push_back(
+      {{"name", "max_episode_steps"},
+       {"default", spec.max_episode_steps ? std::to_string(*spec.max_episode_steps) : ""},
+       {"help", "episode limit (TimeLimit); overrides the registered one"}});
+  json info{
+      {"id", id},
+      {"summary", spec.summary},
+      {"observation_space", rl::to_json(env->observation_space())},
+      {"action_space", rl::to_json(env->action_space())},
+      {"max_episode_steps",
+       env->max_episode_steps() ? json(*env->max_episode_steps()) : json(nullptr)},
+      {"reward_threshold", spec.reward_threshold ? json(*spec.reward_threshold) : json(nullptr)},
+      {"has_model", env->model() != nullptr},
+      {"kwargs", kwargs},
+      {"keywords", keywords}};
   std::cout << info.dump(2) << '\n';
   return 0;
 }
@@ -110,16 +114,18 @@ int run_bench(const std::string& id, const rl::Kwargs& kwargs, long steps, std::
     episodes = run_steps(*discrete, steps, rng);
   } else if (auto* boxed = dynamic_cast<rl::Env<Eigen::VectorXf, int>*>(env.get())) {
     episodes = run_steps(*boxed, steps, rng);
-  } else if (auto* continuous = dynamic_cast<rl::Env<Eigen::VectorXf, Eigen::VectorXf>*>(env.get())) {
+  } else if (auto* continuous =
+                 dynamic_cast<rl::Env<Eigen::VectorXf, Eigen::VectorXf>*>(env.get())) {
     episodes = run_steps(*continuous, steps, rng);
   } else {
     throw std::invalid_argument(id + ": bench does not know this env's types");
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  json result{{"id", id},           {"kwargs", kwargs},           {"steps", steps},
-              {"episodes", episodes}, {"seconds", seconds},
-              {"steps_per_s", steps / seconds}, {"threads", 1},
-              {"note", "random actions (sampling included), one thread"}};
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json result{{"id", id},           {"kwargs", kwargs},
+              {"steps", steps},     {"episodes", episodes},
+              {"seconds", seconds}, {"steps_per_s", steps / seconds},
+              {"threads", 1},       {"note", "random actions (sampling included), one thread"}};
   std::cout << result.dump(2) << '\n';
   return 0;
 }

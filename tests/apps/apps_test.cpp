@@ -1,0 +1,182 @@
+// The apps as a user runs them: exit status, files written, JSON printed, and
+// one-line errors for bad input.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "envs/registry.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Run {
+  int status;
+  std::string output;  // stdout and stderr together
+};
+
+Run run(const std::string& command) {
+  Run result{0, ""};
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("rl_apps_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+const std::string kRlEnv = RL_ENV_BIN;
+const std::string kFrozenLake = FROZEN_LAKE_BIN;
+
+TEST(RlEnv, ListInfoAndErrors) {
+  const auto list = run(kRlEnv + " list");
+  EXPECT_EQ(list.status, 0);
+  EXPECT_NE(list.output.find("FrozenLake8x8-v1"), std::string::npos);
+  const auto info = run(kRlEnv + " info FrozenLake8x8-v1");
+  ASSERT_EQ(info.status, 0) << info.output;
+  const auto parsed = json::parse(info.output);
+  EXPECT_EQ(parsed["max_episode_steps"], 200);
+  EXPECT_EQ(parsed["observation_space"]["n"], 64);
+  const auto unknown = run(kRlEnv + " info FrozenLake-v9");
+  EXPECT_NE(unknown.status, 0);
+  EXPECT_NE(unknown.output.find("registered IDs"), std::string::npos) << unknown.output;
+  const auto bad_kw = run(kRlEnv + " info FrozenLake-v1 --kw is_slippery");
+  EXPECT_NE(bad_kw.status, 0);
+  EXPECT_NE(bad_kw.output.find("key=value"), std::string::npos) << bad_kw.output;
+}
+
+TEST(RlEnv, ModelEqualsTheLibrarysTable) {
+  const auto model = run(kRlEnv + " model FrozenLake-v1 --kw is_slippery=true");
+  ASSERT_EQ(model.status, 0) << model.output;
+  const auto table = json::parse(model.output);
+  auto env = rl::make("FrozenLake-v1");
+  ASSERT_EQ(table.size(), 16u);
+  for (int s = 0; s < 16; ++s) {
+    for (int a = 0; a < 4; ++a) {
+      const auto& outcomes = table[std::to_string(s)][std::to_string(a)];
+      const auto& expected = env->model()->outcomes(s, a);
+      ASSERT_EQ(outcomes.size(), expected.size());
+      for (std::size_t i = 0; i < expected.size(); ++i) {
+        EXPECT_EQ(outcomes[i][0].get<double>(), expected[i].probability);
+        EXPECT_EQ(outcomes[i][1].get<int>(), expected[i].next_state);
+        EXPECT_EQ(outcomes[i][3].get<bool>(), expected[i].terminated);
+      }
+    }
+  }
+}
+
+TEST(RlEnv, ReplayStopsAtTermination) {
+  const auto replay =
+      run(kRlEnv + " replay FrozenLake-v1 --kw is_slippery=false --actions 2,2,1,1,1,2,0,0");
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  std::istringstream lines(replay.output);
+  std::vector<json> steps;
+  for (std::string line; std::getline(lines, line);) steps.push_back(json::parse(line));
+  ASSERT_EQ(steps.size(), 6u) << "the two actions after reaching G are not applied";
+  EXPECT_EQ(steps.back()["obs"][0], 15);
+  EXPECT_EQ(steps.back()["reward"], 1.0);
+  EXPECT_TRUE(steps.back()["terminated"].get<bool>());
+  const auto from_state =
+      run(kRlEnv + " replay FrozenLake-v1 --kw is_slippery=false --state 14 --actions 2");
+  EXPECT_EQ(json::parse(from_state.output)["obs"][0], 15);
+  const auto truncated =
+      run(kRlEnv +
+          " replay FrozenLake-v1 --kw max_episode_steps=2 --kw is_slippery=false --actions 0,0,0");
+  std::istringstream tl(truncated.output);
+  std::string first, second, third;
+  std::getline(tl, first), std::getline(tl, second);
+  EXPECT_TRUE(json::parse(second)["truncated"].get<bool>());
+  EXPECT_FALSE(json::parse(second)["terminated"].get<bool>());
+  EXPECT_FALSE(std::getline(tl, third));
+}
+
+TEST(RlEnv, CheckAndBench) {
+  const auto check = run(kRlEnv + " check FrozenLake8x8-v1");
+  EXPECT_EQ(check.status, 0) << check.output;
+  EXPECT_NE(check.output.find("all checks passed"), std::string::npos);
+  const auto bench = run(kRlEnv + " bench FrozenLake-v1 --steps 100000");
+  ASSERT_EQ(bench.status, 0) << bench.output;
+  EXPECT_GT(json::parse(bench.output)["steps_per_s"].get<double>(), 0.0);
+}
+
+TEST(FrozenLakeApp, WritesTheContractFilesAndEvaluatesItsSavedTable) {
+  const auto dir = scratch("train");
+  const auto train =
+      run(kFrozenLake +
+          " --kw is_slippery=false --set episodes=500 --set eval_episodes=200 --seed 4 --out " +
+          dir.string());
+  ASSERT_EQ(train.status, 0) << train.output;
+  for (const char* file : {"config.yaml", "progress.csv", "summary.json", "learning_curve.png",
+                           "q_table.png", "policy.png", "q_table.csv"}) {
+    EXPECT_TRUE(fs::exists(dir / file)) << file;
+  }
+  const auto summary = read_json(dir / "summary.json");
+  for (const char* key : {"eval_mean_return", "eval_std_return", "eval_episodes", "env_steps",
+                          "train_seconds", "seed", "success_rate", "optimal_success_rate"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["success_rate"], 1.0);
+  EXPECT_EQ(summary["optimal_success_rate"], 1.0);
+  EXPECT_EQ(summary["seed"], 4);
+
+  const auto again = scratch("eval");
+  const auto eval =
+      run(kFrozenLake + " --kw is_slippery=false --set eval_episodes=200 --eval-only --qtable " +
+          (dir / "q_table.csv").string() + " --out " + again.string());
+  ASSERT_EQ(eval.status, 0) << eval.output;
+  EXPECT_EQ(read_json(again / "summary.json")["success_rate"], 1.0);
+}
+
+TEST(FrozenLakeApp, WorkshopConfigExplainsItsFailure) {
+  const auto dir = scratch("workshop");
+  const auto result =
+      run(kFrozenLake + " --config workshop --set eval_episodes=100 --out " + dir.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["success_rate"], 0.0);
+  bool floor_warning = false;
+  for (const auto& w : summary["warnings"])
+    floor_warning |= w["code"] == "exploration_floor_before_reward";
+  EXPECT_TRUE(floor_warning) << summary["warnings"].dump();
+  EXPECT_NE(result.output.find("tie_break=random"), std::string::npos) << result.output;
+}
+
+TEST(FrozenLakeApp, BadInputIsAOneLineError) {
+  const auto dir = scratch("bad");
+  auto result = run(kFrozenLake + " --set alpah=0.5 --out " + dir.string());
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.output.find("'alpha.' keys"), std::string::npos) << result.output;
+  result = run(kFrozenLake + " --set gamma=2 --out " + dir.string());
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.output.find("gamma"), std::string::npos) << result.output;
+  result = run(kFrozenLake + " --config no_such.yaml --out " + dir.string());
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.output.find("no_such.yaml"), std::string::npos) << result.output;
+  std::ofstream(dir.string() + ".csv") << "state,q0,q1,q2,q3\n0,1,2,3\n";
+  result =
+      run(kFrozenLake + " --eval-only --qtable " + dir.string() + ".csv --out " + dir.string());
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.output.find(":2:"), std::string::npos) << result.output;
+  result = run(kFrozenLake + " --env CartPole-v1 --out " + dir.string());
+  EXPECT_EQ(result.status, 1);
+}
+
+}  // namespace

@@ -1,0 +1,73 @@
+#include "rl/files.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "rl/csv_log.hpp"
+#include "rl/stats.hpp"
+
+namespace rl {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("rl_files_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+TEST(AtomicWrite, ReplacesContentAndLeavesNoTemporary) {
+  const auto path = scratch("nested/out.txt");
+  write_file_atomically(path, "first");
+  write_file_atomically(path, "second");
+  EXPECT_EQ(read_text_file(path), "second");
+  for (const auto& entry : fs::directory_iterator(path.parent_path())) {
+    EXPECT_EQ(entry.path().filename(), "out.txt") << "left behind: " << entry.path();
+  }
+}
+
+TEST(AtomicWrite, FailureNamesTheFileAndKeepsTheOldOne) {
+  const auto path = scratch("keep.txt");
+  write_file_atomically(path, "precious");
+  const auto blocked = scratch("keep.txt") / "child.txt";  // a file cannot be a folder
+  EXPECT_THROW(write_file_atomically(blocked, "x"), std::exception);
+  EXPECT_EQ(read_text_file(path), "precious");
+  try {
+    read_text_file(scratch("missing.txt"));
+    FAIL();
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("missing.txt"), std::string::npos);
+  }
+}
+
+TEST(CsvLog, WritesHeaderAndRows) {
+  const auto path = scratch("progress.csv");
+  CsvLog log(path, {"episode", "return"});
+  log.add_row({1, 0.5});
+  log.add_row({2, 0.25});
+  log.flush();
+  EXPECT_EQ(read_text_file(path), "episode,return\n1,0.5\n2,0.25\n");
+  EXPECT_EQ(log.column("return"), (std::vector<double>{0.5, 0.25}));
+  EXPECT_THROW(log.add_row({1}), std::invalid_argument);
+  EXPECT_THROW(log.column("loss"), std::invalid_argument);
+}
+
+TEST(Json, WrittenFileParsesBack) {
+  const auto path = scratch("summary.json");
+  write_json_file(path, {{"eval_mean_return", 1.5}, {"seed", 3}});
+  const auto parsed = nlohmann::json::parse(read_text_file(path));
+  EXPECT_EQ(parsed["seed"], 3);
+}
+
+TEST(Stats, MeanStdAndTrailingMean) {
+  const auto ms = mean_std({1, 2, 3, 4});
+  EXPECT_DOUBLE_EQ(ms.mean, 2.5);
+  EXPECT_DOUBLE_EQ(ms.std, std::sqrt(1.25));
+  EXPECT_DOUBLE_EQ(trailing_mean({1, 2, 3, 4}, 2), 3.5);
+  EXPECT_DOUBLE_EQ(trailing_mean({1, 2}, 10), 1.5);
+}
+
+}  // namespace
+}  // namespace rl

@@ -1,0 +1,73 @@
+#include "rl/wrappers.hpp"
+
+#include <gtest/gtest.h>
+
+#include "envs/frozen_lake.hpp"
+
+namespace rl {
+namespace {
+
+std::unique_ptr<DiscreteEnv> deterministic_lake() {
+  FrozenLakeParams params;
+  params.desc = FrozenLake::map_4x4();
+  params.is_slippery = false;
+  return std::make_unique<FrozenLake>(params);
+}
+
+TEST(TimeLimit, TruncatesWithoutTerminating) {
+  TimeLimit<int, int> env(deterministic_lake(), 3);
+  env.reset(0);
+  // Walking Left from the start bumps into the wall forever.
+  EXPECT_FALSE(env.step(FrozenLake::kLeft).done());
+  EXPECT_FALSE(env.step(FrozenLake::kLeft).done());
+  const auto last = env.step(FrozenLake::kLeft);
+  EXPECT_TRUE(last.truncated);
+  EXPECT_FALSE(last.terminated);
+  EXPECT_THROW(env.step(FrozenLake::kLeft), ResetNeeded);
+  env.reset();
+  EXPECT_EQ(env.elapsed_steps(), 0);
+  EXPECT_FALSE(env.step(FrozenLake::kLeft).done());
+}
+
+TEST(TimeLimit, TerminationBeforeTheLimitIsNotTruncation) {
+  TimeLimit<int, int> env(deterministic_lake(), 100);
+  env.reset(0);
+  const auto step = env.step(FrozenLake::kDown);  // 0 -> 4
+  EXPECT_FALSE(step.done());
+  const auto into_hole = env.step(FrozenLake::kRight);  // 4 -> 5, a hole
+  EXPECT_TRUE(into_hole.terminated);
+  EXPECT_FALSE(into_hole.truncated);
+}
+
+TEST(TimeLimit, RejectsNonPositiveLimitAndForwardsState) {
+  EXPECT_THROW((TimeLimit<int, int>(deterministic_lake(), 0)), std::invalid_argument);
+  TimeLimit<int, int> env(deterministic_lake(), 10);
+  EXPECT_EQ(env.max_episode_steps(), 10);
+  env.reset(0);
+  env.set_state({6});
+  EXPECT_EQ(env.state(), std::vector<double>{6});
+  EXPECT_NE(env.model(), nullptr);
+  EXPECT_NE(dynamic_cast<const FrozenLake*>(&env.unwrapped()), nullptr);
+}
+
+TEST(EpisodeStatistics, RecordsReturnsAndLengths) {
+  EpisodeStatistics<int, int> env(std::make_unique<TimeLimit<int, int>>(deterministic_lake(), 100),
+                                  2);
+  for (int episode = 0; episode < 3; ++episode) {
+    env.reset(0);
+    for (int a : {2, 2, 1, 1, 1, 2}) env.step(a);  // the shortest path to the goal
+  }
+  ASSERT_TRUE(env.last_episode().has_value());
+  EXPECT_DOUBLE_EQ(env.last_episode()->episode_return, 1.0);
+  EXPECT_EQ(env.last_episode()->length, 6);
+  EXPECT_TRUE(env.last_episode()->terminated);
+  EXPECT_EQ(env.episodes_finished(), 3);
+  EXPECT_EQ(env.recent().size(), 2u) << "the window keeps only the last two";
+}
+
+TEST(Wrapper, RejectsNull) {
+  EXPECT_THROW((TimeLimit<int, int>(nullptr, 5)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rl
