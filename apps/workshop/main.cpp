@@ -1,0 +1,144 @@
+// workshop: runs every exercise with its default settings and writes
+// runs/<time>/REPORT.md, a results table (metric, target, reached?) with the plots.
+//
+// Each exercise is run by its own app, as a user would run it, into a folder of
+// the report; the table is read back from the apps' summary.json files.
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "apps/common/app.hpp"
+#include "rl/files.hpp"
+
+namespace rl::app {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// One run of one app, and what its summary must show.
+struct Entry {
+  std::string exercise;     ///< "1. Tabular Q-learning on FrozenLake"
+  std::string name;         ///< folder of the run inside the report
+  std::string description;  ///< what the run is
+  std::string app;          ///< executable name
+  std::vector<std::string> args;
+  std::string metric;       ///< summary.json key
+  /// The target: `metric >= threshold`, where the threshold is a number or another
+  /// summary key minus a margin.
+  double threshold;
+  std::string threshold_key;  ///< empty: `threshold` is absolute
+  bool at_most = false;       ///< `metric <= threshold` instead (a reproduced failure)
+  std::vector<std::string> plots;
+};
+
+std::vector<Entry> exercises() {
+  const std::string ex1 = "1. Tabular Q-learning on FrozenLake";
+  const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
+  return {
+      {ex1, "frozen_lake_workshop", "the workshop's own settings, deterministic 4x4",
+       "frozen_lake", {"--config", "workshop"}, "success_rate", 0.0, "", true, lake_plots},
+      {ex1, "frozen_lake_deterministic", "tuned, deterministic 4x4", "frozen_lake",
+       {"--kw", "is_slippery=false"}, "success_rate", 1.0, "", false, lake_plots},
+      {ex1, "frozen_lake_slippery_4x4", "tuned, slippery FrozenLake-v1 (100 steps)", "frozen_lake",
+       {"--env", "FrozenLake-v1"}, "success_rate", -0.02, "optimal_success_rate", false, lake_plots},
+      {ex1, "frozen_lake_slippery_8x8", "tuned, slippery FrozenLake8x8-v1 (200 steps)",
+       "frozen_lake", {"--env", "FrozenLake8x8-v1"}, "success_rate", -0.02, "optimal_success_rate",
+       false, lake_plots},
+  };
+}
+
+// The apps sit beside this one when installed, and in sibling folders of the
+// build tree.
+fs::path find_app(const std::string& app) {
+  const fs::path self = fs::read_symlink("/proc/self/exe").parent_path();
+  for (const fs::path& candidate : {self / app, self.parent_path() / app / app}) {
+    if (fs::exists(candidate)) return candidate;
+  }
+  throw std::runtime_error("cannot find the app '" + app + "' next to " + self.string());
+}
+
+std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+int run(int argc, char** argv) {
+  CLI::App cli{"workshop: run every exercise with its default settings and write REPORT.md"};
+  std::uint64_t seed = 0;
+  std::string out;
+  cli.add_option("--seed", seed, "seed of every run");
+  cli.add_option("--out", out, "report folder (default runs/<time>)");
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return cli.exit(error);
+  }
+  fs::path report_dir = out;
+  if (report_dir.empty()) report_dir = prepare_run_dir("", "workshop");
+  fs::create_directories(report_dir);
+
+  std::string table =
+      "| exercise | run | metric | value | target | reached? | train s |\n"
+      "| --- | --- | --- | --- | --- | --- | --- |\n";
+  std::string details;
+  int missed = 0;
+  for (const Entry& entry : exercises()) {
+    const fs::path run_dir = report_dir / entry.name;
+    std::string command = quoted(find_app(entry.app).string());
+    for (const auto& arg : entry.args) command += " " + quoted(arg);
+    command += fmt::format(" --seed {} --out {}", seed, quoted(run_dir.string()));
+    std::fprintf(stderr, "workshop: %s: %s\n", entry.name.c_str(), command.c_str());
+    const int status =
+        std::system((command + " > " + quoted(run_dir.string() + ".log") + " 2>&1").c_str());
+    if (status != 0 || !fs::exists(run_dir / "summary.json")) {
+      table += fmt::format("| {} | {} | {} | failed to run (see {}.log) | | no | |\n", entry.exercise,
+                           entry.description, entry.metric, entry.name);
+      ++missed;
+      continue;
+    }
+    const json summary = json::parse(read_text_file(run_dir / "summary.json"));
+    const double value = summary.at(entry.metric).get<double>();
+    const double threshold = entry.threshold_key.empty()
+                                 ? entry.threshold
+                                 : summary.at(entry.threshold_key).get<double>() + entry.threshold;
+    const bool reached = entry.at_most ? value <= threshold + 1e-12 : value >= threshold - 1e-12;
+    missed += !reached;
+    const std::string target =
+        entry.at_most ? fmt::format("= {:.3f} (reproduces the workshop)", threshold)
+        : entry.threshold_key.empty()
+            ? fmt::format(">= {:.3f}", threshold)
+            : fmt::format(">= {:.3f} ({} {:+.2f})", threshold, entry.threshold_key, entry.threshold);
+    table += fmt::format("| {} | {} | {} | {:.4f} | {} | {} | {:.3f} |\n", entry.exercise,
+                         entry.description, entry.metric, value, target, reached ? "yes" : "**no**",
+                         summary.value("train_seconds", 0.0));
+    details += fmt::format("\n### {}\n\nCommand: `{}`\n\n", entry.description,
+                           fmt::format("{} {} --seed {}", entry.app, fmt::join(entry.args, " "), seed));
+    for (const auto& warning : summary.value("warnings", json::array())) {
+      details += fmt::format("> warning: {}\n\n", warning.at("message").get<std::string>());
+    }
+    for (const auto& plot : entry.plots) {
+      if (fs::exists(run_dir / plot)) details += fmt::format("![{}]({}/{})\n", plot, entry.name, plot);
+    }
+  }
+
+  const std::string report = fmt::format(
+      "# Workshop report\n\nEvery exercise with its default settings, seed {}. Each run's files "
+      "(config.yaml, progress.csv, summary.json, plots, saved policy) are in the folder named in "
+      "its section.\n\n{}\n## Runs\n{}",
+      seed, table, details);
+  write_file_atomically(report_dir / "REPORT.md", report);
+  std::printf("%s\nworkshop: report written to %s\n", table.c_str(),
+              (report_dir / "REPORT.md").c_str());
+  return missed == 0 ? 0 : 2;
+}
+
+}  // namespace
+}  // namespace rl::app
+
+int main(int argc, char** argv) {
+  return rl::app::guarded_main("workshop", [&] { return rl::app::run(argc, argv); });
+}
