@@ -186,16 +186,14 @@ std::vector<CheckResult> check_env(const std::function<std::unique_ptr<AnyEnv>()
   guarded("state round-trips", [&] {
     auto env = make_env();
     env->reset_flat(seed);
-    std::vector<double> state;
     try {
-      state = env->state();
-    } catch (const NotSupported&) {
-      report("state round-trips", false, "the env exposes no physical state", Status::kWarn);
-      return;
+      const std::vector<double> state = env->state();
+      env->set_state(state);
+      report("state round-trips", env->state() == state,
+             fmt::format("set_state(state()) keeps all {} values", state.size()));
+    } catch (const NotSupported& missing) {
+      report("state round-trips", false, missing.what(), Status::kWarn);
     }
-    env->set_state(state);
-    report("state round-trips", env->state() == state,
-           fmt::format("set_state(state()) keeps all {} values", state.size()));
   });
 
   return results;
