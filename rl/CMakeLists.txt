@@ -13,6 +13,7 @@ add_library(rl_core
   schedule.cpp
   spaces.cpp
   stats.cpp
+  tensorboard.cpp
 )
 add_library(rl::core ALIAS rl_core)
 set_target_properties(rl_core PROPERTIES EXPORT_NAME core)

@@ -3,9 +3,9 @@
 // Trains a tabular agent (Q-learning by default), evaluates its greedy policy over
 // many episodes, compares it with what dynamic programming on the env's model says
 // is possible, and writes the app-contract files into the run folder:
-// config.yaml, progress.csv, summary.json, learning_curve.png, q_table.png,
-// policy.png and q_table.csv (the saved policy; `--eval-only --qtable FILE`
-// evaluates one again).
+// config.yaml, progress.csv, tensorboard/ (event files), summary.json,
+// learning_curve.png, q_table.png, policy.png and q_table.csv (the saved policy; `--eval-only
+// --qtable FILE` evaluates one again).
 
 #include <fmt/format.h>
 
@@ -27,6 +27,7 @@
 #include "rl/files.hpp"
 #include "rl/progress.hpp"
 #include "rl/stats.hpp"
+#include "rl/tensorboard.hpp"
 
 namespace rl::app {
 namespace {
@@ -95,6 +96,7 @@ int run(int argc, char** argv) {
   CsvLog progress(run_dir / "progress.csv",
                   {"episode", "env_steps", "epsilon", "alpha", "success_rate", "success_rate_100",
                    "mean_return_100", "mean_length", "max_td_error", "seconds"});
+  TensorBoardWriter tensorboard(run_dir / "tensorboard");
   std::vector<double> successes, returns;
   double train_seconds = 0.0;
   if (eval_only) {
@@ -121,6 +123,12 @@ int run(int argc, char** argv) {
                           agent->alpha(), interval_success / in_interval, recent,
                           trailing_mean(returns, 100), interval_length / in_interval,
                           watch.take_interval_td_error(*agent), seconds});
+        const auto steps = agent->steps_done();
+        tensorboard.add_scalar("charts/episodic_return", trailing_mean(returns, 100), steps);
+        tensorboard.add_scalar("charts/success_rate", recent, steps);
+        tensorboard.add_scalar("charts/epsilon", agent->epsilon(), steps);
+        tensorboard.add_scalar("charts/SPS", seconds > 0 ? steps / seconds : 0.0, steps);
+        tensorboard.add_scalar("losses/max_td_error", progress.rows().back()[8], steps);
         interval_success = interval_length = 0.0;
         line.update(episode + 1, agent->steps_done(), recent);
       }
@@ -128,6 +136,7 @@ int run(int argc, char** argv) {
     train_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     line.finish(agent->steps_done(), trailing_mean(successes, 100));
     progress.flush();
+    tensorboard.flush();
   }
 
   // 4. Greedy evaluation, in an env of its own.

@@ -4,10 +4,11 @@
 // Each exercise is run by its own app, as a user would run it, into a folder of
 // the report; the table is read back from the apps' summary.json files.
 
-#include <CLI/CLI.hpp>
-#include <cstdlib>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "apps/common/app.hpp"
@@ -25,7 +26,7 @@ struct Entry {
   std::string description;  ///< what the run is
   std::string app;          ///< executable name
   std::vector<std::string> args;
-  std::string metric;       ///< summary.json key
+  std::string metric;  ///< summary.json key
   /// The target: `metric >= threshold`, where the threshold is a number or another
   /// summary key minus a margin.
   double threshold;
@@ -38,15 +39,46 @@ std::vector<Entry> exercises() {
   const std::string ex1 = "1. Tabular Q-learning on FrozenLake";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
   return {
-      {ex1, "frozen_lake_workshop", "the workshop's own settings, deterministic 4x4",
-       "frozen_lake", {"--config", "workshop"}, "success_rate", 0.0, "", true, lake_plots},
-      {ex1, "frozen_lake_deterministic", "tuned, deterministic 4x4", "frozen_lake",
-       {"--kw", "is_slippery=false"}, "success_rate", 1.0, "", false, lake_plots},
-      {ex1, "frozen_lake_slippery_4x4", "tuned, slippery FrozenLake-v1 (100 steps)", "frozen_lake",
-       {"--env", "FrozenLake-v1"}, "success_rate", -0.02, "optimal_success_rate", false, lake_plots},
-      {ex1, "frozen_lake_slippery_8x8", "tuned, slippery FrozenLake8x8-v1 (200 steps)",
-       "frozen_lake", {"--env", "FrozenLake8x8-v1"}, "success_rate", -0.02, "optimal_success_rate",
-       false, lake_plots},
+      {ex1,
+       "frozen_lake_workshop",
+       "the workshop's own settings, deterministic 4x4",
+       "frozen_lake",
+       {"--config", "workshop"},
+       "success_rate",
+       0.0,
+       "",
+       true,
+       lake_plots},
+      {ex1,
+       "frozen_lake_deterministic",
+       "tuned, deterministic 4x4",
+       "frozen_lake",
+       {"--kw", "is_slippery=false"},
+       "success_rate",
+       1.0,
+       "",
+       false,
+       lake_plots},
+      {ex1,
+       "frozen_lake_slippery_4x4",
+       "tuned, slippery FrozenLake-v1 (100 steps)",
+       "frozen_lake",
+       {"--env", "FrozenLake-v1"},
+       "success_rate",
+       -0.02,
+       "optimal_success_rate",
+       false,
+       lake_plots},
+      {ex1,
+       "frozen_lake_slippery_8x8",
+       "tuned, slippery FrozenLake8x8-v1 (200 steps)",
+       "frozen_lake",
+       {"--env", "FrozenLake8x8-v1"},
+       "success_rate",
+       -0.02,
+       "optimal_success_rate",
+       false,
+       lake_plots},
   };
 }
 
@@ -95,8 +127,8 @@ int run(int argc, char** argv) {
     const int status =
         std::system((command + " > " + quoted(run_dir.string() + ".log") + " 2>&1").c_str());
     if (status != 0 || !fs::exists(run_dir / "summary.json")) {
-      table += fmt::format("| {} | {} | {} | failed to run (see {}.log) | | no | |\n", entry.exercise,
-                           entry.description, entry.metric, entry.name);
+      table += fmt::format("| {} | {} | {} | failed to run (see {}.log) | | no | |\n",
+                           entry.exercise, entry.description, entry.metric, entry.name);
       ++missed;
       continue;
     }
@@ -108,20 +140,22 @@ int run(int argc, char** argv) {
     const bool reached = entry.at_most ? value <= threshold + 1e-12 : value >= threshold - 1e-12;
     missed += !reached;
     const std::string target =
-        entry.at_most ? fmt::format("= {:.3f} (reproduces the workshop)", threshold)
-        : entry.threshold_key.empty()
-            ? fmt::format(">= {:.3f}", threshold)
-            : fmt::format(">= {:.3f} ({} {:+.2f})", threshold, entry.threshold_key, entry.threshold);
+        entry.at_most                 ? fmt::format("= {:.3f} (reproduces the workshop)", threshold)
+        : entry.threshold_key.empty() ? fmt::format(">= {:.3f}", threshold)
+                                      : fmt::format(">= {:.3f} ({} {:+.2f})", threshold,
+                                                    entry.threshold_key, entry.threshold);
     table += fmt::format("| {} | {} | {} | {:.4f} | {} | {} | {:.3f} |\n", entry.exercise,
                          entry.description, entry.metric, value, target, reached ? "yes" : "**no**",
                          summary.value("train_seconds", 0.0));
-    details += fmt::format("\n### {}\n\nCommand: `{}`\n\n", entry.description,
-                           fmt::format("{} {} --seed {}", entry.app, fmt::join(entry.args, " "), seed));
+    details +=
+        fmt::format("\n### {}\n\nCommand: `{}`\n\n", entry.description,
+                    fmt::format("{} {} --seed {}", entry.app, fmt::join(entry.args, " "), seed));
     for (const auto& warning : summary.value("warnings", json::array())) {
       details += fmt::format("> warning: {}\n\n", warning.at("message").get<std::string>());
     }
     for (const auto& plot : entry.plots) {
-      if (fs::exists(run_dir / plot)) details += fmt::format("![{}]({}/{})\n", plot, entry.name, plot);
+      if (fs::exists(run_dir / plot))
+        details += fmt::format("![{}]({}/{})\n", plot, entry.name, plot);
     }
   }
 
@@ -133,6 +167,7 @@ int run(int argc, char** argv) {
   write_file_atomically(report_dir / "REPORT.md", report);
   std::printf("%s\nworkshop: report written to %s\n", table.c_str(),
               (report_dir / "REPORT.md").c_str());
+  if (missed > 0) std::fprintf(stderr, "workshop: %d run(s) missed their target\n", missed);
   return missed == 0 ? 0 : 2;
 }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "envs/registry.hpp"
+#include "rl/tensorboard.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -128,6 +129,10 @@ TEST(FrozenLakeApp, WritesTheContractFilesAndEvaluatesItsSavedTable) {
                            "q_table.png", "policy.png", "q_table.csv"}) {
     EXPECT_TRUE(fs::exists(dir / file)) << file;
   }
+  ASSERT_TRUE(fs::exists(dir / "tensorboard"));
+  const auto event_file = fs::directory_iterator(dir / "tensorboard")->path();
+  const auto events = rl::read_scalar_events(event_file);
+  EXPECT_EQ(events.size(), 5u * 5u) << "five scalars at each of the five logging rows";
   const auto summary = read_json(dir / "summary.json");
   for (const char* key : {"eval_mean_return", "eval_std_return", "eval_episodes", "env_steps",
                           "train_seconds", "seed", "success_rate", "optimal_success_rate"}) {

@@ -1,7 +1,8 @@
 // The README's "write your own environment" example, compiled and checked, so the
 // documentation stays true.
-#include <algorithm>
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "rl/env.hpp"
 #include "rl/env_checker.hpp"

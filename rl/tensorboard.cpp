@@ -1,0 +1,205 @@
+#include "rl/tensorboard.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+#include "rl/files.hpp"
+
+namespace rl {
+namespace {
+
+// Protocol-buffer wire format, just what Event and Summary need.
+void put_varint(std::string& out, std::uint64_t value) {
+  while (value >= 0x80) {
+    out += static_cast<char>((value & 0x7f) | 0x80);
+    value >>= 7;
+  }
+  out += static_cast<char>(value);
+}
+void put_key(std::string& out, int field, int wire_type) {
+  put_varint(out, (field << 3) | wire_type);
+}
+template <class T>
+void put_fixed(std::string& out, T value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));  // little-endian, as x86 and ARM are
+  out.append(bytes, sizeof(T));
+}
+void put_bytes(std::string& out, int field, const std::string& bytes) {
+  put_key(out, field, 2);
+  put_varint(out, bytes.size());
+  out += bytes;
+}
+
+// Event: wall_time = 1 (double), step = 2 (int64), file_version = 3 (string),
+// summary = 5 (Summary: repeated Value value = 1; Value: tag = 1, simple_value = 2).
+std::string event(double wall_time, std::int64_t step) {
+  std::string out;
+  put_key(out, 1, 1);
+  put_fixed(out, wall_time);
+  put_key(out, 2, 0);
+  put_varint(out, static_cast<std::uint64_t>(step));
+  return out;
+}
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::uint32_t masked(std::uint32_t crc) { return ((crc >> 15) | (crc << 17)) + 0xa282ead8u; }
+
+const std::array<std::uint32_t, 256>& crc_table() {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? (c >> 1) ^ 0x82f63b78u : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  return table;
+}
+
+// A cursor over protocol-buffer bytes, for reading events back.
+struct Reader {
+  std::string_view data;
+  std::size_t at = 0;
+  bool done() const { return at >= data.size(); }
+  std::uint64_t varint() {
+    std::uint64_t value = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      if (done()) throw std::runtime_error("truncated varint");
+      const auto byte = static_cast<unsigned char>(data[at++]);
+      value |= static_cast<std::uint64_t>(byte & 0x7f) << shift;
+      if (!(byte & 0x80)) return value;
+    }
+    throw std::runtime_error("bad varint");
+  }
+  std::string_view take(std::size_t n) {
+    if (at + n > data.size()) throw std::runtime_error("truncated field");
+    auto part = data.substr(at, n);
+    at += n;
+    return part;
+  }
+  void skip(int wire_type) {
+    if (wire_type == 0)
+      varint();
+    else if (wire_type == 1)
+      take(8);
+    else if (wire_type == 2)
+      take(varint());
+    else if (wire_type == 5)
+      take(4);
+    else
+      throw std::runtime_error("unknown wire type");
+  }
+};
+
+template <class T>
+T fixed(std::string_view bytes) {
+  T value;
+  std::memcpy(&value, bytes.data(), sizeof(T));
+  return value;
+}
+
+}  // namespace
+
+std::uint32_t crc32c(std::string_view data) {
+  std::uint32_t crc = 0xffffffffu;
+  for (unsigned char byte : data) crc = crc_table()[(crc ^ byte) & 0xff] ^ (crc >> 8);
+  return crc ^ 0xffffffffu;
+}
+
+TensorBoardWriter::TensorBoardWriter(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  path_ = dir / fmt::format("events.out.tfevents.{}.rl", static_cast<long long>(now_seconds()));
+  std::string first = event(now_seconds(), 0);
+  put_bytes(first, 3, "brain.Event:2");
+  append_event(first);
+}
+
+void TensorBoardWriter::add_scalar(const std::string& tag, double value, std::int64_t step) {
+  std::string summary_value;
+  put_bytes(summary_value, 1, tag);
+  put_key(summary_value, 2, 5);
+  put_fixed(summary_value, static_cast<float>(value));
+  std::string summary;
+  put_bytes(summary, 1, summary_value);
+  std::string e = event(now_seconds(), step);
+  put_bytes(e, 5, summary);
+  append_event(e);
+}
+
+void TensorBoardWriter::append_event(const std::string& data) {
+  std::string length;
+  put_fixed(length, static_cast<std::uint64_t>(data.size()));
+  records_ += length;
+  put_fixed(records_, masked(crc32c(length)));
+  records_ += data;
+  put_fixed(records_, masked(crc32c(data)));
+}
+
+void TensorBoardWriter::flush() const { write_file_atomically(path_, records_); }
+
+std::vector<ScalarEvent> read_scalar_events(const std::filesystem::path& path) {
+  const std::string content = read_text_file(path);
+  std::vector<ScalarEvent> scalars;
+  Reader file{content};
+  try {
+    while (!file.done()) {
+      const auto length_bytes = file.take(8);
+      if (fixed<std::uint32_t>(file.take(4)) != masked(crc32c(length_bytes))) {
+        throw std::runtime_error("length CRC mismatch");
+      }
+      const auto data = file.take(fixed<std::uint64_t>(length_bytes));
+      if (fixed<std::uint32_t>(file.take(4)) != masked(crc32c(data))) {
+        throw std::runtime_error("data CRC mismatch");
+      }
+      Reader e{data};
+      std::int64_t step = 0;
+      std::vector<std::pair<std::string, double>> values;
+      while (!e.done()) {
+        const auto key = e.varint();
+        const int field = static_cast<int>(key >> 3), wire = static_cast<int>(key & 7);
+        if (field == 2 && wire == 0) {
+          step = static_cast<std::int64_t>(e.varint());
+        } else if (field == 5 && wire == 2) {
+          Reader summary{e.take(e.varint())};
+          while (!summary.done()) {
+            const auto summary_key = summary.varint();
+            if (summary_key != ((1 << 3) | 2)) {
+              summary.skip(static_cast<int>(summary_key & 7));
+              continue;
+            }
+            Reader value{summary.take(summary.varint())};
+            std::string tag;
+            double number = 0;
+            while (!value.done()) {
+              const auto value_key = value.varint();
+              if (value_key == ((1 << 3) | 2))
+                tag = std::string(value.take(value.varint()));
+              else if (value_key == ((2 << 3) | 5))
+                number = fixed<float>(value.take(4));
+              else
+                value.skip(static_cast<int>(value_key & 7));
+            }
+            values.emplace_back(tag, number);
+          }
+        } else {
+          e.skip(wire);
+        }
+      }
+      for (auto& [tag, number] : values) scalars.push_back({tag, number, step});
+    }
+  } catch (const std::runtime_error& error) {
+    throw std::runtime_error(path.string() + ": damaged event file: " + error.what());
+  }
+  return scalars;
+}
+
+}  // namespace rl

@@ -1,0 +1,41 @@
+#include "rl/tensorboard.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "rl/files.hpp"
+
+namespace rl {
+namespace {
+
+TEST(Crc32c, KnownVectors) {
+  EXPECT_EQ(crc32c("123456789"), 0xE3069283u);
+  EXPECT_EQ(crc32c(""), 0u);
+}
+
+TEST(TensorBoard, ScalarsReadBackWithTheirTagsAndSteps) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("rl_tb_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  TensorBoardWriter writer(dir);
+  writer.add_scalar("charts/episodic_return", 0.5, 10);
+  writer.add_scalar("losses/td_loss", -2.25, 1ll << 40);
+  writer.flush();
+  const auto events = read_scalar_events(writer.path());
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].tag, "charts/episodic_return");
+  EXPECT_FLOAT_EQ(events[0].value, 0.5f);
+  EXPECT_EQ(events[0].step, 10);
+  EXPECT_EQ(events[1].step, 1ll << 40);
+  EXPECT_FLOAT_EQ(events[1].value, -2.25f);
+
+  // One flipped byte is caught by the CRC.
+  std::string bytes = read_text_file(writer.path());
+  bytes[bytes.size() - 10] ^= 0x01;
+  write_file_atomically(writer.path(), bytes);
+  EXPECT_THROW(read_scalar_events(writer.path()), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace rl
