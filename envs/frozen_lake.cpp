@@ -140,21 +140,21 @@ FrozenLake::FrozenLake(FrozenLakeParams params)
       params_(std::move(params)),
       model_(build_model(params_)) {}
 
-int FrozenLake::do_reset(std::optional<std::uint64_t> seed) {
+void FrozenLake::do_reset(std::optional<std::uint64_t> seed, int& out) {
   if (seed || !seeded_) rng_.seed(seed ? *seed : entropy_seed()), seeded_ = true;
   const auto& initial = model_.initial_distribution;
   position_ = categorical(rng_, model_.num_states, [&](int s) { return initial[s]; });
-  return position_;
+  out = position_;
 }
 
-FrozenLake::Step FrozenLake::do_step(const int& action) {
+StepStatus FrozenLake::do_step(const int& action, int& out) {
   const auto& outcomes = model_.outcomes(position_, action);
   const int count = static_cast<int>(outcomes.size());
   const Outcome& chosen = outcomes[count == 1 ? 0 : categorical(rng_, count, [&](int i) {
     return outcomes[i].probability;
   })];
-  position_ = chosen.next_state;
-  return {position_, chosen.reward, chosen.terminated, false};
+  out = position_ = chosen.next_state;
+  return {chosen.reward, chosen.terminated, false};
 }
 
 void FrozenLake::set_state(const std::vector<double>& state) {

@@ -56,8 +56,8 @@ class FrozenLake final : public DiscreteEnv {
   void set_state(const std::vector<double>& state) override;
 
  protected:
-  int do_reset(std::optional<std::uint64_t> seed) override;
-  Step do_step(const int& action) override;
+  void do_reset(std::optional<std::uint64_t> seed, int& out) override;
+  StepStatus do_step(const int& action, int& out) override;
 
  private:
   FrozenLakeParams params_;

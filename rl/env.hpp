@@ -29,6 +29,15 @@
 
 namespace rl {
 
+/// What a step reports besides the observation.
+struct StepStatus {
+  double reward = 0.0;
+  bool terminated = false;
+  bool truncated = false;
+
+  bool done() const { return terminated || truncated; }
+};
+
 /// What `step()` returns.
 template <class Obs>
 struct StepResult {
@@ -39,6 +48,13 @@ struct StepResult {
 
   bool done() const { return terminated || truncated; }
 };
+
+/// Where an env writes an observation: an `int&`, or an `Eigen::Ref` that views a
+/// vector or a row of a caller's buffer (a vector env's contiguous batch), so
+/// stepping allocates nothing.
+template <class Obs>
+using ObservationRef =
+    std::conditional_t<std::is_same_v<Obs, int>, int&, Eigen::Ref<Eigen::VectorXf>>;
 
 /// `step()` was called before `reset()` or after the episode had ended.
 class ResetNeeded : public std::logic_error {
@@ -119,19 +135,33 @@ class Env : public AnyEnv {
   /// Starts an episode. With a seed, the env's generator is reseeded first (so the
   /// same seed gives the same episode); without one it continues its stream.
   Obs reset(std::optional<std::uint64_t> seed = std::nullopt) {
-    Obs first = do_reset(seed);
-    begin_episode();
+    Obs first = blank_observation();
+    reset(seed, first);
     return first;
+  }
+  /// As reset(seed), writing the first observation into `out`.
+  void reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) {
+    do_reset(seed, out);
+    begin_episode();
   }
 
   /// Applies `action`. Throws ResetNeeded before the first reset or after the
   /// episode ended, and std::invalid_argument for an action outside the space.
   Step step(const Act& action) {
+    Step result{blank_observation()};
+    const StepStatus status = step(action, result.observation);
+    result.reward = status.reward;
+    result.terminated = status.terminated;
+    result.truncated = status.truncated;
+    return result;
+  }
+  /// As step(action), writing the observation into `out`: the allocation-free path.
+  StepStatus step(const Act& action, ObservationRef<Obs> out) {
     check_can_step();
     check_action(action);
-    Step result = do_step(action);
-    end_episode_if(result.done());
-    return result;
+    const StepStatus status = do_step(action, out);
+    end_episode_if(status.done());
+    return status;
   }
 
   Eigen::VectorXf reset_flat(std::optional<std::uint64_t> seed) final { return flat(reset(seed)); }
@@ -140,11 +170,16 @@ class Env : public AnyEnv {
     return {flat(result.observation), result.reward, result.terminated, result.truncated};
   }
 
+  /// An observation of the right shape (0, or a vector of the Box's size).
+  Obs blank_observation() const;
+
  protected:
   using AnyEnv::AnyEnv;
 
-  virtual Obs do_reset(std::optional<std::uint64_t> seed) = 0;
-  virtual Step do_step(const Act& action) = 0;
+  /// Starts an episode (see reset) and writes the first observation into `out`.
+  virtual void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) = 0;
+  /// Applies a valid action in a running episode and writes the observation into `out`.
+  virtual StepStatus do_step(const Act& action, ObservationRef<Obs> out) = 0;
 
  private:
   void check_action(const Act& action) const;
@@ -172,8 +207,12 @@ class Wrapper : public Env<Obs, Act> {
   const AnyEnv& unwrapped() const override { return inner_->unwrapped(); }
 
  protected:
-  Obs do_reset(std::optional<std::uint64_t> seed) override { return inner_->reset(seed); }
-  typename Env<Obs, Act>::Step do_step(const Act& action) override { return inner_->step(action); }
+  void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) override {
+    inner_->reset(seed, out);
+  }
+  StepStatus do_step(const Act& action, ObservationRef<Obs> out) override {
+    return inner_->step(action, out);
+  }
 
  private:
   static const Env<Obs, Act>& checked(const std::unique_ptr<Env<Obs, Act>>& env) {

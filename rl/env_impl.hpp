@@ -26,6 +26,15 @@ void Env<Obs, Act>::check_action(const Act& action) const {
 }
 
 template <class Obs, class Act>
+Obs Env<Obs, Act>::blank_observation() const {
+  if constexpr (std::is_same_v<Obs, int>) {
+    return 0;
+  } else {
+    return Eigen::VectorXf::Zero(std::get<Box>(observation_space()).size());
+  }
+}
+
+template <class Obs, class Act>
 Eigen::VectorXf Env<Obs, Act>::flat(const Obs& obs) {
   if constexpr (std::is_same_v<Obs, int>) {
     return Eigen::VectorXf::Constant(1, static_cast<float>(obs));

@@ -27,14 +27,14 @@ class TimeLimit : public Wrapper<Obs, Act> {
   int elapsed_steps() const { return elapsed_steps_; }
 
  protected:
-  Obs do_reset(std::optional<std::uint64_t> seed) override {
+  void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) override {
     elapsed_steps_ = 0;
-    return Wrapper<Obs, Act>::do_reset(seed);
+    Wrapper<Obs, Act>::do_reset(seed, out);
   }
-  typename Env<Obs, Act>::Step do_step(const Act& action) override {
-    auto result = Wrapper<Obs, Act>::do_step(action);
-    if (++elapsed_steps_ >= max_episode_steps_) result.truncated = true;
-    return result;
+  StepStatus do_step(const Act& action, ObservationRef<Obs> out) override {
+    StepStatus status = Wrapper<Obs, Act>::do_step(action, out);
+    if (++elapsed_steps_ >= max_episode_steps_) status.truncated = true;
+    return status;
   }
 
  private:
@@ -63,12 +63,12 @@ class EpisodeStatistics : public Wrapper<Obs, Act> {
   long episodes_finished() const { return finished_; }
 
  protected:
-  Obs do_reset(std::optional<std::uint64_t> seed) override {
+  void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) override {
     current_ = {};
-    return Wrapper<Obs, Act>::do_reset(seed);
+    Wrapper<Obs, Act>::do_reset(seed, out);
   }
-  typename Env<Obs, Act>::Step do_step(const Act& action) override {
-    auto result = Wrapper<Obs, Act>::do_step(action);
+  StepStatus do_step(const Act& action, ObservationRef<Obs> out) override {
+    StepStatus result = Wrapper<Obs, Act>::do_step(action, out);
     current_.episode_return += result.reward;
     current_.length += 1;
     if (result.done()) {

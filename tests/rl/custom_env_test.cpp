@@ -17,11 +17,13 @@ class Corridor : public rl::DiscreteEnv {
   std::vector<double> state() const override { return {double(position_)}; }
 
  protected:
-  int do_reset(std::optional<std::uint64_t> /*seed*/) override { return position_ = 0; }
-  Step do_step(const int& action) override {
-    position_ = std::clamp(position_ + (action == 1 ? 1 : -1), 0, length_ - 1);
+  void do_reset(std::optional<std::uint64_t> /*seed*/, int& observation) override {
+    observation = position_ = 0;
+  }
+  rl::StepStatus do_step(const int& action, int& observation) override {
+    observation = position_ = std::clamp(position_ + (action == 1 ? 1 : -1), 0, length_ - 1);
     const bool at_end = position_ == length_ - 1;
-    return {position_, at_end ? 1.0 : 0.0, /*terminated=*/at_end, /*truncated=*/false};
+    return {at_end ? 1.0 : 0.0, /*terminated=*/at_end, /*truncated=*/false};
   }
 
  private:

@@ -38,9 +38,10 @@ class BrokenEnv : public DiscreteEnv {
   BrokenEnv() : DiscreteEnv("Broken", Discrete(3), Discrete(2)) {}
 
  protected:
-  int do_reset(std::optional<std::uint64_t>) override { return 0; }
-  Step do_step(const int&) override {
-    return {static_cast<int>(rng_() % 5), 0.0, rng_() % 10 == 0, false};
+  void do_reset(std::optional<std::uint64_t>, int& out) override { out = 0; }
+  StepStatus do_step(const int&, int& out) override {
+    out = static_cast<int>(rng_() % 5);
+    return {0.0, rng_() % 10 == 0, false};
   }
 
  private:
