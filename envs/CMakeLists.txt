@@ -1,4 +1,6 @@
 add_library(rl_envs
+  cart_pole.cpp
+  cart_pole_registration.cpp
   frozen_lake.cpp
   frozen_lake_registration.cpp
   registry.cpp

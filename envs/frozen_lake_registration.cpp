@@ -64,7 +64,7 @@ void register_frozen_lake(std::vector<EnvSpec>& specs) {
       100,
       0.70,
       build_frozen_lake,
-      limit_discrete,
+      limit_env<int, int>,
   };
   EnvSpec big = base;
   big.id = "FrozenLake8x8-v1";

@@ -11,12 +11,14 @@
 
 namespace rl {
 
-/// The TimeLimit factory for envs with discrete observations and actions.
-inline std::unique_ptr<AnyEnv> limit_discrete(std::unique_ptr<AnyEnv> env, int steps) {
-  std::unique_ptr<DiscreteEnv> typed(static_cast<DiscreteEnv*>(env.release()));
-  return std::make_unique<TimeLimit<int, int>>(std::move(typed), steps);
+/// The TimeLimit factory for envs of the given types.
+template <class Obs, class Act>
+std::unique_ptr<AnyEnv> limit_env(std::unique_ptr<AnyEnv> env, int steps) {
+  std::unique_ptr<Env<Obs, Act>> typed(static_cast<Env<Obs, Act>*>(env.release()));
+  return std::make_unique<TimeLimit<Obs, Act>>(std::move(typed), steps);
 }
 
 void register_frozen_lake(std::vector<EnvSpec>& specs);
+void register_cart_pole(std::vector<EnvSpec>& specs);
 
 }  // namespace rl

@@ -20,7 +20,7 @@ rl_add_test(rl_core_tests
   LIBS rl::envs
   LABELS unit)
 rl_add_test(rl_envs_tests
-  SOURCES envs/frozen_lake_test.cpp envs/registry_test.cpp
+  SOURCES envs/cart_pole_test.cpp envs/frozen_lake_test.cpp envs/registry_test.cpp
   LIBS rl::envs
   LABELS reference)
 rl_add_test(rl_agents_tests

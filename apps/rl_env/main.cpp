@@ -86,12 +86,13 @@ int run_check(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t see
   return passed ? 0 : 1;
 }
 
-// Steps through the typed interface: the flat one allocates a vector per step.
+// Steps through the typed, allocation-free interface (the flat one allocates).
 template <class Obs, class Act>
 long run_steps(rl::Env<Obs, Act>& env, long steps, rl::Rng& rng) {
   long episodes = 0;
   const auto& actions = env.action_space();
-  env.reset(rng());
+  Obs observation = env.blank_observation();
+  env.reset(rng(), observation);
   for (long i = 0; i < steps; ++i) {
     Act action;
     if constexpr (std::is_same_v<Act, int>) {
@@ -99,7 +100,7 @@ long run_steps(rl::Env<Obs, Act>& env, long steps, rl::Rng& rng) {
     } else {
       action = std::get<rl::Box>(actions).sample(rng);
     }
-    if (env.step(action).done()) env.reset(), ++episodes;
+    if (env.step(action, observation).done()) env.reset(std::nullopt, observation), ++episodes;
   }
   return episodes;
 }
