@@ -12,6 +12,7 @@
 
 #include "rl/env.hpp"
 #include "rl/parse.hpp"
+#include "rl/vector_env.hpp"
 
 namespace rl {
 
@@ -58,6 +59,16 @@ std::unique_ptr<Env<Obs, Act>> make_env(const std::string& id, const Kwargs& kwa
   throw std::invalid_argument(id + " has observations " + describe(env->observation_space()) +
                               " and actions " + describe(env->action_space()) +
                               ", which this program cannot use");
+}
+
+/// `num_envs` copies of `id`, each made with `kwargs`, as one vector env.
+template <class Act>
+VectorEnv<Act> make_vector_env(const std::string& id, const Kwargs& kwargs, int num_envs,
+                               AutoReset mode) {
+  if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
+  std::vector<std::unique_ptr<Env<Eigen::VectorXf, Act>>> envs;
+  for (int i = 0; i < num_envs; ++i) envs.push_back(make_env<Eigen::VectorXf, Act>(id, kwargs));
+  return VectorEnv<Act>(std::move(envs), mode);
 }
 
 }  // namespace rl

@@ -1,0 +1,157 @@
+#pragma once
+// A synchronous vector env: N copies of an env stepped in one call, their
+// observations in one contiguous row-major buffer (N x obs_size floats) that a
+// deep agent wraps as a tensor without copying (torch::from_blob on data()).
+//
+// Autoreset (Gymnasium 1.x vector envs), chosen at construction:
+// - kNextStep (Gymnasium's default): the step that ends an episode returns its
+//   last observation; the *next* step ignores that env's action, resets it and
+//   returns the first observation with reward 0 and both flags false.
+// - kSameStep: the step that ends an episode resets the env at once and returns
+//   the new episode's first observation; the last observation of the old one is
+//   kept in final_observations(). This is what replay-based agents want: the
+//   transition (obs, action, reward, final obs) is complete in one step.
+// Either way a truncated episode is not a terminal state: bootstrap from its
+// final observation.
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "rl/env.hpp"
+#include "rl/wrappers.hpp"
+
+namespace rl {
+
+enum class AutoReset { kNextStep, kSameStep };
+
+template <class Act>
+class VectorEnv {
+ public:
+  using Single = Env<Eigen::VectorXf, Act>;
+  /// N x obs_size, row-major: row i is env i's observation, rows contiguous.
+  using Observations = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  VectorEnv(std::vector<std::unique_ptr<Single>> envs, AutoReset mode);
+
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  int observation_size() const { return static_cast<int>(observations_.cols()); }
+  AutoReset mode() const { return mode_; }
+  const Space& single_action_space() const { return envs_.front()->action_space(); }
+  const Space& single_observation_space() const { return envs_.front()->observation_space(); }
+  Single& env(int i) { return *envs_[static_cast<std::size_t>(i)]; }
+
+  /// Resets every env; env i with `seed + i` when a seed is given.
+  const Observations& reset(std::optional<std::uint64_t> seed = std::nullopt);
+  /// Steps env i with actions[i] (autoresetting as the mode says).
+  void step(const std::vector<Act>& actions);
+
+  const Observations& observations() const { return observations_; }
+  /// kSameStep: row i holds env i's last observation where done(i) this step.
+  const Observations& final_observations() const { return final_observations_; }
+  const Eigen::VectorXf& rewards() const { return rewards_; }
+  bool terminated(int i) const { return terminated_[static_cast<std::size_t>(i)] != 0; }
+  bool truncated(int i) const { return truncated_[static_cast<std::size_t>(i)] != 0; }
+  bool done(int i) const { return terminated(i) || truncated(i); }
+  /// 1 where env i terminated this step: contiguous, for tensors.
+  const std::vector<std::uint8_t>& terminated_flags() const { return terminated_; }
+  const std::vector<std::uint8_t>& truncated_flags() const { return truncated_; }
+
+  /// Episodes that ended during the last step() call.
+  const std::vector<EpisodeRecord>& finished_episodes() const { return finished_; }
+  /// Env steps taken so far (N per step, autoreset steps excluded).
+  std::int64_t total_steps() const { return total_steps_; }
+
+ private:
+  Eigen::Map<Eigen::VectorXf> row(Observations& buffer, int i) {
+    return {buffer.data() + static_cast<Eigen::Index>(i) * buffer.cols(), buffer.cols()};
+  }
+
+  std::vector<std::unique_ptr<Single>> envs_;
+  AutoReset mode_;
+  Observations observations_;
+  Observations final_observations_;
+  Eigen::VectorXf rewards_;
+  std::vector<std::uint8_t> terminated_, truncated_;
+  std::vector<std::uint8_t> pending_reset_;  // kNextStep: reset on the next step
+  std::vector<EpisodeRecord> running_;
+  std::vector<EpisodeRecord> finished_;
+  std::int64_t total_steps_ = 0;
+};
+
+template <class Act>
+VectorEnv<Act>::VectorEnv(std::vector<std::unique_ptr<Single>> envs, AutoReset mode)
+    : envs_(std::move(envs)), mode_(mode) {
+  if (envs_.empty()) throw std::invalid_argument("VectorEnv: needs at least one env");
+  const Space& space = envs_.front()->observation_space();
+  if (!std::holds_alternative<Box>(space)) {
+    throw std::invalid_argument("VectorEnv: observations must be a Box");
+  }
+  const int size = std::get<Box>(space).size();
+  for (const auto& e : envs_) {
+    if (!e || std::get<Box>(e->observation_space()).size() != size) {
+      throw std::invalid_argument("VectorEnv: every env must have the same observation size");
+    }
+  }
+  const auto n = envs_.size();
+  observations_ = Observations::Zero(static_cast<Eigen::Index>(n), size);
+  final_observations_ = observations_;
+  rewards_ = Eigen::VectorXf::Zero(static_cast<Eigen::Index>(n));
+  terminated_.assign(n, 0);
+  truncated_.assign(n, 0);
+  pending_reset_.assign(n, 0);
+  running_.assign(n, {});
+}
+
+template <class Act>
+const typename VectorEnv<Act>::Observations& VectorEnv<Act>::reset(
+    std::optional<std::uint64_t> seed) {
+  for (int i = 0; i < num_envs(); ++i) {
+    env(i).reset(
+        seed ? std::optional<std::uint64_t>(*seed + static_cast<std::uint64_t>(i)) : std::nullopt,
+        row(observations_, i));
+    running_[static_cast<std::size_t>(i)] = {};
+    pending_reset_[static_cast<std::size_t>(i)] = 0;
+  }
+  return observations_;
+}
+
+template <class Act>
+void VectorEnv<Act>::step(const std::vector<Act>& actions) {
+  if (static_cast<int>(actions.size()) != num_envs()) {
+    throw std::invalid_argument("VectorEnv: " + std::to_string(actions.size()) + " actions for " +
+                                std::to_string(num_envs()) + " envs");
+  }
+  finished_.clear();
+  for (int i = 0; i < num_envs(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (pending_reset_[k]) {
+      env(i).reset(std::nullopt, row(observations_, i));
+      pending_reset_[k] = 0;
+      rewards_[i] = 0.0f;
+      terminated_[k] = truncated_[k] = 0;
+      continue;
+    }
+    const StepStatus status = env(i).step(actions[k], row(observations_, i));
+    ++total_steps_;
+    rewards_[i] = static_cast<float>(status.reward);
+    terminated_[k] = status.terminated;
+    truncated_[k] = status.truncated;
+    EpisodeRecord& episode = running_[k];
+    episode.episode_return += status.reward;
+    episode.length += 1;
+    if (!status.done()) continue;
+    episode.terminated = status.terminated;
+    finished_.push_back(episode);
+    episode = {};
+    if (mode_ == AutoReset::kNextStep) {
+      pending_reset_[k] = 1;
+    } else {
+      row(final_observations_, i) = row(observations_, i);
+      env(i).reset(std::nullopt, row(observations_, i));
+    }
+  }
+}
+
+}  // namespace rl
