@@ -1,5 +1,8 @@
 add_library(rl_agents
+  dqn.cpp
   planning.cpp
+  q_network.cpp
+  q_policy_export.cpp
   q_table_file.cpp
   tabular_agent.cpp
   tabular_evaluation.cpp
@@ -9,6 +12,6 @@ add_library(rl_agents
 )
 add_library(rl::agents ALIAS rl_agents)
 set_target_properties(rl_agents PROPERTIES EXPORT_NAME agents)
-target_link_libraries(rl_agents PUBLIC rl::core "${TORCH_LIBRARIES}")
+target_link_libraries(rl_agents PUBLIC rl::torch)
 rl_target_warnings(rl_agents)
 rl_target_torch_pch(rl_agents)

@@ -1,4 +1,5 @@
 add_subdirectory(common)
 add_subdirectory(rl_env)
 add_subdirectory(frozen_lake)
+add_subdirectory(cartpole_dqn)
 add_subdirectory(workshop)

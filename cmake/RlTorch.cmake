@@ -3,7 +3,13 @@
 # reuses one precompiled copy.
 find_package(Torch REQUIRED)
 
-# rl_target_torch_pch(TARGET): TARGET precompiles the torch headers it uses.
+# rl_target_torch_pch(TARGET): TARGET uses the precompiled torch headers. The first
+# target (rl_torch) builds them; every other one reuses that copy, which works
+# because all our targets compile with the same flags.
 function(rl_target_torch_pch target)
-  target_precompile_headers(${target} PRIVATE <torch/torch.h>)
+  if(target STREQUAL "rl_torch")
+    target_precompile_headers(${target} PRIVATE <torch/torch.h>)
+  else()
+    target_precompile_headers(${target} REUSE_FROM rl_torch)
+  endif()
 endfunction()

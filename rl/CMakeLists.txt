@@ -2,6 +2,7 @@
 add_library(rl_core
   config.cpp
   csv_log.cpp
+  n_step.cpp
   diagnostics.cpp
   env.cpp
   env_checker.cpp
@@ -24,3 +25,15 @@ target_link_libraries(rl_core
   PRIVATE yaml-cpp MathGL::mgl)
 target_compile_features(rl_core PUBLIC cxx_std_17)
 rl_target_warnings(rl_core)
+
+# rl::torch: the part of the library that needs LibTorch (replay buffers,
+# TorchScript policies, checkpoints); envs never link it.
+add_library(rl_torch
+  replay_buffer.cpp
+  torchscript_policy.cpp
+)
+add_library(rl::torch ALIAS rl_torch)
+set_target_properties(rl_torch PROPERTIES EXPORT_NAME torch)
+target_link_libraries(rl_torch PUBLIC rl::core "${TORCH_LIBRARIES}")
+rl_target_warnings(rl_torch)
+rl_target_torch_pch(rl_torch)

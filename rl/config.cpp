@@ -104,6 +104,23 @@ void Config::bind_choice(const std::string& key, std::string* field,
        [field] { return *field; }});
 }
 
+void Config::bind(const std::string& key, std::vector<int>* field, std::string help) {
+  add({key, std::move(help), false,
+       [key, field](const std::string& text, const std::string& where) {
+         std::vector<int> values;
+         for (const auto& item : split_list(text)) {
+           const auto value = parse_int(item);
+           if (!value || *value < INT32_MIN || *value > INT32_MAX) {
+             throw ConfigError(
+                 fmt::format("{}: {} = '{}' is not a list of integers", where, key, text));
+           }
+           values.push_back(static_cast<int>(*value));
+         }
+         *field = values;
+       },
+       [field] { return fmt::format("{}", fmt::join(*field, ",")); }});
+}
+
 void Config::bind(const std::string& key, Kwargs* field, std::string help) {
   Field entry{key, std::move(help), true, nullptr, nullptr, field};
   add(std::move(entry));
@@ -147,6 +164,14 @@ void Config::apply_node(const YAML::Node& node, const std::string& prefix,
         }
       } else if (value.IsScalar()) {
         field->assign(value.Scalar(), where);
+      } else if (value.IsSequence()) {  // [64, 64] reaches a list field as "64,64"
+        std::string joined;
+        for (const auto& element : value) {
+          if (!element.IsScalar())
+            throw ConfigError(fmt::format("{}: {} must be a flat list", where, key));
+          joined += (joined.empty() ? "" : ",") + element.Scalar();
+        }
+        field->assign(joined, where);
       } else {
         throw ConfigError(fmt::format("{}: {} must be a single value", where, key));
       }

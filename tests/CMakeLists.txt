@@ -27,6 +27,14 @@ rl_add_test(rl_agents_tests
   SOURCES agents/planning_test.cpp agents/tabular_agents_test.cpp agents/q_table_file_test.cpp
   LIBS rl::agents rl::envs
   LABELS learning)
+rl_add_test(rl_torch_tests
+  SOURCES rl/replay_buffer_test.cpp agents/dqn_test.cpp
+  LIBS rl::agents rl::envs
+  LABELS learning)
+rl_target_torch_pch(rl_torch_tests)
+# Debian's interpreter, which python3-torch installs into (not a virtualenv's).
+find_program(RL_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+target_compile_definitions(rl_torch_tests PRIVATE RL_SYSTEM_PYTHON="${RL_SYSTEM_PYTHON}")
 if(RL_BUILD_APPS)
   rl_add_test(rl_apps_tests
     SOURCES apps/apps_test.cpp

@@ -1,0 +1,5 @@
+add_executable(cartpole_dqn main.cpp)
+target_link_libraries(cartpole_dqn PRIVATE rl::agents rl::envs rl_app_common)
+rl_target_warnings(cartpole_dqn)
+rl_target_torch_pch(cartpole_dqn)
+rl_ship_configs(cartpole_dqn configs/tuned.yaml configs/workshop.yaml)

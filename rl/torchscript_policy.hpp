@@ -1,0 +1,32 @@
+#pragma once
+// Loading a TorchScript policy made anywhere (ours, or one scripted or traced in
+// Python) whose forward maps observations [B, obs_size] to discrete actions [B].
+// The file is checked on load with a probe batch, so a corrupt file or one with
+// the wrong signature is a clear error naming the file, not a crash later.
+
+#include <torch/script.h>
+
+#include <filesystem>
+#include <vector>
+
+namespace rl {
+
+class TorchScriptPolicy {
+ public:
+  /// Throws std::runtime_error naming `path` if it cannot be loaded or does not map
+  /// [B, observation_size] float32 to [B] integers in [0, num_actions).
+  TorchScriptPolicy(const std::filesystem::path& path, int observation_size, int num_actions);
+
+  /// Actions for a batch [B, observation_size].
+  std::vector<int> act(const torch::Tensor& observations);
+
+ private:
+  /// Checks forward()'s output for `batch` observations and converts it.
+  std::vector<int> to_actions(const torch::Tensor& output, std::int64_t batch) const;
+
+  std::filesystem::path path_;
+  torch::jit::Module module_;
+  int num_actions_;
+};
+
+}  // namespace rl
