@@ -41,8 +41,9 @@ if(RL_BUILD_APPS)
     LIBS rl::envs
     LABELS app)
   target_compile_definitions(rl_apps_tests PRIVATE
-    RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>")
-  add_dependencies(rl_apps_tests rl_env frozen_lake)
+    RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
+    CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>")
+  add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn)
 endif()
 
 # The installed package works for another CMake project: install into a scratch

@@ -41,6 +41,12 @@ struct CartPoleRunConfig {
   int eval_episodes = 100;  ///< greedy evaluation episodes
   int threads = 1;          ///< LibTorch threads
   int log_every = 1000;     ///< env steps per progress.csv row
+  /// Early stop: end training once the last `solved_window` training episodes
+  /// (exploration included) all returned at least `solved_return`; 0 = off. Like
+  /// the workshop's "solved" rule, but on every one of the episodes, not their mean:
+  /// DQN's late updates can undo a solved policy, so a solved one is kept.
+  int solved_window = 0;
+  double solved_return = 475.0;
 
   void bind(Config& binder) {
     binder.bind("env", &env, "environment ID");
@@ -50,11 +56,15 @@ struct CartPoleRunConfig {
     binder.bind("eval_episodes", &eval_episodes, "greedy evaluation episodes");
     binder.bind("threads", &threads, "LibTorch threads");
     binder.bind("log_every", &log_every, "env steps per progress.csv row");
+    binder.bind("solved_window", &solved_window,
+                "stop once this many episodes in a row reach solved_return (0 = off)");
+    binder.bind("solved_return", &solved_return, "return every episode of the window must reach");
   }
   void validate() const {
     if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
     if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
     if (log_every < 1) throw std::invalid_argument("log_every must be at least 1");
+    if (solved_window < 0) throw std::invalid_argument("solved_window must be >= 0");
     agent.validate();
   }
 };
@@ -131,9 +141,12 @@ int run(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     agent.begin(env, derive_seed(options.seed, "env"));
     std::int64_t next_log = config.log_every;
-    while (agent.env_steps() < config.agent.total_steps) {
+    int solved_streak = 0;
+    while (agent.env_steps() < config.agent.total_steps &&
+           (config.solved_window == 0 || solved_streak < config.solved_window)) {
       agent.step(env);
       for (const auto& episode : env.finished_episodes()) {
+        solved_streak = episode.episode_return >= config.solved_return ? solved_streak + 1 : 0;
         episode_returns.push_back(episode.episode_return);
         episode_end_steps.push_back(static_cast<double>(agent.env_steps()));
         tensorboard.add_scalar("charts/episodic_return", episode.episode_return, agent.env_steps());
@@ -210,6 +223,7 @@ int run(int argc, char** argv) {
       {"threads", config.threads},
       {"num_envs", config.num_envs},
       {"episodes", episode_returns.size()},
+      {"stopped_early", !eval_only && agent.env_steps() < config.agent.total_steps},
       {"train_mean_return_100", trailing_mean(episode_returns, 100)},
       {"warnings", diagnostics.to_json()},
   };

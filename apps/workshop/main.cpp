@@ -33,11 +33,14 @@ struct Entry {
   std::string threshold_key;  ///< empty: `threshold` is absolute
   bool at_most = false;       ///< `metric <= threshold` instead (a reproduced failure)
   std::vector<std::string> plots;
+  bool report_only = false;  ///< no target: the figure is reported as it is
 };
 
 std::vector<Entry> exercises() {
   const std::string ex1 = "1. Tabular Q-learning on FrozenLake";
+  const std::string ex2 = "2. DQN on CartPole";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
+  const std::vector<std::string> dqn_plots{"returns.png", "loss.png"};
   return {
       {ex1,
        "frozen_lake_workshop",
@@ -145,7 +148,10 @@ int run(int argc, char** argv) {
                                       : fmt::format(">= {:.3f} ({} {:+.2f})", threshold,
                                                     entry.threshold_key, entry.threshold);
     table += fmt::format("| {} | {} | {} | {:.4f} | {} | {} | {:.3f} |\n", entry.exercise,
-                         entry.description, entry.metric, value, target, reached ? "yes" : "**no**",
+                         entry.description, entry.metric, value, target,
+                         entry.report_only ? "n/a"
+                         : reached         ? "yes"
+                                           : "**no**",
                          summary.value("train_seconds", 0.0));
     details +=
         fmt::format("\n### {}\n\nCommand: `{}`\n\n", entry.description,

@@ -46,6 +46,7 @@ json read_json(const fs::path& path) {
 
 const std::string kRlEnv = RL_ENV_BIN;
 const std::string kFrozenLake = FROZEN_LAKE_BIN;
+const std::string kCartPoleDqn = CARTPOLE_DQN_BIN;
 
 TEST(RlEnv, ListInfoAndErrors) {
   const auto list = run(kRlEnv + " list");
@@ -182,6 +183,40 @@ TEST(FrozenLakeApp, BadInputIsAOneLineError) {
   EXPECT_NE(result.output.find(":2:"), std::string::npos) << result.output;
   result = run(kFrozenLake + " --env CartPole-v1 --out " + dir.string());
   EXPECT_EQ(result.status, 1);
+}
+
+TEST(CartPoleDqnApp, TrainsExportsAndEvaluatesItsPolicyAgain) {
+  const auto dir = scratch("dqn");
+  const auto train = run(
+      kCartPoleDqn +
+      " --set total_steps=3000 --set learning_starts=500 --set eval_episodes=5 --seed 2 --out " +
+      dir.string());
+  ASSERT_EQ(train.status, 0) << train.output;
+  for (const char* file :
+       {"config.yaml", "progress.csv", "summary.json", "returns.png", "loss.png", "policy.pt"}) {
+    EXPECT_TRUE(fs::exists(dir / file)) << file;
+  }
+  const auto summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["env_steps"], 3000);
+  EXPECT_EQ(summary["threads"], 1);
+  const auto again = scratch("dqn_eval");
+  const auto eval = run(kCartPoleDqn + " --eval-only --policy " + (dir / "policy.pt").string() +
+                        " --set eval_episodes=5 --seed 2 --out " + again.string());
+  ASSERT_EQ(eval.status, 0) << eval.output;
+  EXPECT_EQ(read_json(again / "summary.json")["eval_mean_return"], summary["eval_mean_return"])
+      << "the saved policy is the evaluated one";
+}
+
+TEST(CartPoleDqnApp, BadPolicyFileIsAOneLineError) {
+  const auto dir = scratch("dqn_bad");
+  std::ofstream(dir.string() + ".pt") << "garbage";
+  const auto result =
+      run(kCartPoleDqn + " --eval-only --policy " + dir.string() + ".pt --out " + dir.string());
+  EXPECT_EQ(result.status, 1);
+  EXPECT_NE(result.output.find("not a TorchScript file"), std::string::npos) << result.output;
+  const auto bad_key = run(kCartPoleDqn + " --set n_steps=3 --out " + dir.string());
+  EXPECT_EQ(bad_key.status, 1);
+  EXPECT_NE(bad_key.output.find("did you mean 'n_step'"), std::string::npos) << bad_key.output;
 }
 
 }  // namespace

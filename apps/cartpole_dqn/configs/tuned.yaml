@@ -1,10 +1,12 @@
 # Tuned DQN for CartPole-v1 (the default): Double DQN with 3-step returns, four
 # envs, one update of 128 transitions every four env steps, the learning rate
 # annealed from 2.5e-3 to 0 so that the final network is the settled one, and a
-# hard target copy every 500 env steps.
+# hard target copy every 500 env steps. Training stops once 20 training episodes
+# in a row (exploration included) reach 475: DQN's later updates can undo a
+# solved policy, and the stop keeps it.
 env: CartPole-v1
 num_envs: 4
-hidden: [64, 64]
+hidden: [128, 128]
 learning_rate: 0.0025
 learning_rate_end: 0.0
 total_steps: 50000
@@ -28,3 +30,5 @@ double_dqn: true
 n_step: 3
 eval_episodes: 100
 threads: 1
+solved_window: 20
+solved_return: 475
