@@ -73,13 +73,16 @@ Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t 
     online_ = make_network();
     target_ = make_network();
   }
-  torch::NoGradGuard no_grad;
-  auto source = online_->parameters();
-  auto destination = target_->parameters();
-  for (std::size_t i = 0; i < source.size(); ++i) destination[i].copy_(source[i]);
+  online_flat_.emplace(*online_);
+  target_flat_.emplace(*target_);
+  if (online_flat_->size() != target_flat_->size()) {
+    throw std::logic_error("Dqn: make_network() built networks of different sizes");
+  }
+  update_target_with(1.0);
   target_->eval();
   optimizer_ = std::make_unique<torch::optim::Adam>(
-      online_->parameters(), torch::optim::AdamOptions(config_.learning_rate));
+      std::vector<torch::Tensor>{online_flat_->values()},
+      torch::optim::AdamOptions(config_.learning_rate));
 }
 
 QNetwork Dqn::make_network() const {
@@ -211,16 +214,15 @@ double Dqn::update() {
   return last_loss_;
 }
 
-void Dqn::update_target() {
+void Dqn::update_target() { update_target_with(config_.tau); }
+
+void Dqn::update_target_with(double tau) {
   torch::NoGradGuard no_grad;
-  auto source = online_->parameters();
-  auto destination = target_->parameters();
-  for (std::size_t i = 0; i < source.size(); ++i) {
-    if (config_.tau >= 1.0) {
-      destination[i].copy_(source[i]);
-    } else {
-      destination[i].mul_(1.0 - config_.tau).add_(source[i], config_.tau);
-    }
+  auto target = target_flat_->values();
+  if (tau >= 1.0) {
+    target.copy_(online_flat_->values());
+  } else {
+    target.lerp_(online_flat_->values(), tau);
   }
 }
 

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "agents/q_network.hpp"
+#include "rl/flat_parameters.hpp"
 #include "rl/n_step.hpp"
 #include "rl/random.hpp"
 #include "rl/replay_buffer.hpp"
@@ -103,6 +104,7 @@ class Dqn {
 
  protected:
   void update_target();
+  void update_target_with(double tau);
   void store(VectorEnv<int>& env);
 
   DqnConfig config_;
@@ -111,6 +113,8 @@ class Dqn {
   Rng rng_;
   QNetwork online_{nullptr};
   QNetwork target_{nullptr};
+  std::optional<FlatParameters> online_flat_;  // the optimizer steps this one tensor
+  std::optional<FlatParameters> target_flat_;
   std::unique_ptr<torch::optim::Adam> optimizer_;
   ReplayBuffer replay_;
   std::optional<NStepAccumulator> n_step_;

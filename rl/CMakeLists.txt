@@ -29,6 +29,7 @@ rl_target_warnings(rl_core)
 # rl::torch: the part of the library that needs LibTorch (replay buffers,
 # TorchScript policies, checkpoints); envs never link it.
 add_library(rl_torch
+  flat_parameters.cpp
   replay_buffer.cpp
   torchscript_policy.cpp
 )
