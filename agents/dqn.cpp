@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "rl/config.hpp"
+#include "rl/files.hpp"
+#include "rl/serialize.hpp"
 
 namespace rl {
 
@@ -80,9 +83,9 @@ Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t 
   }
   update_target_with(1.0);
   target_->eval();
-  optimizer_ = std::make_unique<torch::optim::Adam>(
-      std::vector<torch::Tensor>{online_flat_->values()},
-      torch::optim::AdamOptions(config_.learning_rate));
+  optimizer_ =
+      std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{online_flat_->values()},
+                                           torch::optim::AdamOptions(config_.learning_rate));
 }
 
 QNetwork Dqn::make_network() const {
@@ -212,6 +215,77 @@ double Dqn::update() {
   ++updates_;
   last_loss_ = loss.item<double>();
   return last_loss_;
+}
+
+void Dqn::save_checkpoint(const std::filesystem::path& dir, const VectorEnv<int>& env,
+                          const std::function<void(const std::filesystem::path&)>& extra) const {
+  if (!n_step_) throw std::logic_error("Dqn: nothing to checkpoint before begin()");
+  namespace fs = std::filesystem;
+  const fs::path temporary = dir.string() + ".tmp";
+  fs::remove_all(temporary);
+  fs::create_directories(temporary);
+  {
+    torch::serialize::OutputArchive networks;
+    networks.write("online", online_flat_->values().detach());
+    networks.write("target", target_flat_->values().detach());
+    networks.write("torch_generator", at::detail::getDefaultCPUGenerator().get_state());
+    networks.save_to((temporary / "networks.pt").string());
+  }
+  torch::save(*optimizer_, (temporary / "optimizer.pt").string());
+  replay_.save(temporary / "replay.pt");
+  std::ostringstream state;
+  state << "dqn " << env_steps_ << ' ' << updates_ << ' ' << next_train_ << ' '
+        << next_target_update_ << ' ';
+  write_exact(state, last_loss_);
+  write_exact(state, last_mean_q_);
+  state << rng_ << '\n';
+  n_step_->save(state);
+  env.save(state);
+  write_file_atomically(temporary / "state.txt", state.str());
+  if (extra) extra(temporary);
+  // Swap the new folder in: the old one is removed only once the new one is whole.
+  const fs::path old = dir.string() + ".old";
+  fs::remove_all(old);
+  if (fs::exists(dir)) fs::rename(dir, old);
+  fs::rename(temporary, dir);
+  fs::remove_all(old);
+}
+
+void Dqn::load_checkpoint(const std::filesystem::path& dir, VectorEnv<int>& env) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(dir / "state.txt")) {
+    throw std::runtime_error(dir.string() + ": no checkpoint here (state.txt is missing)");
+  }
+  begin(env, 0);  // shapes the n-step queues; the env state is overwritten below
+  torch::serialize::InputArchive networks;
+  networks.load_from((dir / "networks.pt").string());
+  torch::Tensor online, target, generator;
+  networks.read("online", online);
+  networks.read("target", target);
+  networks.read("torch_generator", generator);
+  if (online.numel() != online_flat_->size()) {
+    throw std::runtime_error(dir.string() + ": the checkpoint's network has " +
+                             std::to_string(online.numel()) + " parameters, this config's " +
+                             std::to_string(online_flat_->size()));
+  }
+  {
+    torch::NoGradGuard no_grad;
+    online_flat_->values().copy_(online);
+    target_flat_->values().copy_(target);
+  }
+  at::Generator torch_generator = at::detail::getDefaultCPUGenerator();
+  torch_generator.set_state(generator);
+  torch::load(*optimizer_, (dir / "optimizer.pt").string());
+  replay_.load(dir / "replay.pt");
+  std::istringstream state(read_text_file(dir / "state.txt"));
+  std::string tag;
+  state >> tag >> env_steps_ >> updates_ >> next_train_ >> next_target_update_;
+  last_loss_ = read_exact(state);
+  last_mean_q_ = read_exact(state);
+  state >> rng_;
+  if (tag != "dqn" || !state) throw std::runtime_error(dir.string() + "/state.txt is malformed");
+  n_step_->load(state);
+  env.load(state);
 }
 
 void Dqn::update_target() { update_target_with(config_.tau); }

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -101,6 +102,19 @@ class Dqn {
   ReplayBuffer& replay() { return replay_; }
   int observation_size() const { return observation_size_; }
   int num_actions() const { return num_actions_; }
+
+  /// Everything a killed run needs to continue exactly as if it had not been
+  /// stopped: both networks, the optimizer, the replay buffer, every generator
+  /// (torch's included), the counters, the held n-step transitions and the state
+  /// of every env in `env`. Written into a temporary folder that then replaces
+  /// `dir`, so `dir` is always one whole checkpoint.
+  /// `extra` may write more files (a caller's own state) into the new folder
+  /// before it replaces the old one.
+  void save_checkpoint(const std::filesystem::path& dir, const VectorEnv<int>& env,
+                       const std::function<void(const std::filesystem::path&)>& extra = {}) const;
+  /// Restores save_checkpoint's folder into this agent (built with the same
+  /// config) and `env` (the same kind and number of envs); call it instead of begin().
+  void load_checkpoint(const std::filesystem::path& dir, VectorEnv<int>& env);
 
  protected:
   void update_target();

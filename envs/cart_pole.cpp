@@ -4,6 +4,10 @@
 
 #include <cfloat>
 #include <cmath>
+#include <istream>
+#include <ostream>
+
+#include "rl/serialize.hpp"
 
 namespace rl {
 namespace {
@@ -60,6 +64,20 @@ StepStatus CartPole::do_step(const int& action, Eigen::Ref<Eigen::VectorXf> out)
       x < -kXThreshold || x > kXThreshold || theta < -kThetaThreshold || theta > kThetaThreshold;
   const double reward = params_.sutton_barto_reward ? (terminated ? -1.0 : 0.0) : 1.0;
   return {reward, terminated, false};
+}
+
+void CartPole::save_state(std::ostream& out) const {
+  out << "cart_pole ";
+  for (double value : state_) write_exact(out, value);
+  out << seeded_ << ' ' << rng_ << '\n';
+}
+
+void CartPole::load_state(std::istream& in) {
+  std::string tag;
+  in >> tag;
+  for (double& value : state_) value = read_exact(in);
+  in >> seeded_ >> rng_;
+  if (tag != "cart_pole") in.setstate(std::ios::failbit);
 }
 
 void CartPole::set_state(const std::vector<double>& state) {

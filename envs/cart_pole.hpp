@@ -42,6 +42,8 @@ class CartPole final : public Env<Eigen::VectorXf, int> {
   void set_state(const std::vector<double>& state) override;
 
  protected:
+  void save_state(std::ostream& out) const override;
+  void load_state(std::istream& in) override;
   void do_reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXf> out) override;
   StepStatus do_step(const int& action, Eigen::Ref<Eigen::VectorXf> out) override;
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <istream>
+#include <ostream>
 #include <stdexcept>
 
 namespace rl {
@@ -155,6 +157,18 @@ StepStatus FrozenLake::do_step(const int& action, int& out) {
   })];
   out = position_ = chosen.next_state;
   return {chosen.reward, chosen.terminated, false};
+}
+
+void FrozenLake::save_state(std::ostream& out) const {
+  out << "frozen_lake " << position_ << ' ' << seeded_ << ' ' << rng_ << '\n';
+}
+
+void FrozenLake::load_state(std::istream& in) {
+  std::string tag;
+  in >> tag >> position_ >> seeded_ >> rng_;
+  if (tag != "frozen_lake" || position_ < 0 || position_ >= model_.num_states) {
+    in.setstate(std::ios::failbit);
+  }
 }
 
 void FrozenLake::set_state(const std::vector<double>& state) {

@@ -56,6 +56,8 @@ class FrozenLake final : public DiscreteEnv {
   void set_state(const std::vector<double>& state) override;
 
  protected:
+  void save_state(std::ostream& out) const override;
+  void load_state(std::istream& in) override;
   void do_reset(std::optional<std::uint64_t> seed, int& out) override;
   StepStatus do_step(const int& action, int& out) override;
 

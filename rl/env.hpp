@@ -17,6 +17,7 @@
 // space, throw instead of silently continuing.
 
 #include <Eigen/Core>
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -96,6 +97,14 @@ class AnyEnv {
   /// True once an episode has ended and until the next reset.
   bool needs_reset() const { return needs_reset_; }
 
+  /// Writes everything that decides what the env does next (physical state,
+  /// generator, counters, the episode protocol), so that load() continues it
+  /// exactly: what checkpoints of a training run need. Throws NotSupported for
+  /// envs that do not implement save_state().
+  void save(std::ostream& out) const;
+  /// Restores what save() wrote; throws std::runtime_error if it is malformed.
+  void load(std::istream& in);
+
  protected:
   AnyEnv(std::string name, Space observation_space, Space action_space)
       : name_(std::move(name)),
@@ -105,6 +114,10 @@ class AnyEnv {
   NotSupported unsupported(const std::string& what) const {
     return NotSupported(name_ + " does not support " + what);
   }
+
+  /// The env's own part of save() / load().
+  virtual void save_state(std::ostream& /*out*/) const { throw unsupported("save()"); }
+  virtual void load_state(std::istream& /*in*/) { throw unsupported("load()"); }
 
   // The episode protocol, shared by both layers.
   void begin_episode() { needs_reset_ = false, has_reset_ = true; }
@@ -206,6 +219,11 @@ class Wrapper : public Env<Obs, Act> {
   std::optional<int> max_episode_steps() const override { return inner_->max_episode_steps(); }
   const AnyEnv& unwrapped() const override { return inner_->unwrapped(); }
 
+ protected:
+  void save_state(std::ostream& out) const override { inner_->save(out); }
+  void load_state(std::istream& in) override { inner_->load(in); }
+
+ public:
  protected:
   void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) override {
     inner_->reset(seed, out);

@@ -6,7 +6,8 @@ namespace rl {
 
 FlatParameters::FlatParameters(torch::nn::Module& module) {
   auto parameters = module.parameters();
-  if (parameters.empty()) throw std::invalid_argument("FlatParameters: the module has no parameters");
+  if (parameters.empty())
+    throw std::invalid_argument("FlatParameters: the module has no parameters");
   std::int64_t total = 0;
   for (const auto& p : parameters) {
     if (p.scalar_type() != torch::kFloat32) {

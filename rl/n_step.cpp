@@ -1,7 +1,12 @@
 #include "rl/n_step.hpp"
 
 #include <cmath>
+#include <istream>
+#include <ostream>
 #include <stdexcept>
+#include <string>
+
+#include "rl/serialize.hpp"
 
 namespace rl {
 
@@ -43,6 +48,40 @@ void NStepAccumulator::add(int env, const float* observation, long action, float
   } else if (static_cast<int>(queue.size()) == n_) {
     emit_front(env, next_observation, false, false, sink);
   }
+}
+
+void NStepAccumulator::save(std::ostream& out) const {
+  out << "n_step " << held_.size() << '\n';
+  for (const auto& queue : held_) {
+    out << queue.size() << ' ';
+    for (const Held& h : queue) {
+      out << h.action << ' ';
+      write_exact(out, h.reward);
+      for (float x : h.observation) write_exact(out, x);
+    }
+    out << '\n';
+  }
+}
+
+void NStepAccumulator::load(std::istream& in) {
+  std::string tag;
+  std::size_t envs = 0;
+  in >> tag >> envs;
+  if (tag != "n_step" || envs != held_.size())
+    throw std::runtime_error("n-step state is malformed");
+  for (auto& queue : held_) {
+    std::size_t count = 0;
+    in >> count;
+    queue.clear();
+    for (std::size_t i = 0; i < count && in; ++i) {
+      Held h{std::vector<float>(static_cast<std::size_t>(observation_size_)), 0, 0.0f};
+      in >> h.action;
+      h.reward = static_cast<float>(read_exact(in));
+      for (float& x : h.observation) x = static_cast<float>(read_exact(in));
+      queue.push_back(std::move(h));
+    }
+  }
+  if (!in) throw std::runtime_error("n-step state is malformed");
 }
 
 }  // namespace rl

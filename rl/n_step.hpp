@@ -8,6 +8,7 @@
 
 #include <deque>
 #include <functional>
+#include <iosfwd>
 #include <vector>
 
 namespace rl {
@@ -34,6 +35,10 @@ class NStepAccumulator {
   /// episode ended). Calls `sink` for every transition that is complete.
   void add(int env, const float* observation, long action, float reward,
            const float* next_observation, bool terminated, bool truncated, const Sink& sink);
+
+  /// The held steps, exactly, for checkpoints.
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
 
  private:
   struct Held {

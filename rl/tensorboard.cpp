@@ -1,6 +1,7 @@
 #include "rl/tensorboard.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <array>
 #include <chrono>
@@ -117,7 +118,9 @@ std::uint32_t crc32c(std::string_view data) {
 
 TensorBoardWriter::TensorBoardWriter(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
-  path_ = dir / fmt::format("events.out.tfevents.{}.rl", static_cast<long long>(now_seconds()));
+  // The process id keeps two writers started in the same second apart.
+  path_ = dir / fmt::format("events.out.tfevents.{}.rl.{}", static_cast<long long>(now_seconds()),
+                            static_cast<long>(getpid()));
   std::string first = event(now_seconds(), 0);
   put_bytes(first, 3, "brain.Event:2");
   append_event(first);

@@ -15,7 +15,7 @@ namespace rl {
 
 class TensorBoardWriter {
  public:
-  /// Events go to DIR/events.out.tfevents.<seconds>.rl; the folder is created.
+  /// Events go to DIR/events.out.tfevents.<seconds>.rl.<pid>; the folder is created.
   explicit TensorBoardWriter(const std::filesystem::path& dir);
 
   void add_scalar(const std::string& tag, double value, std::int64_t step);

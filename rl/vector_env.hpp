@@ -15,11 +15,16 @@
 // final observation.
 
 #include <Eigen/Core>
+#include <istream>
 #include <memory>
 #include <optional>
+#include <ostream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "rl/env.hpp"
+#include "rl/serialize.hpp"
 #include "rl/wrappers.hpp"
 
 namespace rl {
@@ -62,6 +67,11 @@ class VectorEnv {
   const std::vector<EpisodeRecord>& finished_episodes() const { return finished_; }
   /// Env steps taken so far (N per step, autoreset steps excluded).
   std::int64_t total_steps() const { return total_steps_; }
+
+  /// Every env's state and the buffers, exactly (see AnyEnv::save).
+  void save(std::ostream& out) const;
+  /// Restores what save() wrote into envs of the same kind and number.
+  void load(std::istream& in);
 
  private:
   Eigen::Map<Eigen::VectorXf> row(Observations& buffer, int i) {
@@ -152,6 +162,50 @@ void VectorEnv<Act>::step(const std::vector<Act>& actions) {
       env(i).reset(std::nullopt, row(observations_, i));
     }
   }
+}
+
+template <class Act>
+void VectorEnv<Act>::save(std::ostream& out) const {
+  out << "vector_env " << num_envs() << ' ' << observation_size() << ' ' << total_steps_ << '\n';
+  for (const auto& e : envs_) e->save(out);
+  for (const Observations* buffer : {&observations_, &final_observations_}) {
+    for (Eigen::Index k = 0; k < buffer->size(); ++k) write_exact(out, buffer->data()[k]);
+  }
+  for (int i = 0; i < num_envs(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    write_exact(out, rewards_[i]);
+    out << int(terminated_[k]) << ' ' << int(truncated_[k]) << ' ' << int(pending_reset_[k]) << ' ';
+    write_exact(out, running_[k].episode_return);
+    out << running_[k].length << ' ' << running_[k].terminated << '\n';
+  }
+}
+
+template <class Act>
+void VectorEnv<Act>::load(std::istream& in) {
+  std::string tag;
+  int n = 0, size = 0;
+  in >> tag >> n >> size >> total_steps_;
+  if (tag != "vector_env" || n != num_envs() || size != observation_size()) {
+    throw std::runtime_error("VectorEnv: the saved state is for " + std::to_string(n) +
+                             " envs of observation size " + std::to_string(size));
+  }
+  for (auto& e : envs_) e->load(in);
+  for (Observations* buffer : {&observations_, &final_observations_}) {
+    for (Eigen::Index k = 0; k < buffer->size(); ++k)
+      buffer->data()[k] = static_cast<float>(read_exact(in));
+  }
+  for (int i = 0; i < num_envs(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    rewards_[i] = static_cast<float>(read_exact(in));
+    int terminated = 0, truncated = 0, pending = 0;
+    in >> terminated >> truncated >> pending;
+    terminated_[k] = static_cast<std::uint8_t>(terminated);
+    truncated_[k] = static_cast<std::uint8_t>(truncated);
+    pending_reset_[k] = static_cast<std::uint8_t>(pending);
+    running_[k].episode_return = read_exact(in);
+    in >> running_[k].length >> running_[k].terminated;
+  }
+  if (!in) throw std::runtime_error("VectorEnv: the saved state is malformed");
 }
 
 }  // namespace rl

@@ -3,7 +3,9 @@
 // (Gymnasium's RecordEpisodeStatistics).
 
 #include <deque>
+#include <istream>
 #include <optional>
+#include <ostream>
 
 #include "rl/env.hpp"
 
@@ -27,6 +29,16 @@ class TimeLimit : public Wrapper<Obs, Act> {
   int elapsed_steps() const { return elapsed_steps_; }
 
  protected:
+  void save_state(std::ostream& out) const override {
+    out << "time_limit " << elapsed_steps_ << '\n';
+    Wrapper<Obs, Act>::save_state(out);
+  }
+  void load_state(std::istream& in) override {
+    std::string tag;
+    in >> tag >> elapsed_steps_;
+    if (tag != "time_limit") in.setstate(std::ios::failbit);
+    Wrapper<Obs, Act>::load_state(in);
+  }
   void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) override {
     elapsed_steps_ = 0;
     Wrapper<Obs, Act>::do_reset(seed, out);

@@ -47,6 +47,9 @@ struct CartPoleRunConfig {
   /// DQN's late updates can undo a solved policy, so a solved one is kept.
   int solved_window = 0;
   double solved_return = 475.0;
+  /// Env steps between checkpoints into <out>/checkpoint (0 = none); `--resume`
+  /// continues from the last one and ends exactly where an uninterrupted run would.
+  int checkpoint_every = 10000;
 
   void bind(Config& binder) {
     binder.bind("env", &env, "environment ID");
@@ -59,12 +62,14 @@ struct CartPoleRunConfig {
     binder.bind("solved_window", &solved_window,
                 "stop once this many episodes in a row reach solved_return (0 = off)");
     binder.bind("solved_return", &solved_return, "return every episode of the window must reach");
+    binder.bind("checkpoint_every", &checkpoint_every, "env steps between checkpoints (0 = none)");
   }
   void validate() const {
     if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
     if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
     if (log_every < 1) throw std::invalid_argument("log_every must be at least 1");
     if (solved_window < 0) throw std::invalid_argument("solved_window must be >= 0");
+    if (checkpoint_every < 0) throw std::invalid_argument("checkpoint_every must be >= 0");
     agent.validate();
   }
 };
@@ -101,6 +106,12 @@ int run(int argc, char** argv) {
   std::string policy_file;
   cli.add_flag("--eval-only", eval_only, "evaluate a TorchScript policy instead of training");
   cli.add_option("--policy", policy_file, "TorchScript policy to evaluate (with --eval-only)");
+  std::string resume_dir;
+  std::int64_t stop_after = 0;
+  cli.add_option("--resume", resume_dir,
+                 "continue the killed run in this folder from its last checkpoint");
+  cli.add_option("--stop-after", stop_after,
+                 "stop after this many env steps as if killed (to try --resume)");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -109,17 +120,27 @@ int run(int argc, char** argv) {
   if (eval_only && policy_file.empty())
     throw std::invalid_argument("--eval-only needs --policy FILE");
 
-  // 1. Configuration.
+  // 1. Configuration: a resumed run reads back the config it ran with.
   CartPoleRunConfig config;
   Config binder("cartpole_dqn");
   config.bind(binder);
-  load_config(binder, options.config, "tuned", options.sets);
-  if (!options.env.empty()) config.env = options.env;
-  for (const auto& [key, value] : parse_kwargs(options.kw)) config.env_kwargs[key] = value;
+  const bool resuming = !resume_dir.empty();
+  if (resuming) {
+    if (!options.config.empty() || !options.sets.empty() || !options.out.empty() ||
+        !options.env.empty()) {
+      throw std::invalid_argument(
+          "--resume takes the run's own config; drop --config, --set, --env and --out");
+    }
+    binder.load_file(std::filesystem::path(resume_dir) / "config.yaml");
+  } else {
+    load_config(binder, options.config, "tuned", options.sets);
+    if (!options.env.empty()) config.env = options.env;
+    for (const auto& [key, value] : parse_kwargs(options.kw)) config.env_kwargs[key] = value;
+  }
   config.validate();
   set_torch_threads(config.threads);
-  const auto run_dir = prepare_run_dir(options.out, "cartpole_dqn");
-  write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
+  const auto run_dir = prepare_run_dir(resuming ? resume_dir : options.out, "cartpole_dqn");
+  if (!resuming) write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
 
   // 2. Envs and agent.
   auto env =
@@ -136,14 +157,46 @@ int run(int argc, char** argv) {
   TensorBoardWriter tensorboard(run_dir / "tensorboard");
   std::vector<double> episode_returns, episode_end_steps;
   double train_seconds = 0.0;
+  std::int64_t next_log = config.log_every;
+  int solved_streak = 0;
+  // The app's own part of a checkpoint, beside the agent's.
+  auto save_run_state = [&](const std::filesystem::path& dir) {
+    write_json_file(dir / "run.json", {{"seed", options.seed},
+                                       {"episode_returns", episode_returns},
+                                       {"episode_end_steps", episode_end_steps},
+                                       {"next_log", next_log},
+                                       {"solved_streak", solved_streak},
+                                       {"progress", progress.rows()},
+                                       {"train_seconds", train_seconds}});
+  };
+  bool stopped = false;
   if (!eval_only) {
     ProgressLine line("cartpole_dqn", config.agent.total_steps, "steps");
+    if (resuming) {
+      agent.load_checkpoint(run_dir / "checkpoint", env);
+      const auto state = nlohmann::json::parse(read_text_file(run_dir / "checkpoint" / "run.json"));
+      options.seed = state.at("seed").get<std::uint64_t>();
+      episode_returns = state.at("episode_returns").get<std::vector<double>>();
+      episode_end_steps = state.at("episode_end_steps").get<std::vector<double>>();
+      next_log = state.at("next_log").get<std::int64_t>();
+      solved_streak = state.at("solved_streak").get<int>();
+      train_seconds = state.at("train_seconds").get<double>();
+      for (const auto& row : state.at("progress")) progress.add_row(row.get<std::vector<double>>());
+    } else {
+      agent.begin(env, derive_seed(options.seed, "env"));
+    }
+    const double seconds_before = train_seconds;
     const auto start = std::chrono::steady_clock::now();
-    agent.begin(env, derive_seed(options.seed, "env"));
-    std::int64_t next_log = config.log_every;
-    int solved_streak = 0;
+    std::int64_t next_checkpoint =
+        config.checkpoint_every > 0
+            ? (agent.env_steps() / config.checkpoint_every + 1) * config.checkpoint_every
+            : -1;
     while (agent.env_steps() < config.agent.total_steps &&
            (config.solved_window == 0 || solved_streak < config.solved_window)) {
+      if (stop_after > 0 && agent.env_steps() >= stop_after) {
+        stopped = true;
+        break;
+      }
       agent.step(env);
       for (const auto& episode : env.finished_episodes()) {
         solved_streak = episode.episode_return >= config.solved_return ? solved_streak + 1 : 0;
@@ -165,8 +218,24 @@ int run(int argc, char** argv) {
         tensorboard.add_scalar("charts/SPS", agent.env_steps() / seconds, agent.env_steps());
         line.update(agent.env_steps(), agent.env_steps(), recent);
       }
+      if (next_checkpoint > 0 && agent.env_steps() >= next_checkpoint) {
+        next_checkpoint += config.checkpoint_every;
+        train_seconds =
+            seconds_before +
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        progress.flush();
+        tensorboard.flush();
+        agent.save_checkpoint(run_dir / "checkpoint", env, save_run_state);
+      }
     }
-    train_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    train_seconds = seconds_before +
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (stopped) {  // like a kill: nothing more is written
+      std::printf(
+          "cartpole_dqn: stopped after %lld env steps as asked; continue with --resume %s\n",
+          static_cast<long long>(agent.env_steps()), run_dir.c_str());
+      return 0;
+    }
     line.finish(agent.env_steps(), trailing_mean(episode_returns, 100));
     progress.flush();
     tensorboard.flush();
@@ -224,6 +293,7 @@ int run(int argc, char** argv) {
       {"num_envs", config.num_envs},
       {"episodes", episode_returns.size()},
       {"stopped_early", !eval_only && agent.env_steps() < config.agent.total_steps},
+      {"resumed", resuming},
       {"train_mean_return_100", trailing_mean(episode_returns, 100)},
       {"warnings", diagnostics.to_json()},
   };

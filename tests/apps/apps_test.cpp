@@ -207,6 +207,39 @@ TEST(CartPoleDqnApp, TrainsExportsAndEvaluatesItsPolicyAgain) {
       << "the saved policy is the evaluated one";
 }
 
+std::string progress_without_times(const fs::path& file) {
+  std::ifstream in(file);
+  std::string text, line;
+  while (std::getline(in, line)) text += line.substr(0, line.rfind(',')) + "\n";  // drop seconds
+  return text;
+}
+
+TEST(CartPoleDqnApp, ResumeAfterAKillEndsWithTheSameNumbers) {
+  const std::string settings =
+      " --seed 5 --set total_steps=8000 --set checkpoint_every=3000 --set eval_episodes=10"
+      " --set solved_window=0 --set n_step=3";
+  const auto whole = scratch("whole");
+  ASSERT_EQ(run(kCartPoleDqn + settings + " --out " + whole.string()).status, 0);
+  const auto killed = scratch("killed");
+  const auto first = run(kCartPoleDqn + settings + " --stop-after 4400 --out " + killed.string());
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_FALSE(fs::exists(killed / "summary.json"));
+  const auto resumed = run(kCartPoleDqn + " --resume " + killed.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  const auto a = read_json(whole / "summary.json");
+  const auto b = read_json(killed / "summary.json");
+  for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates", "episodes",
+                          "train_mean_return_100"}) {
+    EXPECT_EQ(a[key], b[key]) << key;
+  }
+  EXPECT_EQ(progress_without_times(whole / "progress.csv"),
+            progress_without_times(killed / "progress.csv"));
+  EXPECT_TRUE(b["resumed"].get<bool>());
+  const auto nothing = run(kCartPoleDqn + " --resume " + scratch("empty").string());
+  EXPECT_EQ(nothing.status, 1);
+  EXPECT_NE(nothing.output.find("config.yaml"), std::string::npos) << nothing.output;
+}
+
 TEST(CartPoleDqnApp, BadPolicyFileIsAOneLineError) {
   const auto dir = scratch("dqn_bad");
   std::ofstream(dir.string() + ".pt") << "garbage";
