@@ -39,6 +39,11 @@ void DqnConfig::validate() const {
   if (loss != "huber" && loss != "mse") fail("loss must be huber or mse, got " + loss);
   if (!(max_grad_norm >= 0)) fail(fmt::format("max_grad_norm must be >= 0, got {}", max_grad_norm));
   if (n_step < 1) fail(fmt::format("n_step must be at least 1, got {}", n_step));
+  if (!(prioritized_alpha >= 0))
+    fail(fmt::format("prioritized_alpha must be >= 0, got {}", prioritized_alpha));
+  if (!(prioritized_beta >= 0 && prioritized_beta <= 1)) {
+    fail(fmt::format("prioritized_beta must be in [0, 1], got {}", prioritized_beta));
+  }
 }
 
 void DqnConfig::bind(Config& config, const std::string& p) {
@@ -61,6 +66,10 @@ void DqnConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "max_grad_norm", &max_grad_norm, "gradient clipping (0 = off)");
   config.bind(p + "double_dqn", &double_dqn, "Double DQN targets");
   config.bind(p + "n_step", &n_step, "n-step returns");
+  config.bind(p + "prioritized", &prioritized, "prioritized replay");
+  config.bind(p + "prioritized_alpha", &prioritized_alpha, "priority exponent");
+  config.bind(p + "prioritized_beta", &prioritized_beta,
+              "importance exponent at the start (to 1 at the end)");
 }
 
 Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t seed)
@@ -68,7 +77,8 @@ Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t 
       observation_size_(observation_size),
       num_actions_(num_actions),
       rng_(derive_seed(seed, "dqn")),
-      replay_(config_.buffer_size, observation_size, derive_seed(seed, "replay")) {
+      replay_(config_.buffer_size, observation_size, derive_seed(seed, "replay"),
+              PrioritizedReplay{config_.prioritized, config_.prioritized_alpha}) {
   {
     // Network initialisation draws from torch's generator; seed it here so the
     // weights depend on this agent's seed alone.
@@ -194,8 +204,15 @@ torch::Tensor Dqn::compute_loss(const ReplayBatch& batch) {
   const auto q_taken =
       online_->forward(batch.observations).gather(1, batch.actions.unsqueeze(1)).squeeze(1);
   last_mean_q_ = q_taken.mean().item<double>();
-  return config_.loss == "huber" ? torch::smooth_l1_loss(q_taken, target)
-                                 : torch::mse_loss(q_taken, target);
+  if (!config_.prioritized) {  // the fused mean: fewer operations on the hot path
+    return config_.loss == "huber" ? torch::smooth_l1_loss(q_taken, target)
+                                   : torch::mse_loss(q_taken, target);
+  }
+  last_td_errors_ = (target - q_taken).detach();
+  const auto none = torch::Reduction::None;
+  const auto elementwise = config_.loss == "huber" ? torch::smooth_l1_loss(q_taken, target, none)
+                                                   : torch::mse_loss(q_taken, target, none);
+  return (batch.weights * elementwise).mean();
 }
 
 double Dqn::update() {
@@ -205,13 +222,15 @@ double Dqn::update() {
   for (auto& group : optimizer_->param_groups()) {
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
   }
-  const ReplayBatch batch = replay_.sample(config_.batch_size);
+  const double beta = config_.prioritized_beta + (1.0 - config_.prioritized_beta) * progress;
+  const ReplayBatch batch = replay_.sample(config_.batch_size, beta);
   const auto loss = compute_loss(batch);
   optimizer_->zero_grad();
   loss.backward();
   if (config_.max_grad_norm > 0)
     torch::nn::utils::clip_grad_norm_(online_->parameters(), config_.max_grad_norm);
   optimizer_->step();
+  if (config_.prioritized) replay_.update_priorities(batch.indices, last_td_errors_);
   ++updates_;
   last_loss_ = loss.item<double>();
   return last_loss_;

@@ -53,9 +53,12 @@ struct DqnConfig {
   double tau = 1.0;  ///< target <- tau * online + (1 - tau) * target; 1 = copy
   Schedule epsilon = Schedule::linear(1.0, 0.05, 10000, "step");  ///< exploration (unit step)
   std::string loss = "huber";                                     ///< huber | mse
-  double max_grad_norm = 10.0;  ///< clip the gradient's global norm; 0 = off
-  bool double_dqn = true;       ///< select the next action online, evaluate with the target
-  int n_step = 1;               ///< returns over n steps
+  double max_grad_norm = 10.0;     ///< clip the gradient's global norm; 0 = off
+  bool double_dqn = true;          ///< select the next action online, evaluate with the target
+  int n_step = 1;                  ///< returns over n steps
+  bool prioritized = false;        ///< prioritized replay (proportional)
+  double prioritized_alpha = 0.6;  ///< priority exponent
+  double prioritized_beta = 0.4;   ///< importance-weight exponent at the start, annealed to 1
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
@@ -85,7 +88,8 @@ class Dqn {
   /// The behaviour policy for a batch of observations: epsilon-greedy, computing
   /// Q-values only when some env acts greedily.
   virtual std::vector<int> explore(const torch::Tensor& observations);
-  /// The loss on one minibatch (TD error through Huber or MSE).
+  /// The loss on one minibatch: the importance-weighted mean of Huber or MSE on
+  /// the TD errors, which it leaves in last_td_errors() for the priorities.
   virtual torch::Tensor compute_loss(const ReplayBatch& batch);
   /// One gradient step on a sampled minibatch; returns the loss.
   virtual double update();
@@ -100,6 +104,7 @@ class Dqn {
   /// Mean Q of the last minibatch's taken actions: rising without bound means divergence.
   double last_mean_q() const { return last_mean_q_; }
   ReplayBuffer& replay() { return replay_; }
+  const torch::Tensor& last_td_errors() const { return last_td_errors_; }
   int observation_size() const { return observation_size_; }
   int num_actions() const { return num_actions_; }
 
@@ -140,6 +145,7 @@ class Dqn {
   std::int64_t next_target_update_ = 0;
   double last_loss_ = 0.0;
   double last_mean_q_ = 0.0;
+  torch::Tensor last_td_errors_;
 };
 
 }  // namespace rl

@@ -77,7 +77,9 @@ int guarded_main(const std::string& app, const std::function<int()>& body) {
   try {
     return body();
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s: error: %s\n", app.c_str(), error.what());
+    // One line: LibTorch's messages carry a backtrace after the first.
+    const std::string what = error.what();
+    std::fprintf(stderr, "%s: error: %s\n", app.c_str(), what.substr(0, what.find('\n')).c_str());
     return 1;
   }
 }

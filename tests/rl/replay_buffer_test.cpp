@@ -106,3 +106,39 @@ TEST(NStep, DiscountedSumsAndEpisodeEnds) {
 
 }  // namespace
 }  // namespace rl
+
+namespace rl {
+namespace {
+
+TEST(PrioritizedReplay, SamplesInProportionToPriorityAndWeighsBack) {
+  ReplayBuffer buffer(4, 2, 3, PrioritizedReplay{true, /*alpha=*/1.0, /*epsilon=*/1e-9});
+  for (int k = 0; k < 4; ++k) add_numbered(buffer, k);
+  // Priorities 1, 1, 2, 4 (|TD error| + epsilon, alpha 1): probabilities 1/8, 1/8, 2/8, 4/8.
+  buffer.update_priorities({0, 1, 2, 3}, torch::tensor({1.0, -1.0, 2.0, 4.0}));
+  EXPECT_NEAR(buffer.probability(3), 0.5, 1e-9);
+  std::vector<int> counts(4, 0);
+  const auto batch = buffer.sample(8000, /*beta=*/1.0);
+  for (auto i : batch.indices) ++counts[static_cast<std::size_t>(i)];
+  EXPECT_NEAR(counts[0], 1000, 120);
+  EXPECT_NEAR(counts[2], 2000, 150);
+  EXPECT_NEAR(counts[3], 4000, 150);
+  // beta 1: weight (N P)^-1 normalised by the largest, so the rarest gets 1.
+  for (int b = 0; b < 8000; ++b) {
+    const auto i = batch.indices[static_cast<std::size_t>(b)];
+    const double expected = (4 * buffer.probability(0)) / (4 * buffer.probability(i));
+    ASSERT_NEAR(batch.weights[b].item<float>(), expected, 1e-5);
+  }
+}
+
+TEST(PrioritizedReplay, NewTransitionsGetTheHighestPriority) {
+  ReplayBuffer buffer(8, 2, 4, PrioritizedReplay{true, 1.0, 1e-9});
+  add_numbered(buffer, 0);
+  buffer.update_priorities({0}, torch::tensor({5.0}));
+  add_numbered(buffer, 1);
+  EXPECT_NEAR(buffer.probability(1), 0.5, 1e-9);
+  const ReplayBuffer uniform(8, 2, 4);
+  EXPECT_FALSE(uniform.prioritized());
+}
+
+}  // namespace
+}  // namespace rl
