@@ -15,16 +15,13 @@
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"
 #include "rl/torchscript_policy.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace rl {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rl_dqn_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return testing::scratch_path("dqn_test", name); }
 
 torch::Tensor fixed_batch() {
   torch::manual_seed(123);

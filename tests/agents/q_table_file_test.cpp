@@ -5,16 +5,13 @@
 #include <filesystem>
 
 #include "rl/files.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace rl {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rl_qtable_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return testing::scratch_path("qtable_test", name); }
 
 std::string load_error(const std::string& content) {
   const auto path = scratch("bad.csv");

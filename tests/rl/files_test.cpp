@@ -7,16 +7,13 @@
 
 #include "rl/csv_log.hpp"
 #include "rl/stats.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace rl {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rl_files_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+fs::path scratch(const std::string& name) { return testing::scratch_path("files_test", name); }
 
 TEST(AtomicWrite, ReplacesContentAndLeavesNoTemporary) {
   const auto path = scratch("nested/out.txt");
