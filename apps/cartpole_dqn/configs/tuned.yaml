@@ -1,7 +1,7 @@
 # Tuned DQN for CartPole-v1 (the default): Double DQN with 3-step returns, four
 # envs, one update of 128 transitions every four env steps, the learning rate
 # annealed from 2.5e-3 to 0 so that the final network is the settled one, and a
-# hard target copy every 500 env steps. Training stops once 20 training episodes
+# hard target copy every 250 env steps. Training stops once 20 training episodes
 # in a row (exploration included) reach 475: DQN's later updates can undo a
 # solved policy, and the stop keeps it.
 env: CartPole-v1
@@ -16,7 +16,7 @@ batch_size: 128
 learning_starts: 1000
 train_freq: 4
 gradient_steps: 1
-target_update_interval: 500
+target_update_interval: 250
 tau: 1.0
 epsilon:
   kind: linear
