@@ -82,6 +82,27 @@ std::vector<Entry> exercises() {
        "optimal_success_rate",
        false,
        lake_plots},
+      {ex2,
+       "cartpole_dqn_workshop",
+       "the workshop's own DQN settings, 50,000 steps",
+       "cartpole_dqn",
+       {"--config", "workshop"},
+       "eval_mean_return",
+       0.0,
+       "",
+       false,
+       dqn_plots,
+       /*report_only=*/true},
+      {ex2,
+       "cartpole_dqn_tuned",
+       "tuned DQN, CartPole-v1, at most 50,000 steps",
+       "cartpole_dqn",
+       {},
+       "eval_mean_return",
+       475.0,
+       "",
+       false,
+       dqn_plots},
   };
 }
 
@@ -140,10 +161,12 @@ int run(int argc, char** argv) {
     const double threshold = entry.threshold_key.empty()
                                  ? entry.threshold
                                  : summary.at(entry.threshold_key).get<double>() + entry.threshold;
-    const bool reached = entry.at_most ? value <= threshold + 1e-12 : value >= threshold - 1e-12;
+    const bool reached = entry.report_only ||
+                         (entry.at_most ? value <= threshold + 1e-12 : value >= threshold - 1e-12);
     missed += !reached;
     const std::string target =
-        entry.at_most                 ? fmt::format("= {:.3f} (reproduces the workshop)", threshold)
+        entry.report_only             ? std::string("(reported as measured)")
+        : entry.at_most               ? fmt::format("= {:.3f} (reproduces the workshop)", threshold)
         : entry.threshold_key.empty() ? fmt::format(">= {:.3f}", threshold)
                                       : fmt::format(">= {:.3f} ({} {:+.2f})", threshold,
                                                     entry.threshold_key, entry.threshold);

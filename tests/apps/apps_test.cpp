@@ -240,6 +240,18 @@ TEST(CartPoleDqnApp, ResumeAfterAKillEndsWithTheSameNumbers) {
   EXPECT_NE(nothing.output.find("config.yaml"), std::string::npos) << nothing.output;
 }
 
+TEST(CartPoleDqnApp, SameSeedSameNumbersPinnedOrNot) {
+  if (run("taskset -c 0 true").status != 0) GTEST_SKIP() << "taskset is not available";
+  const std::string settings = " --seed 3 --set total_steps=4000 --set eval_episodes=5";
+  const auto pinned = scratch("pinned");
+  const auto free_running = scratch("free");
+  ASSERT_EQ(run("taskset -c 0 " + kCartPoleDqn + settings + " --out " + pinned.string()).status, 0);
+  ASSERT_EQ(run(kCartPoleDqn + settings + " --out " + free_running.string()).status, 0);
+  EXPECT_EQ(progress_without_times(pinned / "progress.csv"),
+            progress_without_times(free_running / "progress.csv"))
+      << "one thread must mean one thread, BLAS included";
+}
+
 TEST(CartPoleDqnApp, BadPolicyFileIsAOneLineError) {
   const auto dir = scratch("dqn_bad");
   std::ofstream(dir.string() + ".pt") << "garbage";
