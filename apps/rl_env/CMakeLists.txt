@@ -1,4 +1,4 @@
 add_executable(rl_env main.cpp)
-find_package(CLI11 REQUIRED)
-target_link_libraries(rl_env PRIVATE rl::envs CLI11::CLI11)
+target_link_libraries(rl_env PRIVATE rl::envs rl_app_common)
 rl_target_warnings(rl_env)
+rl_ship_configs(rl_env)  # none: it only inspects envs

@@ -19,6 +19,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "apps/common/app.hpp"
 #include "envs/registry.hpp"
 #include "rl/env_checker.hpp"
 #include "rl/random.hpp"
@@ -26,15 +27,6 @@
 namespace {
 
 using nlohmann::json;
-
-rl::Kwargs parse_kwargs(const std::vector<std::string>& assignments) {
-  rl::Kwargs kwargs;
-  for (const auto& text : assignments) {
-    auto [key, value] = rl::split_assignment(text, "--kw");
-    kwargs[key] = value;
-  }
-  return kwargs;
-}
 
 // Floats printed with their shortest exact decimal form, not as widened doubles.
 json float_list(const Eigen::VectorXf& values) {
@@ -224,7 +216,7 @@ int main(int argc, char** argv) {
     return app.exit(error);
   }
   try {
-    const rl::Kwargs kwargs = parse_kwargs(kw);
+    const rl::Kwargs kwargs = rl::app::parse_kwargs(kw);
     if (*list) return run_list();
     if (*info) return run_info(id, kwargs);
     if (*check) return run_check(id, kwargs, seed);
