@@ -1,0 +1,47 @@
+// DQN's costs, pinned to one core and one thread:
+//   taskset -c 0 build/tests/bench/rl_bench --benchmark_filter=Dqn
+// BM_DqnUpdate is one gradient step (sample, Double-DQN targets, Huber loss,
+// backward, clipping, Adam) of a 4-128-128-2 network at batch 64, the figure
+// comparable with a plain LibTorch Adam step of the same MLP (~230 us here).
+#include <benchmark/benchmark.h>
+
+#include "agents/dqn.hpp"
+#include "agents/torch_runtime.hpp"
+#include "envs/registry.hpp"
+
+namespace {
+
+rl::DqnConfig bench_config() {
+  rl::DqnConfig config;
+  config.hidden = {128, 128};
+  config.batch_size = 64;
+  config.learning_starts = 1000000;  // collect without learning while filling the buffer
+  return config;
+}
+
+void BM_DqnUpdate(benchmark::State& state) {
+  rl::set_torch_threads(1);
+  rl::Dqn agent(4, 2, bench_config(), 0);
+  auto env = rl::make_vector_env<int>("CartPole-v1", {}, 4, rl::AutoReset::kSameStep);
+  agent.begin(env, 0);
+  for (int i = 0; i < 500; ++i) agent.step(env);
+  for (auto _ : state) benchmark::DoNotOptimize(agent.update());
+}
+BENCHMARK(BM_DqnUpdate)->Unit(benchmark::kMicrosecond);
+
+// Acting and storing only: one vector step of 4 envs at epsilon 1 and 0.
+void BM_DqnCollect(benchmark::State& state) {
+  rl::set_torch_threads(1);
+  auto config = bench_config();
+  config.epsilon = rl::Schedule::linear(static_cast<double>(state.range(0)),
+                                        static_cast<double>(state.range(0)), 1, "step");
+  config.gradient_steps = 0;  // however long the benchmark runs, it never learns
+  rl::Dqn agent(4, 2, config, 0);
+  auto env = rl::make_vector_env<int>("CartPole-v1", {}, 4, rl::AutoReset::kSameStep);
+  agent.begin(env, 0);
+  for (auto _ : state) agent.step(env);
+  state.SetItemsProcessed(state.iterations() * 4);
+}
+BENCHMARK(BM_DqnCollect)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
