@@ -5,6 +5,7 @@
 #include <torch/serialize.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -141,15 +142,21 @@ ReplayBatch ReplayBuffer::sample(int batch_size, double beta) {
   return batch;
 }
 
+// The stored columns by name, for save() and load(); const or not with `self`.
+template <class Self>
+auto ReplayBuffer::columns(Self& self) {
+  return std::array{std::pair{"observations", &self.observations_},
+                    std::pair{"next_observations", &self.next_observations_},
+                    std::pair{"actions", &self.actions_},
+                    std::pair{"rewards", &self.rewards_},
+                    std::pair{"terminated", &self.terminated_},
+                    std::pair{"truncated", &self.truncated_},
+                    std::pair{"discounts", &self.discounts_}};
+}
+
 void ReplayBuffer::save(const std::filesystem::path& path) const {
   torch::serialize::OutputArchive archive;
-  archive.write("observations", observations_);
-  archive.write("next_observations", next_observations_);
-  archive.write("actions", actions_);
-  archive.write("rewards", rewards_);
-  archive.write("terminated", terminated_);
-  archive.write("truncated", truncated_);
-  archive.write("discounts", discounts_);
+  for (const auto& [name, tensor] : columns(*this)) archive.write(name, *tensor);
   archive.write("size", torch::tensor(size_));
   archive.write("priorities", torch::tensor(tree_, torch::kFloat64));
   archive.write("max_priority", torch::tensor(max_priority_, torch::kFloat64));
@@ -173,13 +180,7 @@ void ReplayBuffer::load(const std::filesystem::path& path) {
                                          path.string(), fmt::join(observations.sizes(), ", "),
                                          capacity_, observation_size_));
   }
-  observations_ = observations;
-  archive.read("next_observations", next_observations_);
-  archive.read("actions", actions_);
-  archive.read("rewards", rewards_);
-  archive.read("terminated", terminated_);
-  archive.read("truncated", truncated_);
-  archive.read("discounts", discounts_);
+  for (const auto& [name, tensor] : columns(*this)) archive.read(name, *tensor);
   archive.read("size", size);
   torch::Tensor tree, max_priority;
   archive.read("priorities", tree);

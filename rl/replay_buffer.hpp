@@ -87,6 +87,8 @@ class ReplayBuffer {
   std::vector<double> tree_;
   double max_priority_ = 1.0;
   void set_priority(std::int64_t index, double priority_alpha);
+  template <class Self>
+  static auto columns(Self& self);
   std::int64_t find_prefix(double mass) const;
 };
 
