@@ -6,8 +6,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "rl/random.hpp"
-
 namespace rl {
 
 namespace {
@@ -37,9 +35,5 @@ void set_torch_threads(int threads) {
   }();
   (void)inter_op_set;
 }
-
-void seed_torch(std::uint64_t run_seed) { torch::manual_seed(derive_seed(run_seed, "torch")); }
-
-int torch_threads() { return torch::get_num_threads(); }
 
 }  // namespace rl

@@ -222,9 +222,6 @@ class Wrapper : public Env<Obs, Act> {
  protected:
   void save_state(std::ostream& out) const override { inner_->save(out); }
   void load_state(std::istream& in) override { inner_->load(in); }
-
- public:
- protected:
   void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) override {
     inner_->reset(seed, out);
   }

@@ -11,6 +11,7 @@
 
 #include "envs/registry.hpp"
 #include "rl/tensorboard.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -31,11 +32,10 @@ Run run(const std::string& command) {
   return result;
 }
 
+// A fresh (removed) path per name: the apps create their run folders themselves.
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("rl_apps_test_" + std::to_string(::getpid())) / name;
+  const fs::path dir = rl::testing::scratch_path("apps_test", name);
   fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
   return dir;
 }
 
