@@ -94,6 +94,11 @@ class Dqn {
   /// One gradient step on a sampled minibatch; returns the loss.
   virtual double update();
 
+  /// A copy of the online network's parameters (one flat tensor), and putting
+  /// such a copy back: for keeping the best policy seen during training.
+  torch::Tensor parameters_snapshot() const { return online_flat_->values().detach().clone(); }
+  void restore_parameters(const torch::Tensor& snapshot);
+
   QNetwork online() const { return online_; }
   QNetwork target() const { return target_; }
   const DqnConfig& config() const { return config_; }

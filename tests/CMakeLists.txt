@@ -16,11 +16,12 @@ endfunction()
 rl_add_test(rl_core_tests
   SOURCES rl/config_test.cpp rl/files_test.cpp rl/random_test.cpp rl/schedule_test.cpp
           rl/spaces_test.cpp rl/wrappers_test.cpp rl/env_checker_test.cpp rl/custom_env_test.cpp
-          rl/tensorboard_test.cpp rl/vector_env_test.cpp
+          rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
   LIBS rl::envs
   LABELS unit)
 rl_add_test(rl_envs_tests
   SOURCES envs/cart_pole_test.cpp envs/frozen_lake_test.cpp envs/registry_test.cpp
+          envs/lunar_lander_test.cpp
   LIBS rl::envs
   LABELS reference)
 rl_add_test(rl_agents_tests

@@ -24,6 +24,7 @@
 #include "rl/diagnostics.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/files.hpp"
+#include "rl/greedy_checks.hpp"
 #include "rl/plot.hpp"
 #include "rl/progress.hpp"
 #include "rl/stats.hpp"
@@ -41,12 +42,11 @@ struct CartPoleRunConfig {
   int eval_episodes = 100;  ///< greedy evaluation episodes
   int threads = 1;          ///< LibTorch threads
   int log_every = 1000;     ///< env steps per progress.csv row
-  /// Early stop: end training once the last `solved_window` training episodes
-  /// (exploration included) all returned at least `solved_return`; 0 = off. Like
-  /// the workshop's "solved" rule, but on every one of the episodes, not their mean:
-  /// DQN's late updates can undo a solved policy, so a solved one is kept.
-  int solved_window = 0;
-  double solved_return = 475.0;
+  /// Greedy checks during training (off unless check.episodes > 0): training
+  /// stops at the first check whose every episode reaches check.solved_return,
+  /// and otherwise ships the best-checked network. DQN's late updates can undo a
+  /// solved policy; the checks keep it.
+  GreedyCheckConfig check;
   /// Env steps between checkpoints into <out>/checkpoint (0 = none); `--resume`
   /// continues from the last one and ends exactly where an uninterrupted run would.
   int checkpoint_every = 10000;
@@ -59,16 +59,14 @@ struct CartPoleRunConfig {
     binder.bind("eval_episodes", &eval_episodes, "greedy evaluation episodes");
     binder.bind("threads", &threads, "LibTorch threads");
     binder.bind("log_every", &log_every, "env steps per progress.csv row");
-    binder.bind("solved_window", &solved_window,
-                "stop once this many episodes in a row reach solved_return (0 = off)");
-    binder.bind("solved_return", &solved_return, "return every episode of the window must reach");
+    check.bind(binder);
     binder.bind("checkpoint_every", &checkpoint_every, "env steps between checkpoints (0 = none)");
   }
   void validate() const {
     if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
     if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
     if (log_every < 1) throw std::invalid_argument("log_every must be at least 1");
-    if (solved_window < 0) throw std::invalid_argument("solved_window must be >= 0");
+    check.validate();
     if (checkpoint_every < 0) throw std::invalid_argument("checkpoint_every must be >= 0");
     agent.validate();
   }
@@ -158,16 +156,32 @@ int run(int argc, char** argv) {
   std::vector<double> episode_returns, episode_end_steps;
   double train_seconds = 0.0;
   std::int64_t next_log = config.log_every;
-  int solved_streak = 0;
+  GreedyChecks checks(config.check);
+  torch::Tensor best_parameters;  // the online network at the best check
+  std::optional<VectorEnv<int>> check_env;
+  if (checks.enabled()) {
+    check_env.emplace(make_vector_env<int>(config.env, config.env_kwargs, config.check.episodes,
+                                           AutoReset::kNextStep));
+  }
+  // Plays a greedy check with the current network; keeps it if it is the best.
+  auto run_check = [&] {
+    const auto check = evaluate_batched<int>(
+        *check_env, checks.next_seed(options.seed), [&](const VectorEnv<int>::Observations& obs) {
+          return agent.greedy(
+              torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()}));
+        });
+    if (checks.record(check, agent.env_steps())) best_parameters = agent.parameters_snapshot();
+  };
   // The app's own part of a checkpoint, beside the agent's.
   auto save_run_state = [&](const std::filesystem::path& dir) {
     write_json_file(dir / "run.json", {{"seed", options.seed},
                                        {"episode_returns", episode_returns},
                                        {"episode_end_steps", episode_end_steps},
                                        {"next_log", next_log},
-                                       {"solved_streak", solved_streak},
+                                       {"checks", checks.to_json()},
                                        {"progress", progress.rows()},
                                        {"train_seconds", train_seconds}});
+    if (best_parameters.defined()) torch::save(best_parameters, (dir / "best.pt").string());
   };
   bool stopped = false;
   if (!eval_only) {
@@ -179,7 +193,10 @@ int run(int argc, char** argv) {
       episode_returns = state.at("episode_returns").get<std::vector<double>>();
       episode_end_steps = state.at("episode_end_steps").get<std::vector<double>>();
       next_log = state.at("next_log").get<std::int64_t>();
-      solved_streak = state.at("solved_streak").get<int>();
+      checks.load_json(state.at("checks"));
+      if (std::filesystem::exists(run_dir / "checkpoint" / "best.pt")) {
+        torch::load(best_parameters, (run_dir / "checkpoint" / "best.pt").string());
+      }
       train_seconds = state.at("train_seconds").get<double>();
       for (const auto& row : state.at("progress")) progress.add_row(row.get<std::vector<double>>());
     } else {
@@ -191,15 +208,14 @@ int run(int argc, char** argv) {
         config.checkpoint_every > 0
             ? (agent.env_steps() / config.checkpoint_every + 1) * config.checkpoint_every
             : -1;
-    while (agent.env_steps() < config.agent.total_steps &&
-           (config.solved_window == 0 || solved_streak < config.solved_window)) {
+    while (agent.env_steps() < config.agent.total_steps && !checks.solved()) {
       if (stop_after > 0 && agent.env_steps() >= stop_after) {
         stopped = true;
         break;
       }
       agent.step(env);
       for (const auto& episode : env.finished_episodes()) {
-        solved_streak = episode.episode_return >= config.solved_return ? solved_streak + 1 : 0;
+        if (checks.due(episode.episode_return, agent.env_steps())) run_check();
         episode_returns.push_back(episode.episode_return);
         episode_end_steps.push_back(static_cast<double>(agent.env_steps()));
         tensorboard.add_scalar("charts/episodic_return", episode.episode_return, agent.env_steps());
@@ -227,6 +243,11 @@ int run(int argc, char** argv) {
         tensorboard.flush();
         agent.save_checkpoint(run_dir / "checkpoint", env, save_run_state);
       }
+    }
+    if (!stopped && checks.enabled() && !checks.solved()) {
+      // The budget ran out unsolved: the final network against the best checked one.
+      run_check();
+      agent.restore_parameters(best_parameters);
     }
     train_seconds = seconds_before +
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -294,6 +315,7 @@ int run(int argc, char** argv) {
       {"num_envs", config.num_envs},
       {"episodes", episode_returns.size()},
       {"stopped_early", !eval_only && agent.env_steps() < config.agent.total_steps},
+      {"checks", checks.to_json()},
       {"resumed", resuming},
       {"train_mean_return_100", trailing_mean(episode_returns, 100)},
       {"warnings", diagnostics.to_json()},

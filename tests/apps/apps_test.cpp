@@ -217,7 +217,8 @@ std::string progress_without_times(const fs::path& file) {
 TEST(CartPoleDqnApp, ResumeAfterAKillEndsWithTheSameNumbers) {
   const std::string settings =
       " --seed 5 --set total_steps=8000 --set checkpoint_every=3000 --set eval_episodes=10"
-      " --set solved_window=0 --set n_step=3";
+      " --set check.episodes=4 --set check.solved_return=200 --set check.min_gap=500"
+      " --set n_step=3";
   const auto whole = scratch("whole");
   ASSERT_EQ(run(kCartPoleDqn + settings + " --out " + whole.string()).status, 0);
   const auto killed = scratch("killed");
@@ -228,8 +229,10 @@ TEST(CartPoleDqnApp, ResumeAfterAKillEndsWithTheSameNumbers) {
   ASSERT_EQ(resumed.status, 0) << resumed.output;
   const auto a = read_json(whole / "summary.json");
   const auto b = read_json(killed / "summary.json");
+  EXPECT_TRUE(a["checks"]["solved"]) << "the greedy checks stop this run, after the kill point";
+  EXPECT_GT(a["checks"]["solved_step"].get<int>(), 4400);
   for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates", "episodes",
-                          "train_mean_return_100"}) {
+                          "train_mean_return_100", "checks"}) {
     EXPECT_EQ(a[key], b[key]) << key;
   }
   EXPECT_EQ(progress_without_times(whole / "progress.csv"),

@@ -1,0 +1,69 @@
+#include "rl/greedy_checks.hpp"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <stdexcept>
+
+#include "rl/config.hpp"
+#include "rl/random.hpp"
+
+namespace rl {
+
+void GreedyCheckConfig::bind(Config& config, const std::string& prefix) {
+  config.bind(prefix + "episodes", &episodes,
+              "greedy episodes per check during training (0 = no checks)");
+  config.bind(prefix + "solved_return", &solved_return,
+              "a check passes, and training stops, when every episode reaches this");
+  config.bind(prefix + "min_gap", &min_gap, "env steps from one check to the next, at least");
+}
+
+void GreedyCheckConfig::validate() const {
+  if (episodes < 0) throw std::invalid_argument("check.episodes must be >= 0");
+  if (min_gap < 0) throw std::invalid_argument("check.min_gap must be >= 0");
+}
+
+bool GreedyChecks::due(double training_return, std::int64_t env_steps) const {
+  if (!enabled() || solved_ || training_return < config_.solved_return) return false;
+  return last_step_ < 0 || env_steps - last_step_ >= config_.min_gap;
+}
+
+std::uint64_t GreedyChecks::next_seed(std::uint64_t run_seed) const {
+  return derive_seed(run_seed, "greedy_check") +
+         static_cast<std::uint64_t>(count_) * static_cast<std::uint64_t>(config_.episodes);
+}
+
+bool GreedyChecks::record(const Evaluation& check, std::int64_t env_steps) {
+  if (check.returns.empty()) throw std::invalid_argument("GreedyChecks: a check without episodes");
+  const double mean = std::accumulate(check.returns.begin(), check.returns.end(), 0.0) /
+                      static_cast<double>(check.returns.size());
+  const double worst = *std::min_element(check.returns.begin(), check.returns.end());
+  ++count_;
+  last_step_ = env_steps;
+  if (worst >= config_.solved_return) {
+    solved_ = true;
+    solved_step_ = env_steps;
+  }
+  const bool best = best_step_ < 0 || mean >= best_mean_;
+  if (best) {
+    best_mean_ = mean;
+    best_step_ = env_steps;
+  }
+  return best;
+}
+
+nlohmann::json GreedyChecks::to_json() const {
+  return {{"count", count_},         {"last_step", last_step_}, {"best_mean", best_mean_},
+          {"best_step", best_step_}, {"solved", solved_},       {"solved_step", solved_step_}};
+}
+
+void GreedyChecks::load_json(const nlohmann::json& state) {
+  count_ = state.at("count").get<int>();
+  last_step_ = state.at("last_step").get<std::int64_t>();
+  best_mean_ = state.at("best_mean").get<double>();
+  best_step_ = state.at("best_step").get<std::int64_t>();
+  solved_ = state.at("solved").get<bool>();
+  solved_step_ = state.at("solved_step").get<std::int64_t>();
+}
+
+}  // namespace rl

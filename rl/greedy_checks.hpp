@@ -1,0 +1,67 @@
+#pragma once
+// Greedy checks during training: early stopping and keeping the best policy.
+//
+// Value-based and policy-gradient agents alike can learn a solving policy and
+// then lose it to later updates. A greedy check plays a few episodes with the
+// current greedy policy (side by side, one batched forward pass per step, see
+// evaluate_batched) whenever a training episode suggests the policy may be good.
+// The caller keeps a snapshot of the parameters whenever record() says a check is
+// the best so far, and stops training once one passes.
+
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "rl/evaluation.hpp"
+
+namespace rl {
+
+class Config;
+
+struct GreedyCheckConfig {
+  int episodes = 0;             ///< greedy episodes per check; 0 = no checks
+  double solved_return = 475;   ///< a check passes when every one of its episodes reaches this
+  std::int64_t min_gap = 1000;  ///< env steps from one check to the next, at least
+
+  void bind(Config& config, const std::string& prefix = "check.");
+  void validate() const;
+};
+
+class GreedyChecks {
+ public:
+  explicit GreedyChecks(GreedyCheckConfig config) : config_(config) {}
+
+  bool enabled() const { return config_.episodes > 0; }
+  const GreedyCheckConfig& config() const { return config_; }
+  /// Whether to check now, after a training episode that returned `training_return`
+  /// (exploration included) ended at `env_steps`: it reached solved_return and the
+  /// last check is at least min_gap steps ago.
+  bool due(double training_return, std::int64_t env_steps) const;
+  /// The seed of the next check's first episode: each check plays fresh episodes.
+  std::uint64_t next_seed(std::uint64_t run_seed) const;
+  /// Records a check; returns whether it is the best so far (highest mean return;
+  /// ties go to the later one), whose parameters the caller should keep.
+  bool record(const Evaluation& check, std::int64_t env_steps);
+
+  bool solved() const { return solved_; }
+  int count() const { return count_; }
+  bool any() const { return count_ > 0; }
+  double best_mean() const { return best_mean_; }
+  std::int64_t best_step() const { return best_step_; }
+  /// Env steps at the first check that passed; -1 if none has.
+  std::int64_t solved_step() const { return solved_step_; }
+
+  nlohmann::json to_json() const;
+  void load_json(const nlohmann::json& state);
+
+ private:
+  GreedyCheckConfig config_;
+  int count_ = 0;
+  std::int64_t last_step_ = -1;
+  double best_mean_ = 0.0;
+  std::int64_t best_step_ = -1;
+  bool solved_ = false;
+  std::int64_t solved_step_ = -1;
+};
+
+}  // namespace rl
