@@ -3,10 +3,12 @@ add_library(rl_envs
   cart_pole_registration.cpp
   frozen_lake.cpp
   frozen_lake_registration.cpp
+  lunar_lander.cpp
+  lunar_lander_registration.cpp
   registry.cpp
 )
 add_library(rl::envs ALIAS rl_envs)
 set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)
 # Envs are plain C++: they see only the torch-free core.
-target_link_libraries(rl_envs PUBLIC rl::core)
+target_link_libraries(rl_envs PUBLIC rl::core PRIVATE box2d::box2d)
 rl_target_warnings(rl_envs)

@@ -16,6 +16,7 @@ const std::vector<EnvSpec>& all_specs() {
     std::vector<EnvSpec> list;
     register_frozen_lake(list);
     register_cart_pole(list);
+    register_lunar_lander(list);
     std::sort(list.begin(), list.end(),
               [](const EnvSpec& a, const EnvSpec& b) { return a.id < b.id; });
     return list;
