@@ -1,6 +1,9 @@
 add_library(rl_agents
+  actor_critic.cpp
   dqn.cpp
   planning.cpp
+  policy_export.cpp
+  ppo.cpp
   q_network.cpp
   q_policy_export.cpp
   q_table_file.cpp

@@ -7,6 +7,7 @@ add_library(rl_core
   env.cpp
   env_checker.cpp
   files.cpp
+  gae.cpp
   greedy_checks.cpp
   parse.cpp
   plot.cpp

@@ -14,13 +14,21 @@ void GreedyCheckConfig::bind(Config& config, const std::string& prefix) {
   config.bind(prefix + "episodes", &episodes,
               "greedy episodes per check during training (0 = no checks)");
   config.bind(prefix + "solved_return", &solved_return,
-              "a check passes, and training stops, when every episode reaches this");
+              "a check passes, and training stops, when its episodes reach this");
   config.bind(prefix + "min_gap", &min_gap, "env steps from one check to the next, at least");
+  config.bind(prefix + "trigger_window", &trigger_window,
+              "training episodes whose mean must reach solved_return to trigger a check");
+  config.bind_choice(prefix + "criterion", &criterion, {"every", "mean"},
+                     "every episode, or their mean, must reach solved_return");
 }
 
 void GreedyCheckConfig::validate() const {
   if (episodes < 0) throw std::invalid_argument("check.episodes must be >= 0");
   if (min_gap < 0) throw std::invalid_argument("check.min_gap must be >= 0");
+  if (trigger_window < 1) throw std::invalid_argument("check.trigger_window must be >= 1");
+  if (criterion != "every" && criterion != "mean") {
+    throw std::invalid_argument("check.criterion must be every or mean");
+  }
 }
 
 bool GreedyChecks::due(double training_return, std::int64_t env_steps) const {
@@ -40,7 +48,7 @@ bool GreedyChecks::record(const Evaluation& check, std::int64_t env_steps) {
   const double worst = *std::min_element(check.returns.begin(), check.returns.end());
   ++count_;
   last_step_ = env_steps;
-  if (worst >= config_.solved_return) {
+  if ((config_.criterion == "mean" ? mean : worst) >= config_.solved_return) {
     solved_ = true;
     solved_step_ = env_steps;
   }

@@ -20,8 +20,14 @@ class Config;
 
 struct GreedyCheckConfig {
   int episodes = 0;             ///< greedy episodes per check; 0 = no checks
-  double solved_return = 475;   ///< a check passes when every one of its episodes reaches this
+  double solved_return = 475;   ///< the return a check's episodes must reach
   std::int64_t min_gap = 1000;  ///< env steps from one check to the next, at least
+  /// Training episodes whose mean return must reach solved_return to trigger a
+  /// check (1: any single episode).
+  int trigger_window = 1;
+  /// "every": a check passes when every episode reaches solved_return (for envs
+  /// with a ceiling, like CartPole); "mean": when their mean does (LunarLander).
+  std::string criterion = "every";
 
   void bind(Config& config, const std::string& prefix = "check.");
   void validate() const;
@@ -33,9 +39,9 @@ class GreedyChecks {
 
   bool enabled() const { return config_.episodes > 0; }
   const GreedyCheckConfig& config() const { return config_; }
-  /// Whether to check now, after a training episode that returned `training_return`
-  /// (exploration included) ended at `env_steps`: it reached solved_return and the
-  /// last check is at least min_gap steps ago.
+  /// Whether to check now, given the mean return of the last trigger_window
+  /// training episodes (exploration included) at `env_steps`: it reached
+  /// solved_return and the last check is at least min_gap steps ago.
   bool due(double training_return, std::int64_t env_steps) const;
   /// The seed of the next check's first episode: each check plays fresh episodes.
   std::uint64_t next_seed(std::uint64_t run_seed) const;

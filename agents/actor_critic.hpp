@@ -1,0 +1,65 @@
+#pragma once
+// The actor-critic networks of the policy-gradient family: separate MLPs for the
+// policy and the value (as Stable-Baselines3's and CleanRL's defaults), with a
+// categorical head for discrete actions or a diagonal Gaussian with a learned,
+// state-independent log standard deviation for continuous ones. Orthogonal
+// initialisation with gains sqrt(2) (hidden), 0.01 (policy head) and 1 (value
+// head), the choice of "The 37 Implementation Details of PPO" (Huang et al. 2022).
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+namespace rl {
+
+struct ActorCriticOptions {
+  int observation_size = 4;
+  int num_actions = 2;      ///< discrete: actions; continuous: action dimensions
+  bool continuous = false;  ///< Gaussian head instead of categorical
+  std::vector<int> hidden = {64, 64};
+  std::string activation = "tanh";  ///< tanh | relu
+  double log_std_init = 0.0;        ///< continuous: initial log standard deviation
+};
+
+/// What the policy says about a batch of (observation, action) pairs.
+struct PolicyEvaluation {
+  torch::Tensor log_prob;  ///< [B]
+  torch::Tensor entropy;   ///< [B]
+  torch::Tensor value;     ///< [B]
+};
+
+class ActorCriticImpl : public torch::nn::Module {
+ public:
+  explicit ActorCriticImpl(ActorCriticOptions options);
+
+  /// V(s): [B, obs] -> [B].
+  torch::Tensor value(const torch::Tensor& observations);
+  /// Discrete: logits [B, actions]; continuous: means [B, dims].
+  torch::Tensor policy_output(const torch::Tensor& observations);
+  /// Samples actions (discrete: int64 [B]; continuous: float [B, dims], not
+  /// clipped) with `generator`, and their log-probabilities [B].
+  std::pair<torch::Tensor, torch::Tensor> sample(const torch::Tensor& observations,
+                                                 at::Generator& generator);
+  /// The most likely action: argmax, or the Gaussian's mean.
+  torch::Tensor deterministic(const torch::Tensor& observations);
+  /// Log-probabilities, entropies and values for stored actions, with gradients.
+  PolicyEvaluation evaluate(const torch::Tensor& observations, const torch::Tensor& actions);
+
+  const ActorCriticOptions& options() const { return options_; }
+  std::vector<torch::nn::Linear> actor_layers() const { return actor_; }  ///< hidden..., head
+  std::vector<torch::nn::Linear> critic_layers() const { return critic_; }
+  torch::Tensor log_std() const { return log_std_; }  ///< continuous only
+
+ private:
+  torch::Tensor run(const std::vector<torch::nn::Linear>& layers, torch::Tensor x) const;
+  torch::Tensor log_prob_of(const torch::Tensor& output, const torch::Tensor& actions) const;
+
+  ActorCriticOptions options_;
+  std::vector<torch::nn::Linear> actor_;
+  std::vector<torch::nn::Linear> critic_;
+  torch::Tensor log_std_;
+};
+TORCH_MODULE(ActorCritic);
+
+}  // namespace rl

@@ -1,0 +1,30 @@
+#pragma once
+// An actor-critic's policy as a self-contained TorchScript module: `policy.pt`
+// holds copies of the actor's weights and the whole deterministic predict(), so
+// torch::jit::load in C++ and torch.jit.load in Python run it unchanged:
+//   discrete:   forward(obs: Tensor[B, obs_size]) -> Tensor[B] (int64, argmax)
+//   continuous: forward(obs: Tensor[B, obs_size]) -> Tensor[B, dims] (the
+//               Gaussian's mean, clipped to the action Box)
+//   both:       value(obs) -> Tensor[B], the critic's estimate
+// Observations of any dtype are converted to float32 inside; a single
+// observation [obs_size] is treated as a batch of one.
+
+#include <torch/script.h>
+
+#include <Eigen/Core>
+#include <filesystem>
+
+#include "agents/actor_critic.hpp"
+
+namespace rl {
+
+/// `low` and `high` bound continuous actions (ignored for discrete ones).
+torch::jit::Module export_actor_critic_policy(const ActorCritic& network,
+                                              const Eigen::VectorXf& low = {},
+                                              const Eigen::VectorXf& high = {});
+
+/// export_actor_critic_policy, saved atomically to `path`.
+void save_actor_critic_policy(const ActorCritic& network, const std::filesystem::path& path,
+                              const Eigen::VectorXf& low = {}, const Eigen::VectorXf& high = {});
+
+}  // namespace rl

@@ -1,0 +1,338 @@
+#include "agents/ppo.hpp"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "rl/config.hpp"
+#include "rl/gae.hpp"
+#include "rl/random.hpp"
+
+namespace rl {
+
+void PpoConfig::validate() const {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("ppo: " + what); };
+  if (hidden.empty()) fail("hidden needs at least one layer");
+  if (activation != "tanh" && activation != "relu") fail("activation must be tanh or relu");
+  if (n_steps < 1) fail(fmt::format("n_steps must be at least 1, got {}", n_steps));
+  if (total_steps < 1) fail(fmt::format("total_steps must be at least 1, got {}", total_steps));
+  if (!(gamma >= 0 && gamma <= 1)) fail(fmt::format("gamma must be in [0, 1], got {}", gamma));
+  if (!(gae_lambda >= 0 && gae_lambda <= 1)) {
+    fail(fmt::format("gae_lambda must be in [0, 1], got {}", gae_lambda));
+  }
+  if (!(learning_rate > 0)) fail(fmt::format("learning_rate must be > 0, got {}", learning_rate));
+  if (!(learning_rate_end >= 0)) fail("learning_rate_end must be >= 0");
+  if (optimizer != "adam" && optimizer != "rmsprop") fail("optimizer must be adam or rmsprop");
+  if (n_epochs < 1) fail(fmt::format("n_epochs must be at least 1, got {}", n_epochs));
+  if (batch_size < 1) fail(fmt::format("batch_size must be at least 1, got {}", batch_size));
+  if (!(clip_range >= 0) || !(clip_range_vf >= 0)) fail("clip ranges must be >= 0");
+  if (!(max_grad_norm >= 0)) fail("max_grad_norm must be >= 0");
+  if (!(target_kl >= 0)) fail("target_kl must be >= 0");
+}
+
+void PpoConfig::bind(Config& config, const std::string& p) {
+  config.bind(p + "hidden", &hidden, "actor and critic layer widths, e.g. 64,64");
+  config.bind_choice(p + "activation", &activation, {"tanh", "relu"}, "hidden activation");
+  config.bind(p + "log_std_init", &log_std_init, "Gaussian policy: initial log std");
+  config.bind(p + "n_steps", &n_steps, "env steps per env in a rollout");
+  config.bind(p + "total_steps", &total_steps, "env steps of training, over all envs");
+  config.bind(p + "gamma", &gamma, "discount factor");
+  config.bind(p + "gae_lambda", &gae_lambda, "GAE lambda");
+  config.bind(p + "learning_rate", &learning_rate, "step size at the start");
+  config.bind(p + "learning_rate_end", &learning_rate_end, "step size at total_steps (linear)");
+  config.bind_choice(p + "optimizer", &optimizer, {"adam", "rmsprop"}, "optimizer");
+  config.bind(p + "n_epochs", &n_epochs, "passes over each rollout");
+  config.bind(p + "batch_size", &batch_size, "minibatch size");
+  config.bind(p + "clip_range", &clip_range, "surrogate clipping (0 = none)");
+  config.bind(p + "clip_range_vf", &clip_range_vf, "value clipping (0 = off)");
+  config.bind(p + "ent_coef", &ent_coef, "entropy bonus weight");
+  config.bind(p + "vf_coef", &vf_coef, "value loss weight");
+  config.bind(p + "max_grad_norm", &max_grad_norm, "gradient clipping (0 = off)");
+  config.bind(p + "normalize_advantage", &normalize_advantage,
+              "normalise advantages per minibatch");
+  config.bind(p + "target_kl", &target_kl, "stop the epochs past 1.5 x this KL (0 = off)");
+}
+
+Ppo::Ppo(int observation_size, const Space& action_space, PpoConfig config, std::uint64_t seed)
+    : config_((config.validate(), std::move(config))),
+      observation_size_(observation_size),
+      continuous_(std::holds_alternative<Box>(action_space)),
+      action_dims_(0),
+      generator_(at::make_generator<at::CPUGeneratorImpl>(derive_seed(seed, "ppo"))) {
+  if (const auto* discrete = std::get_if<Discrete>(&action_space)) {
+    action_dims_ = discrete->n;
+  } else {
+    const Box& box = std::get<Box>(action_space);
+    action_dims_ = box.size();
+    action_low_ = box.low;
+    action_high_ = box.high;
+  }
+  {
+    // The initial weights come from torch's global generator: seed it here so
+    // that the network is a function of the seed.
+    torch::manual_seed(derive_seed(seed, "ppo_network"));
+    network_ = make_network();
+  }
+  flat_.emplace(*network_);
+  const std::vector<torch::Tensor> parameters{flat_->values()};
+  if (config_.optimizer == "adam") {
+    optimizer_ = std::make_unique<torch::optim::Adam>(
+        parameters, torch::optim::AdamOptions(config_.learning_rate).eps(1e-5));
+  } else {
+    optimizer_ = std::make_unique<torch::optim::RMSprop>(
+        parameters, torch::optim::RMSpropOptions(config_.learning_rate).alpha(0.99).eps(1e-5));
+  }
+}
+
+ActorCritic Ppo::make_network() const {
+  ActorCriticOptions options;
+  options.observation_size = observation_size_;
+  options.num_actions = action_dims_;
+  options.continuous = continuous_;
+  options.hidden = config_.hidden;
+  options.activation = config_.activation;
+  options.log_std_init = config_.log_std_init;
+  return ActorCritic(options);
+}
+
+namespace {
+
+torch::Tensor observations_of(
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& obs) {
+  return torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()});
+}
+
+// The policy's actions as the env takes them.
+template <class Act>
+std::vector<Act> env_actions(const torch::Tensor& actions, const Eigen::VectorXf& low,
+                             const Eigen::VectorXf& high);
+
+template <>
+std::vector<int> env_actions<int>(const torch::Tensor& actions, const Eigen::VectorXf&,
+                                  const Eigen::VectorXf&) {
+  const auto* data = actions.data_ptr<std::int64_t>();
+  return std::vector<int>(data, data + actions.size(0));
+}
+
+template <>
+std::vector<Eigen::VectorXf> env_actions<Eigen::VectorXf>(const torch::Tensor& actions,
+                                                          const Eigen::VectorXf& low,
+                                                          const Eigen::VectorXf& high) {
+  const auto rows = actions.size(0), dims = actions.size(1);
+  const float* data = actions.data_ptr<float>();
+  std::vector<Eigen::VectorXf> result(static_cast<std::size_t>(rows));
+  for (std::int64_t i = 0; i < rows; ++i) {
+    result[static_cast<std::size_t>(i)] =
+        Eigen::Map<const Eigen::VectorXf>(data + i * dims, dims).cwiseMax(low).cwiseMin(high);
+  }
+  return result;
+}
+
+}  // namespace
+
+template <class Act>
+void Ppo::begin(VectorEnv<Act>& env, std::uint64_t seed) {
+  if (env.mode() != AutoReset::kSameStep) {
+    throw std::invalid_argument(
+        "Ppo: the vector env must use AutoReset::kSameStep (truncated episodes are "
+        "bootstrapped from their final observation)");
+  }
+  if (env.observation_size() != observation_size_) {
+    throw std::invalid_argument(fmt::format("Ppo: env observations have {} values, the agent {}",
+                                            env.observation_size(), observation_size_));
+  }
+  num_envs_ = env.num_envs();
+  const std::int64_t rows = static_cast<std::int64_t>(config_.n_steps) * num_envs_;
+  observations_ = torch::zeros({rows, observation_size_});
+  actions_ = continuous_ ? torch::zeros({rows, action_dims_}) : torch::zeros({rows}, torch::kLong);
+  for (torch::Tensor* t :
+       {&log_probs_, &values_, &rewards_, &next_values_, &advantages_, &returns_}) {
+    *t = torch::zeros({rows});
+  }
+  terminated_.assign(static_cast<std::size_t>(rows), 0);
+  truncated_.assign(static_cast<std::size_t>(rows), 0);
+  env.reset(seed);
+  torch::NoGradGuard no_grad;
+  current_values_ = network_->value(observations_of(env.observations()));
+}
+
+template <class Act>
+void Ppo::collect(VectorEnv<Act>& env) {
+  if (num_envs_ == 0) throw std::logic_error("Ppo::collect before begin()");
+  if (env.num_envs() != num_envs_) throw std::invalid_argument("Ppo: a different vector env");
+  torch::NoGradGuard no_grad;
+  finished_.clear();
+  const int n = num_envs_;
+  for (int t = 0; t < config_.n_steps; ++t) {
+    const std::int64_t row = static_cast<std::int64_t>(t) * n;
+    const auto observations = observations_of(env.observations());
+    observations_.narrow(0, row, n).copy_(observations);
+    const auto [actions, log_probs] = network_->sample(observations, generator_);
+    actions_.narrow(0, row, n).copy_(actions);
+    log_probs_.narrow(0, row, n).copy_(log_probs);
+    values_.narrow(0, row, n).copy_(current_values_);
+
+    env.step(env_actions<Act>(actions, action_low_, action_high_));
+    env_steps_ += n;
+    rewards_.narrow(0, row, n).copy_(
+        torch::from_blob(const_cast<float*>(env.rewards().data()), {n}));
+    // The next step's values, and the values of the states this step reached:
+    // the same except where an episode ended, whose final observation (kept by
+    // kSameStep) is valued when it was cut by the time limit.
+    current_values_ = network_->value(observations_of(env.observations()));
+    auto next_values = next_values_.narrow(0, row, n);
+    next_values.copy_(current_values_);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(row + i);
+      terminated_[k] = env.terminated(i);
+      truncated_[k] = env.truncated(i);
+      if (env.truncated(i) && !env.terminated(i)) {
+        const auto final_obs = observations_of(env.final_observations()).narrow(0, i, 1);
+        next_values[i] = network_->value(final_obs)[0];
+      }
+    }
+    for (const auto& episode : env.finished_episodes()) finished_.push_back(episode);
+  }
+}
+
+RolloutBatch Ppo::minibatch(const torch::Tensor& indices) const {
+  return {observations_.index_select(0, indices), actions_.index_select(0, indices),
+          log_probs_.index_select(0, indices),    values_.index_select(0, indices),
+          advantages_.index_select(0, indices),   returns_.index_select(0, indices)};
+}
+
+torch::Tensor Ppo::compute_loss(const RolloutBatch& batch, PpoStats& stats) {
+  const auto evaluation = network_->evaluate(batch.observations, batch.actions);
+  auto advantages = batch.advantages;
+  if (config_.normalize_advantage && advantages.size(0) > 1) {
+    advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
+  }
+  const auto log_ratio = evaluation.log_prob - batch.log_probs;
+  const auto ratio = torch::exp(log_ratio);
+  torch::Tensor policy_loss;
+  if (config_.clip_range > 0) {
+    const auto clipped = torch::clamp(ratio, 1.0 - config_.clip_range, 1.0 + config_.clip_range);
+    policy_loss = -torch::min(advantages * ratio, advantages * clipped).mean();
+  } else {
+    policy_loss = -(advantages * ratio).mean();
+  }
+  auto predicted = evaluation.value;
+  if (config_.clip_range_vf > 0) {
+    predicted = batch.values + torch::clamp(predicted - batch.values, -config_.clip_range_vf,
+                                            config_.clip_range_vf);
+  }
+  const auto value_loss = torch::mse_loss(predicted, batch.returns);
+  const auto entropy = evaluation.entropy.mean();
+  {
+    torch::NoGradGuard no_grad;
+    stats.policy_loss = policy_loss.item<double>();
+    stats.value_loss = value_loss.item<double>();
+    stats.entropy = entropy.item<double>();
+    stats.approx_kl = ((ratio - 1) - log_ratio).mean().item<double>();
+    stats.clip_fraction =
+        config_.clip_range > 0
+            ? ((ratio - 1).abs() > config_.clip_range).to(torch::kFloat32).mean().item<double>()
+            : 0.0;
+  }
+  return policy_loss + config_.vf_coef * value_loss - config_.ent_coef * entropy;
+}
+
+void Ppo::set_learning_rate(double lr) {
+  for (auto& group : optimizer_->param_groups()) {
+    if (config_.optimizer == "adam") {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    } else {
+      static_cast<torch::optim::RMSpropOptions&>(group.options()).lr(lr);
+    }
+  }
+}
+
+void Ppo::gradient_step(const torch::Tensor& loss) {
+  optimizer_->zero_grad();
+  loss.backward();
+  if (config_.max_grad_norm > 0) {
+    torch::NoGradGuard no_grad;
+    const double norm = flat_->gradients().norm().item<double>();
+    if (norm > config_.max_grad_norm)
+      flat_->gradients().mul_(config_.max_grad_norm / (norm + 1e-6));
+  }
+  optimizer_->step();
+  ++updates_;
+}
+
+void Ppo::learn() {
+  if (num_envs_ == 0) throw std::logic_error("Ppo::learn before collect()");
+  const std::int64_t rows = static_cast<std::int64_t>(config_.n_steps) * num_envs_;
+  RolloutSignals signals{config_.n_steps,
+                         num_envs_,
+                         rewards_.data_ptr<float>(),
+                         values_.data_ptr<float>(),
+                         next_values_.data_ptr<float>(),
+                         terminated_.data(),
+                         truncated_.data()};
+  compute_gae(signals, config_.gamma, config_.gae_lambda, advantages_.data_ptr<float>(),
+              returns_.data_ptr<float>());
+
+  const double progress = std::min(1.0, static_cast<double>(env_steps_) / config_.total_steps);
+  const double lr =
+      config_.learning_rate + (config_.learning_rate_end - config_.learning_rate) * progress;
+  set_learning_rate(lr);
+
+  PpoStats sums, batch_stats;
+  int batches = 0, epochs = 0;
+  bool kl_stop = false;
+  for (int epoch = 0; epoch < config_.n_epochs && !kl_stop; ++epoch) {
+    const auto order = torch::randperm(rows, generator_, torch::kLong);
+    for (std::int64_t start = 0; start < rows; start += config_.batch_size) {
+      const auto indices =
+          order.narrow(0, start, std::min<std::int64_t>(config_.batch_size, rows - start));
+      const auto loss = compute_loss(minibatch(indices), batch_stats);
+      if (config_.target_kl > 0 && batch_stats.approx_kl > 1.5 * config_.target_kl) {
+        kl_stop = true;  // this minibatch's step is not taken
+        break;
+      }
+      gradient_step(loss);
+      sums.policy_loss += batch_stats.policy_loss;
+      sums.value_loss += batch_stats.value_loss;
+      sums.entropy += batch_stats.entropy;
+      sums.approx_kl += batch_stats.approx_kl;
+      sums.clip_fraction += batch_stats.clip_fraction;
+      ++batches;
+    }
+    ++epochs;
+  }
+  const double count = std::max(batches, 1);
+  stats_ = {sums.policy_loss / count,
+            sums.value_loss / count,
+            sums.entropy / count,
+            sums.approx_kl / count,
+            sums.clip_fraction / count,
+            0.0,
+            lr,
+            epochs};
+  const double returns_var = returns_.var().item<double>();
+  stats_.explained_variance =
+      returns_var > 0 ? 1.0 - (returns_ - values_).var().item<double>() / returns_var : 0.0;
+}
+
+torch::Tensor Ppo::act_deterministic(const torch::Tensor& observations) {
+  return network_->deterministic(observations);
+}
+
+void Ppo::restore_parameters(const torch::Tensor& snapshot) {
+  const auto& values = flat_->values();
+  if (!snapshot.defined() || snapshot.sizes() != values.sizes()) {
+    throw std::invalid_argument("Ppo::restore_parameters: the snapshot does not fit the network");
+  }
+  torch::NoGradGuard no_grad;
+  values.copy_(snapshot);
+}
+
+template void Ppo::begin<int>(VectorEnv<int>&, std::uint64_t);
+template void Ppo::begin<Eigen::VectorXf>(VectorEnv<Eigen::VectorXf>&, std::uint64_t);
+template void Ppo::collect<int>(VectorEnv<int>&);
+template void Ppo::collect<Eigen::VectorXf>(VectorEnv<Eigen::VectorXf>&);
+
+}  // namespace rl

@@ -1,0 +1,147 @@
+#pragma once
+// Proximal Policy Optimization (Schulman et al., "Proximal Policy Optimization
+// Algorithms", 2017) with the details that make it work ("The 37 Implementation
+// Details of PPO", Huang et al. 2022): GAE(lambda), advantage normalisation per
+// minibatch, clipped surrogate, optional value clipping, entropy bonus, global
+// gradient-norm clipping, linear learning-rate annealing, Adam with eps 1e-5,
+// and an early stop of the epochs when the approximate KL passes 1.5 * target_kl
+// (Stable-Baselines3's rule).
+//
+// The loop belongs to the caller:
+//
+//   Ppo agent(obs_size, env.single_action_space(), config, seed);
+//   agent.begin(env, seed);
+//   while (agent.env_steps() < total) { agent.collect(env); agent.learn(); }
+//
+// Works on VectorEnv<int> (Discrete actions, categorical policy) and
+// VectorEnv<Eigen::VectorXf> (Box actions, Gaussian policy; samples are clipped
+// to the Box when sent to the env and stored unclipped). The vector env must use
+// AutoReset::kSameStep so that a truncated episode's final observation can be
+// valued for bootstrapping.
+//
+// Hooks for subclasses: make_network(), compute_loss() (A2C overrides it),
+// learn().
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agents/actor_critic.hpp"
+#include "rl/flat_parameters.hpp"
+#include "rl/spaces.hpp"
+#include "rl/vector_env.hpp"
+
+namespace rl {
+
+class Config;
+
+struct PpoConfig {
+  std::vector<int> hidden = {64, 64};  ///< widths of the actor's and the critic's layers
+  std::string activation = "tanh";     ///< tanh | relu
+  double log_std_init = 0.0;           ///< Gaussian policies: initial log std
+  int n_steps = 128;                   ///< env steps per env in one rollout
+  std::int64_t total_steps = 100000;   ///< the run's length (for annealing)
+  double gamma = 0.99;
+  double gae_lambda = 0.95;
+  double learning_rate = 3e-4;      ///< at the start
+  double learning_rate_end = 0.0;   ///< ...annealed linearly to this by total_steps
+  std::string optimizer = "adam";   ///< adam | rmsprop
+  int n_epochs = 4;                 ///< passes over each rollout
+  int batch_size = 64;              ///< minibatch size (transitions)
+  double clip_range = 0.2;          ///< surrogate clipping; 0 = none (plain policy gradient)
+  double clip_range_vf = 0.0;       ///< value clipping around the old values; 0 = off
+  double ent_coef = 0.0;            ///< entropy bonus
+  double vf_coef = 0.5;             ///< value-loss weight
+  double max_grad_norm = 0.5;       ///< global gradient-norm clip; 0 = off
+  bool normalize_advantage = true;  ///< per minibatch
+  double target_kl = 0.0;           ///< stop the epochs past 1.5 * this; 0 = off
+
+  void validate() const;
+  void bind(Config& config, const std::string& prefix = "");
+};
+
+/// One minibatch of a rollout.
+struct RolloutBatch {
+  torch::Tensor observations;  ///< [B, obs]
+  torch::Tensor actions;       ///< [B] int64 or [B, dims]
+  torch::Tensor log_probs;     ///< [B] under the policy that collected them
+  torch::Tensor values;        ///< [B] V(s) when collected
+  torch::Tensor advantages;    ///< [B]
+  torch::Tensor returns;       ///< [B] value targets
+};
+
+/// What one learn() did, for logs.
+struct PpoStats {
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  double explained_variance = 0, learning_rate = 0;
+  int epochs = 0;  ///< epochs run (fewer than n_epochs after a KL stop)
+};
+
+class Ppo {
+ public:
+  Ppo(int observation_size, const Space& action_space, PpoConfig config, std::uint64_t seed);
+  virtual ~Ppo() = default;
+  Ppo(const Ppo&) = delete;
+  Ppo& operator=(const Ppo&) = delete;
+
+  /// Resets `env` with `seed` and values its first observations.
+  template <class Act>
+  void begin(VectorEnv<Act>& env, std::uint64_t seed);
+  /// Steps `env` n_steps times with the current policy, filling the rollout;
+  /// the episodes that ended are in finished_episodes() until the next call.
+  template <class Act>
+  void collect(VectorEnv<Act>& env);
+
+  // --- hooks -------------------------------------------------------------------
+  virtual ActorCritic make_network() const;
+  /// The loss on one minibatch (PPO's clipped objective); fills `stats`.
+  virtual torch::Tensor compute_loss(const RolloutBatch& batch, PpoStats& stats);
+  /// GAE over the rollout, then the epochs of minibatch updates.
+  virtual void learn();
+
+  /// Deterministic actions (argmax, or the Gaussian mean) for [B, obs].
+  torch::Tensor act_deterministic(const torch::Tensor& observations);
+  /// A copy of all parameters and putting one back (best-policy keeping).
+  torch::Tensor parameters_snapshot() const { return flat_->values().detach().clone(); }
+  void restore_parameters(const torch::Tensor& snapshot);
+
+  ActorCritic network() const { return network_; }
+  const PpoConfig& config() const { return config_; }
+  const PpoStats& last_stats() const { return stats_; }
+  const std::vector<EpisodeRecord>& finished_episodes() const { return finished_; }
+  std::int64_t env_steps() const { return env_steps_; }
+  std::int64_t updates() const { return updates_; }
+  bool continuous() const { return continuous_; }
+
+ protected:
+  /// Adam or RMSprop over the flat parameters, at `lr`.
+  void set_learning_rate(double lr);
+  void gradient_step(const torch::Tensor& loss);
+  RolloutBatch minibatch(const torch::Tensor& indices) const;
+
+  PpoConfig config_;
+  int observation_size_;
+  bool continuous_;
+  int action_dims_;  ///< discrete: number of actions; continuous: dimensions
+  Eigen::VectorXf action_low_, action_high_;
+  at::Generator generator_;
+  ActorCritic network_{nullptr};
+  std::optional<FlatParameters> flat_;
+  std::unique_ptr<torch::optim::Optimizer> optimizer_;
+  int num_envs_ = 0;
+
+  // The rollout, step-major (row t * num_envs + i).
+  torch::Tensor observations_, actions_, log_probs_, values_, rewards_, next_values_;
+  std::vector<std::uint8_t> terminated_, truncated_;
+  torch::Tensor advantages_, returns_;
+  torch::Tensor current_values_;  ///< V of the envs' current observations
+  std::vector<EpisodeRecord> finished_;
+  std::int64_t env_steps_ = 0;
+  std::int64_t updates_ = 0;
+  PpoStats stats_;
+};
+
+}  // namespace rl

@@ -1,0 +1,29 @@
+# PPO for CartPole-v1, after the RL Zoo's settings for this task: 8 envs x 32
+# steps per rollout, 20 epochs over it as one minibatch of 256, learning rate
+# 1e-3 annealed to 0, gamma 0.98, GAE lambda 0.8, no entropy bonus. Greedy checks
+# as for DQN: training stops once 20 deterministic episodes all reach 475.
+env: CartPole-v1
+algo: ppo
+num_envs: 8
+hidden: [64, 64]
+activation: tanh
+n_steps: 32
+total_steps: 100000
+gamma: 0.98
+gae_lambda: 0.8
+learning_rate: 0.001
+learning_rate_end: 0.0
+n_epochs: 20
+batch_size: 256
+clip_range: 0.2
+ent_coef: 0.0
+vf_coef: 0.5
+max_grad_norm: 0.5
+eval_episodes: 100
+threads: 1
+check:
+  episodes: 20
+  solved_return: 475
+  criterion: every
+  trigger_window: 1
+  min_gap: 2000

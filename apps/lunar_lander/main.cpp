@@ -1,0 +1,242 @@
+// lunar_lander: exercise 3, the policy-gradient family on LunarLander-v3 (and on
+// any registered env with Box observations: CartPole-v1, LunarLander-v3 with
+// continuous=true).
+//
+// Trains PPO on a vector of envs, evaluates the deterministic policy over 100
+// episodes through the saved TorchScript file, and writes into the run folder:
+// config.yaml, progress.csv, tensorboard/, returns.png, policy.pt (forward(obs)
+// -> actions, value(obs)) and summary.json.
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "agents/policy_export.hpp"
+#include "agents/ppo.hpp"
+#include "agents/torch_runtime.hpp"
+#include "apps/common/app.hpp"
+#include "envs/registry.hpp"
+#include "rl/csv_log.hpp"
+#include "rl/evaluation.hpp"
+#include "rl/files.hpp"
+#include "rl/greedy_checks.hpp"
+#include "rl/plot.hpp"
+#include "rl/progress.hpp"
+#include "rl/stats.hpp"
+#include "rl/tensorboard.hpp"
+
+namespace rl::app {
+namespace {
+
+struct PolicyGradientRunConfig {
+  std::string env = "LunarLander-v3";
+  Kwargs env_kwargs;
+  std::string algo = "ppo";
+  int num_envs = 16;
+  PpoConfig agent;
+  int eval_episodes = 100;
+  int threads = 1;
+  /// Greedy checks (off unless check.episodes > 0): stop at the first check that
+  /// passes, otherwise ship the best-checked policy.
+  GreedyCheckConfig check;
+
+  void bind(Config& binder) {
+    binder.bind("env", &env, "environment ID");
+    binder.bind("env_kwargs", &env_kwargs, "environment keywords");
+    binder.bind_choice("algo", &algo, {"ppo"}, "the algorithm");
+    binder.bind("num_envs", &num_envs, "envs stepped together");
+    agent.bind(binder);
+    binder.bind("eval_episodes", &eval_episodes, "deterministic evaluation episodes");
+    binder.bind("threads", &threads, "LibTorch threads");
+    check.bind(binder);
+  }
+  void validate() const {
+    if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
+    if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
+    agent.validate();
+    check.validate();
+  }
+};
+
+/// The policy file's actions as the env takes them.
+template <class Act>
+Act to_action(const torch::Tensor& output);
+template <>
+int to_action<int>(const torch::Tensor& output) {
+  return static_cast<int>(output.item<std::int64_t>());
+}
+template <>
+Eigen::VectorXf to_action<Eigen::VectorXf>(const torch::Tensor& output) {
+  const auto flat = output.contiguous().to(torch::kFloat32).view({-1});
+  return Eigen::Map<const Eigen::VectorXf>(flat.data_ptr<float>(), flat.numel());
+}
+
+template <class Act>
+std::vector<Act> to_actions(const torch::Tensor& output) {
+  std::vector<Act> actions;
+  for (std::int64_t i = 0; i < output.size(0); ++i) actions.push_back(to_action<Act>(output[i]));
+  return actions;
+}
+
+template <class Act>
+int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& options,
+                       const std::filesystem::path& run_dir) {
+  auto env =
+      make_vector_env<Act>(config.env, config.env_kwargs, config.num_envs, AutoReset::kSameStep);
+  auto eval_env = make_env<Eigen::VectorXf, Act>(config.env, config.env_kwargs);
+  const int obs_size = env.observation_size();
+  const Space& action_space = env.single_action_space();
+  Ppo agent(obs_size, action_space, config.agent, options.seed);
+  Eigen::VectorXf low, high;
+  if (const auto* box = std::get_if<Box>(&action_space)) low = box->low, high = box->high;
+
+  CsvLog progress(run_dir / "progress.csv",
+                  {"env_steps", "episodes", "mean_return_100", "policy_loss", "value_loss",
+                   "entropy", "approx_kl", "clip_fraction", "explained_variance", "seconds"});
+  TensorBoardWriter tensorboard(run_dir / "tensorboard");
+  std::vector<double> episode_returns, episode_end_steps;
+  GreedyChecks checks(config.check);
+  torch::Tensor best_parameters;
+  std::optional<VectorEnv<Act>> check_env;
+  if (checks.enabled()) {
+    check_env.emplace(make_vector_env<Act>(config.env, config.env_kwargs, config.check.episodes,
+                                           AutoReset::kNextStep));
+  }
+  auto run_check = [&] {
+    const auto check =
+        evaluate_batched<Act>(*check_env, checks.next_seed(options.seed), [&](const auto& obs) {
+          return to_actions<Act>(agent.act_deterministic(
+              torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()})));
+        });
+    if (checks.record(check, agent.env_steps())) best_parameters = agent.parameters_snapshot();
+  };
+
+  ProgressLine line("lunar_lander", config.agent.total_steps, "steps");
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  agent.begin(env, derive_seed(options.seed, "env"));
+  while (agent.env_steps() < config.agent.total_steps && !checks.solved()) {
+    agent.collect(env);
+    for (const auto& episode : agent.finished_episodes()) {
+      episode_returns.push_back(episode.episode_return);
+      episode_end_steps.push_back(static_cast<double>(agent.env_steps()));
+      tensorboard.add_scalar("charts/episodic_return", episode.episode_return, agent.env_steps());
+    }
+    agent.learn();
+    const auto& s = agent.last_stats();
+    const double recent = trailing_mean(episode_returns, 100);
+    progress.add_row({double(agent.env_steps()), double(episode_returns.size()), recent,
+                      s.policy_loss, s.value_loss, s.entropy, s.approx_kl, s.clip_fraction,
+                      s.explained_variance, elapsed()});
+    tensorboard.add_scalar("losses/policy_loss", s.policy_loss, agent.env_steps());
+    tensorboard.add_scalar("losses/value_loss", s.value_loss, agent.env_steps());
+    tensorboard.add_scalar("losses/entropy", s.entropy, agent.env_steps());
+    tensorboard.add_scalar("losses/approx_kl", s.approx_kl, agent.env_steps());
+    line.update(agent.env_steps(), agent.env_steps(), recent);
+    const double trigger = trailing_mean(episode_returns, config.check.trigger_window);
+    if (static_cast<int>(episode_returns.size()) >= config.check.trigger_window &&
+        checks.due(trigger, agent.env_steps())) {
+      run_check();
+    }
+  }
+  if (checks.enabled() && !checks.solved()) {
+    run_check();  // the final policy against the best checked one
+    agent.restore_parameters(best_parameters);
+  }
+  const double train_seconds = elapsed();
+  line.finish(agent.env_steps(), trailing_mean(episode_returns, 100));
+  progress.flush();
+  tensorboard.flush();
+  save_actor_critic_policy(agent.network(), run_dir / "policy.pt", low, high);
+
+  // Deterministic evaluation through the saved file: what is shipped is measured.
+  auto policy = torch::jit::load((run_dir / "policy.pt").string());
+  const auto evaluation = evaluate<Eigen::VectorXf, Act>(
+      *eval_env, config.eval_episodes, derive_seed(options.seed, "evaluation"),
+      [&](const Eigen::VectorXf& obs) {
+        torch::NoGradGuard no_grad;
+        const auto input = torch::from_blob(const_cast<float*>(obs.data()), {1, obs_size});
+        return to_action<Act>(policy.forward({input}).toTensor()[0]);
+      });
+  const MeanStd eval_return = mean_std(evaluation.returns);
+
+  std::vector<double> moving;
+  double window_sum = 0.0;
+  for (std::size_t i = 0; i < episode_returns.size(); ++i) {
+    window_sum += episode_returns[i] - (i >= 100 ? episode_returns[i - 100] : 0.0);
+    moving.push_back(window_sum / static_cast<double>(std::min<std::size_t>(i + 1, 100)));
+  }
+  save_line_plot(run_dir / "returns.png",
+                 {fmt::format("{} {}, seed {}", config.env, config.algo, options.seed),
+                  "env steps",
+                  "episode return",
+                  {{"episode return", episode_end_steps, episode_returns, "b"},
+                   {"moving average (100 episodes)", episode_end_steps, moving, "r2"}}});
+  const nlohmann::json summary{
+      {"app", "lunar_lander"},
+      {"env", config.env},
+      {"env_kwargs", config.env_kwargs},
+      {"algo", config.algo},
+      {"seed", options.seed},
+      {"eval_mean_return", eval_return.mean},
+      {"eval_std_return", eval_return.std},
+      {"eval_episodes", config.eval_episodes},
+      {"env_steps", agent.env_steps()},
+      {"updates", agent.updates()},
+      {"train_seconds", train_seconds},
+      {"steps_per_s", train_seconds > 0 ? agent.env_steps() / train_seconds : 0.0},
+      {"threads", config.threads},
+      {"num_envs", config.num_envs},
+      {"episodes", episode_returns.size()},
+      {"train_mean_return_100", trailing_mean(episode_returns, 100)},
+      {"checks", checks.to_json()},
+  };
+  write_json_file(run_dir / "summary.json", summary);
+  std::printf("%s %s, seed %llu\n", config.env.c_str(), config.algo.c_str(),
+              static_cast<unsigned long long>(options.seed));
+  std::printf("  deterministic evaluation %.1f +- %.1f over %d episodes\n", eval_return.mean,
+              eval_return.std, config.eval_episodes);
+  std::printf("  trained %lld env steps (%lld updates) in %.2f s on %d thread(s)\n",
+              static_cast<long long>(agent.env_steps()), static_cast<long long>(agent.updates()),
+              train_seconds, config.threads);
+  std::printf("  results in %s\n", run_dir.c_str());
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App cli{"lunar_lander: PPO on LunarLander-v3 (or any Box-observation env)"};
+  CommonOptions options;
+  add_common_options(cli, options, /*with_env=*/true);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return cli.exit(error);
+  }
+  PolicyGradientRunConfig config;
+  Config binder("lunar_lander");
+  config.bind(binder);
+  load_config(binder, options.config, "ppo", options.sets);
+  if (!options.env.empty()) config.env = options.env;
+  for (const auto& [key, value] : parse_kwargs(options.kw)) config.env_kwargs[key] = value;
+  config.validate();
+  set_torch_threads(config.threads);
+  const auto run_dir = prepare_run_dir(options.out, "lunar_lander");
+  write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
+  const auto probe = make(config.env, config.env_kwargs);
+  if (std::holds_alternative<Box>(probe->action_space())) {
+    return train_and_evaluate<Eigen::VectorXf>(config, options, run_dir);
+  }
+  return train_and_evaluate<int>(config, options, run_dir);
+}
+
+}  // namespace
+}  // namespace rl::app
+
+int main(int argc, char** argv) {
+  return rl::app::guarded_main("lunar_lander", [&] { return rl::app::run(argc, argv); });
+}
