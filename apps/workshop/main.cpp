@@ -39,6 +39,7 @@ struct Entry {
 std::vector<Entry> exercises() {
   const std::string ex1 = "1. Tabular Q-learning on FrozenLake";
   const std::string ex2 = "2. DQN on CartPole";
+  const std::string ex3 = "3. Policy gradients on LunarLander";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
   const std::vector<std::string> dqn_plots{"returns.png", "loss.png"};
   return {
@@ -103,6 +104,26 @@ std::vector<Entry> exercises() {
        "",
        false,
        dqn_plots},
+      {ex3,
+       "lunar_lander_ppo",
+       "tuned PPO, LunarLander-v3, at most 1,000,000 steps",
+       "lunar_lander",
+       {},
+       "eval_mean_return",
+       200.0,
+       "",
+       false,
+       {"returns.png"}},
+      {ex3,
+       "cartpole_ppo",
+       "tuned PPO, CartPole-v1, at most 100,000 steps",
+       "lunar_lander",
+       {"--config", "ppo_cartpole"},
+       "eval_mean_return",
+       475.0,
+       "",
+       false,
+       {"returns.png"}},
   };
 }
 

@@ -47,6 +47,7 @@ json read_json(const fs::path& path) {
 const std::string kRlEnv = RL_ENV_BIN;
 const std::string kFrozenLake = FROZEN_LAKE_BIN;
 const std::string kCartPoleDqn = CARTPOLE_DQN_BIN;
+const std::string kLunarLander = LUNAR_LANDER_BIN;
 
 TEST(RlEnv, ListInfoAndErrors) {
   const auto list = run(kRlEnv + " list");
@@ -265,6 +266,48 @@ TEST(CartPoleDqnApp, BadPolicyFileIsAOneLineError) {
   const auto bad_key = run(kCartPoleDqn + " --set n_steps=3 --out " + dir.string());
   EXPECT_EQ(bad_key.status, 1);
   EXPECT_NE(bad_key.output.find("did you mean 'n_step'"), std::string::npos) << bad_key.output;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(LunarLanderApp, PpoOnCartPoleWritesTheContractFiles) {
+  const auto dir = scratch("ppo_cartpole");
+  const auto train = run(kLunarLander +
+                         " --config ppo_cartpole --set total_steps=2048 --set eval_episodes=3"
+                         " --seed 4 --out " +
+                         dir.string());
+  ASSERT_EQ(train.status, 0) << train.output;
+  for (const char* file :
+       {"config.yaml", "progress.csv", "summary.json", "returns.png", "policy.pt"}) {
+    EXPECT_TRUE(fs::exists(dir / file)) << file;
+  }
+  const auto summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["env"], "CartPole-v1");
+  EXPECT_EQ(summary["env_steps"], 2048);
+  EXPECT_EQ(summary["eval_episodes"], 3);
+}
+
+TEST(LunarLanderApp, ContinuousActionsRunThroughTheSavedPolicy) {
+  const auto dir = scratch("ppo_continuous");
+  const auto train = run(kLunarLander +
+                         " --kw continuous=true --set total_steps=1024 --set n_steps=64"
+                         " --set num_envs=4 --set eval_episodes=2 --out " +
+                         dir.string());
+  ASSERT_EQ(train.status, 0) << train.output;
+  const auto summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["env_kwargs"]["continuous"], "true");
+  EXPECT_TRUE(summary["eval_mean_return"].is_number());
+}
+
+TEST(LunarLanderApp, BadSettingsAreOneLineErrors) {
+  const auto bad = run(kLunarLander + " --set algo=dqn --out " + scratch("bad").string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("algo"), std::string::npos) << bad.output;
+  const auto gravity = run(kLunarLander + " --kw gravity=-20 --out " + scratch("bad2").string());
+  EXPECT_NE(gravity.status, 0);
+  EXPECT_NE(gravity.output.find("gravity"), std::string::npos) << gravity.output;
 }
 
 }  // namespace
