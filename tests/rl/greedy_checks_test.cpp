@@ -68,5 +68,15 @@ TEST(GreedyChecks, KeepsTheBestAndPassesOnlyWhenEveryEpisodeReachesTheBar) {
   EXPECT_THROW(checks.record(returns_of({}), 50), std::invalid_argument);
 }
 
+TEST(GreedyChecks, MeanCriterionPassesOnTheAverage) {
+  GreedyCheckConfig config{3, 200, 0};
+  config.criterion = "mean";
+  GreedyChecks checks(config);
+  checks.record(returns_of({150, 250, 260}), 10);
+  EXPECT_TRUE(checks.solved()) << "mean 220 reaches 200 though one episode does not";
+  config.criterion = "median";
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rl
