@@ -21,4 +21,15 @@ double trailing_mean(const std::vector<double>& values, std::size_t window) {
          static_cast<double>(count);
 }
 
+std::vector<double> moving_mean(const std::vector<double>& values, std::size_t window) {
+  std::vector<double> result;
+  result.reserve(values.size());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    sum += values[i] - (window > 0 && i >= window ? values[i - window] : 0.0);
+    result.push_back(sum / static_cast<double>(std::min(i + 1, window == 0 ? i + 1 : window)));
+  }
+  return result;
+}
+
 }  // namespace rl

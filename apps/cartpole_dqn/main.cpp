@@ -279,13 +279,7 @@ int run(int argc, char** argv) {
   if (!eval_only) {
     watch_for_trouble(diagnostics, agent, eval_return.mean, trailing_mean(episode_returns, 20),
                       max_return);
-    // Mean of the last (up to) 50 episodes at each episode, by a running window sum.
-    std::vector<double> moving;
-    double window_sum = 0.0;
-    for (std::size_t i = 0; i < episode_returns.size(); ++i) {
-      window_sum += episode_returns[i] - (i >= 50 ? episode_returns[i - 50] : 0.0);
-      moving.push_back(window_sum / static_cast<double>(std::min<std::size_t>(i + 1, 50)));
-    }
+    const auto moving = moving_mean(episode_returns, 50);
     save_line_plot(run_dir / "returns.png",
                    {fmt::format("{} DQN, seed {}", config.env, options.seed),
                     "env steps",

@@ -165,12 +165,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
       });
   const MeanStd eval_return = mean_std(evaluation.returns);
 
-  std::vector<double> moving;
-  double window_sum = 0.0;
-  for (std::size_t i = 0; i < episode_returns.size(); ++i) {
-    window_sum += episode_returns[i] - (i >= 100 ? episode_returns[i - 100] : 0.0);
-    moving.push_back(window_sum / static_cast<double>(std::min<std::size_t>(i + 1, 100)));
-  }
+  const auto moving = moving_mean(episode_returns, 100);
   save_line_plot(run_dir / "returns.png",
                  {fmt::format("{} {}, seed {}", config.env, config.algo, options.seed),
                   "env steps",
