@@ -124,17 +124,6 @@ std::vector<int> Dqn::greedy(const torch::Tensor& observations) {
   return std::vector<int>(data, data + best.size(0));
 }
 
-void Dqn::restore_parameters(const torch::Tensor& snapshot) {
-  const auto& values = online_flat_->values();
-  if (!snapshot.defined() || snapshot.sizes() != values.sizes()) {
-    throw std::invalid_argument("Dqn::restore_parameters: the snapshot has " +
-                                std::to_string(snapshot.defined() ? snapshot.numel() : 0) +
-                                " values, the network " + std::to_string(values.numel()));
-  }
-  torch::NoGradGuard no_grad;
-  values.copy_(snapshot);
-}
-
 std::vector<int> Dqn::explore(const torch::Tensor& observations) {
   const auto n = static_cast<int>(observations.size(0));
   const double eps = epsilon();

@@ -96,8 +96,8 @@ class Dqn {
 
   /// A copy of the online network's parameters (one flat tensor), and putting
   /// such a copy back: for keeping the best policy seen during training.
-  torch::Tensor parameters_snapshot() const { return online_flat_->values().detach().clone(); }
-  void restore_parameters(const torch::Tensor& snapshot);
+  torch::Tensor parameters_snapshot() const { return online_flat_->snapshot(); }
+  void restore_parameters(const torch::Tensor& snapshot) { online_flat_->restore(snapshot); }
 
   QNetwork online() const { return online_; }
   QNetwork target() const { return target_; }

@@ -104,24 +104,23 @@ torch::Tensor observations_of(
   return torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()});
 }
 
-// The policy's actions as the env takes them.
-template <class Act>
-std::vector<Act> env_actions(const torch::Tensor& actions, const Eigen::VectorXf& low,
-                             const Eigen::VectorXf& high);
+}  // namespace
 
 template <>
-std::vector<int> env_actions<int>(const torch::Tensor& actions, const Eigen::VectorXf&,
-                                  const Eigen::VectorXf&) {
-  const auto* data = actions.data_ptr<std::int64_t>();
-  return std::vector<int>(data, data + actions.size(0));
+std::vector<int> to_env_actions<int>(const torch::Tensor& actions, const Eigen::VectorXf&,
+                                     const Eigen::VectorXf&) {
+  const auto ints = actions.to(torch::kLong).contiguous();
+  const auto* data = ints.data_ptr<std::int64_t>();
+  return std::vector<int>(data, data + ints.size(0));
 }
 
 template <>
-std::vector<Eigen::VectorXf> env_actions<Eigen::VectorXf>(const torch::Tensor& actions,
-                                                          const Eigen::VectorXf& low,
-                                                          const Eigen::VectorXf& high) {
-  const auto rows = actions.size(0), dims = actions.size(1);
-  const float* data = actions.data_ptr<float>();
+std::vector<Eigen::VectorXf> to_env_actions<Eigen::VectorXf>(const torch::Tensor& actions,
+                                                             const Eigen::VectorXf& low,
+                                                             const Eigen::VectorXf& high) {
+  const auto floats = actions.to(torch::kFloat32).contiguous();
+  const auto rows = floats.size(0), dims = floats.size(1);
+  const float* data = floats.data_ptr<float>();
   std::vector<Eigen::VectorXf> result(static_cast<std::size_t>(rows));
   for (std::int64_t i = 0; i < rows; ++i) {
     result[static_cast<std::size_t>(i)] =
@@ -129,8 +128,6 @@ std::vector<Eigen::VectorXf> env_actions<Eigen::VectorXf>(const torch::Tensor& a
   }
   return result;
 }
-
-}  // namespace
 
 template <class Act>
 void Ppo::begin(VectorEnv<Act>& env, std::uint64_t seed) {
@@ -174,7 +171,7 @@ void Ppo::collect(VectorEnv<Act>& env) {
     log_probs_.narrow(0, row, n).copy_(log_probs);
     values_.narrow(0, row, n).copy_(current_values_);
 
-    env.step(env_actions<Act>(actions, action_low_, action_high_));
+    env.step(to_env_actions<Act>(actions, action_low_, action_high_));
     env_steps_ += n;
     rewards_.narrow(0, row, n).copy_(
         torch::from_blob(const_cast<float*>(env.rewards().data()), {n}));
@@ -319,15 +316,6 @@ void Ppo::learn() {
 
 torch::Tensor Ppo::act_deterministic(const torch::Tensor& observations) {
   return network_->deterministic(observations);
-}
-
-void Ppo::restore_parameters(const torch::Tensor& snapshot) {
-  const auto& values = flat_->values();
-  if (!snapshot.defined() || snapshot.sizes() != values.sizes()) {
-    throw std::invalid_argument("Ppo::restore_parameters: the snapshot does not fit the network");
-  }
-  torch::NoGradGuard no_grad;
-  values.copy_(snapshot);
 }
 
 template void Ppo::begin<int>(VectorEnv<int>&, std::uint64_t);

@@ -63,6 +63,19 @@ struct PpoConfig {
   void bind(Config& config, const std::string& prefix = "");
 };
 
+/// A batch of policy actions as a vector env takes them: [B] integers -> ints,
+/// or [B, dims] floats -> vectors clipped to the Box [low, high].
+template <class Act>
+std::vector<Act> to_env_actions(const torch::Tensor& actions, const Eigen::VectorXf& low,
+                                const Eigen::VectorXf& high);
+template <>
+std::vector<int> to_env_actions<int>(const torch::Tensor&, const Eigen::VectorXf&,
+                                     const Eigen::VectorXf&);
+template <>
+std::vector<Eigen::VectorXf> to_env_actions<Eigen::VectorXf>(const torch::Tensor&,
+                                                             const Eigen::VectorXf&,
+                                                             const Eigen::VectorXf&);
+
 /// One minibatch of a rollout.
 struct RolloutBatch {
   torch::Tensor observations;  ///< [B, obs]
@@ -105,8 +118,8 @@ class Ppo {
   /// Deterministic actions (argmax, or the Gaussian mean) for [B, obs].
   torch::Tensor act_deterministic(const torch::Tensor& observations);
   /// A copy of all parameters and putting one back (best-policy keeping).
-  torch::Tensor parameters_snapshot() const { return flat_->values().detach().clone(); }
-  void restore_parameters(const torch::Tensor& snapshot);
+  torch::Tensor parameters_snapshot() const { return flat_->snapshot(); }
+  void restore_parameters(const torch::Tensor& snapshot) { flat_->restore(snapshot); }
 
   ActorCritic network() const { return network_; }
   const PpoConfig& config() const { return config_; }

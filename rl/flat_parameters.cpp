@@ -1,6 +1,7 @@
 #include "rl/flat_parameters.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace rl {
 
@@ -31,6 +32,16 @@ FlatParameters::FlatParameters(torch::nn::Module& module) {
   }
   values_.requires_grad_(true);
   values_.mutable_grad() = gradients_;
+}
+
+void FlatParameters::restore(const torch::Tensor& snapshot) {
+  if (!snapshot.defined() || snapshot.sizes() != values_.sizes()) {
+    throw std::invalid_argument("FlatParameters::restore: the snapshot has " +
+                                std::to_string(snapshot.defined() ? snapshot.numel() : 0) +
+                                " values, the module " + std::to_string(values_.numel()));
+  }
+  torch::NoGradGuard no_grad;
+  values_.copy_(snapshot);
 }
 
 }  // namespace rl

@@ -23,6 +23,10 @@ class FlatParameters {
   std::int64_t size() const { return values_.numel(); }
   /// Zeroes the gradients in place (backward then accumulates into them).
   void zero_grad() { gradients_.zero_(); }
+  /// A copy of all parameter values, and putting such a copy back (keeping the
+  /// best policy seen during training); restore() throws if the sizes differ.
+  torch::Tensor snapshot() const { return values_.detach().clone(); }
+  void restore(const torch::Tensor& snapshot);
 
  private:
   torch::Tensor values_;

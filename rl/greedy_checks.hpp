@@ -51,7 +51,6 @@ class GreedyChecks {
 
   bool solved() const { return solved_; }
   int count() const { return count_; }
-  bool any() const { return count_ > 0; }
   double best_mean() const { return best_mean_; }
   std::int64_t best_step() const { return best_step_; }
   /// Env steps at the first check that passed; -1 if none has.

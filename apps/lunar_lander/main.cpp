@@ -61,26 +61,6 @@ struct PolicyGradientRunConfig {
   }
 };
 
-/// The policy file's actions as the env takes them.
-template <class Act>
-Act to_action(const torch::Tensor& output);
-template <>
-int to_action<int>(const torch::Tensor& output) {
-  return static_cast<int>(output.item<std::int64_t>());
-}
-template <>
-Eigen::VectorXf to_action<Eigen::VectorXf>(const torch::Tensor& output) {
-  const auto flat = output.contiguous().to(torch::kFloat32).view({-1});
-  return Eigen::Map<const Eigen::VectorXf>(flat.data_ptr<float>(), flat.numel());
-}
-
-template <class Act>
-std::vector<Act> to_actions(const torch::Tensor& output) {
-  std::vector<Act> actions;
-  for (std::int64_t i = 0; i < output.size(0); ++i) actions.push_back(to_action<Act>(output[i]));
-  return actions;
-}
-
 template <class Act>
 int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& options,
                        const std::filesystem::path& run_dir) {
@@ -108,8 +88,9 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
   auto run_check = [&] {
     const auto check =
         evaluate_batched<Act>(*check_env, checks.next_seed(options.seed), [&](const auto& obs) {
-          return to_actions<Act>(agent.act_deterministic(
-              torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()})));
+          return to_env_actions<Act>(agent.act_deterministic(torch::from_blob(
+                                         const_cast<float*>(obs.data()), {obs.rows(), obs.cols()})),
+                                     low, high);
         });
     if (checks.record(check, agent.env_steps())) best_parameters = agent.parameters_snapshot();
   };
@@ -161,7 +142,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
       [&](const Eigen::VectorXf& obs) {
         torch::NoGradGuard no_grad;
         const auto input = torch::from_blob(const_cast<float*>(obs.data()), {1, obs_size});
-        return to_action<Act>(policy.forward({input}).toTensor()[0]);
+        return to_env_actions<Act>(policy.forward({input}).toTensor(), low, high)[0];
       });
   const MeanStd eval_return = mean_std(evaluation.returns);
 
