@@ -1,9 +1,11 @@
 add_library(rl_agents
+  a2c.cpp
   actor_critic.cpp
   dqn.cpp
   planning.cpp
   policy_export.cpp
   ppo.cpp
+  reinforce.cpp
   q_network.cpp
   q_policy_export.cpp
   q_table_file.cpp

@@ -8,15 +8,17 @@ namespace {
 
 std::vector<torch::nn::Linear> make_mlp(torch::nn::Module& owner, const std::string& name,
                                         int inputs, const std::vector<int>& hidden, int outputs,
-                                        double head_gain) {
+                                        double head_gain, bool orthogonal) {
   std::vector<torch::nn::Linear> layers;
   int width = inputs;
   auto add = [&](int out, double gain) {
     auto layer =
         owner.register_module(name + std::to_string(layers.size()), torch::nn::Linear(width, out));
-    torch::NoGradGuard no_grad;
-    torch::nn::init::orthogonal_(layer->weight, gain);
-    layer->bias.zero_();
+    if (orthogonal) {
+      torch::NoGradGuard no_grad;
+      torch::nn::init::orthogonal_(layer->weight, gain);
+      layer->bias.zero_();
+    }
     layers.push_back(layer);
     width = out;
   };
@@ -41,8 +43,9 @@ ActorCriticImpl::ActorCriticImpl(ActorCriticOptions options) : options_(std::mov
                                 "' is not one of tanh, relu");
   }
   actor_ = make_mlp(*this, "actor", options_.observation_size, options_.hidden,
-                    options_.num_actions, 0.01);
-  critic_ = make_mlp(*this, "critic", options_.observation_size, options_.hidden, 1, 1.0);
+                    options_.num_actions, 0.01, options_.orthogonal_init);
+  critic_ = make_mlp(*this, "critic", options_.observation_size, options_.hidden, 1, 1.0,
+                     options_.orthogonal_init);
   if (options_.continuous) {
     log_std_ = register_parameter(
         "log_std", torch::full({options_.num_actions}, options_.log_std_init, torch::kFloat32));
@@ -108,6 +111,29 @@ PolicyEvaluation ActorCriticImpl::evaluate(const torch::Tensor& observations,
     result.entropy = (log_std_ + 0.5 + kLogSqrtTwoPi).sum().expand({observations.size(0)});
   }
   result.value = value(observations);
+  return result;
+}
+
+template <>
+std::vector<int> to_env_actions<int>(const torch::Tensor& actions, const Eigen::VectorXf&,
+                                     const Eigen::VectorXf&) {
+  const auto ints = actions.to(torch::kLong).contiguous();
+  const auto* data = ints.data_ptr<std::int64_t>();
+  return std::vector<int>(data, data + ints.size(0));
+}
+
+template <>
+std::vector<Eigen::VectorXf> to_env_actions<Eigen::VectorXf>(const torch::Tensor& actions,
+                                                             const Eigen::VectorXf& low,
+                                                             const Eigen::VectorXf& high) {
+  const auto floats = actions.to(torch::kFloat32).contiguous();
+  const auto rows = floats.size(0), dims = floats.size(1);
+  const float* data = floats.data_ptr<float>();
+  std::vector<Eigen::VectorXf> result(static_cast<std::size_t>(rows));
+  for (std::int64_t i = 0; i < rows; ++i) {
+    result[static_cast<std::size_t>(i)] =
+        Eigen::Map<const Eigen::VectorXf>(data + i * dims, dims).cwiseMax(low).cwiseMin(high);
+  }
   return result;
 }
 

@@ -4,10 +4,13 @@
 // categorical head for discrete actions or a diagonal Gaussian with a learned,
 // state-independent log standard deviation for continuous ones. Orthogonal
 // initialisation with gains sqrt(2) (hidden), 0.01 (policy head) and 1 (value
-// head), the choice of "The 37 Implementation Details of PPO" (Huang et al. 2022).
+// head), the choice of "The 37 Implementation Details of PPO" (Huang et al. 2022);
+// or LibTorch's default initialisation (orthogonal_init = false), as a plain
+// PyTorch script gets.
 
 #include <torch/torch.h>
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -20,6 +23,7 @@ struct ActorCriticOptions {
   std::vector<int> hidden = {64, 64};
   std::string activation = "tanh";  ///< tanh | relu
   double log_std_init = 0.0;        ///< continuous: initial log standard deviation
+  bool orthogonal_init = true;      ///< false: LibTorch's default Linear initialisation
 };
 
 /// What the policy says about a batch of (observation, action) pairs.
@@ -61,5 +65,25 @@ class ActorCriticImpl : public torch::nn::Module {
   torch::Tensor log_std_;
 };
 TORCH_MODULE(ActorCritic);
+
+/// A batch of policy actions as a vector env takes them: [B] integers -> ints,
+/// or [B, dims] floats -> vectors clipped to the Box [low, high].
+template <class Act>
+std::vector<Act> to_env_actions(const torch::Tensor& actions, const Eigen::VectorXf& low,
+                                const Eigen::VectorXf& high);
+template <>
+std::vector<int> to_env_actions<int>(const torch::Tensor&, const Eigen::VectorXf&,
+                                     const Eigen::VectorXf&);
+template <>
+std::vector<Eigen::VectorXf> to_env_actions<Eigen::VectorXf>(const torch::Tensor&,
+                                                             const Eigen::VectorXf&,
+                                                             const Eigen::VectorXf&);
+
+/// What one learn() did, for logs.
+struct UpdateStats {
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
+  double explained_variance = 0, learning_rate = 0;
+  int epochs = 0;  ///< epochs run (PPO: fewer than n_epochs after a KL stop)
+};
 
 }  // namespace rl

@@ -106,29 +106,6 @@ torch::Tensor observations_of(
 
 }  // namespace
 
-template <>
-std::vector<int> to_env_actions<int>(const torch::Tensor& actions, const Eigen::VectorXf&,
-                                     const Eigen::VectorXf&) {
-  const auto ints = actions.to(torch::kLong).contiguous();
-  const auto* data = ints.data_ptr<std::int64_t>();
-  return std::vector<int>(data, data + ints.size(0));
-}
-
-template <>
-std::vector<Eigen::VectorXf> to_env_actions<Eigen::VectorXf>(const torch::Tensor& actions,
-                                                             const Eigen::VectorXf& low,
-                                                             const Eigen::VectorXf& high) {
-  const auto floats = actions.to(torch::kFloat32).contiguous();
-  const auto rows = floats.size(0), dims = floats.size(1);
-  const float* data = floats.data_ptr<float>();
-  std::vector<Eigen::VectorXf> result(static_cast<std::size_t>(rows));
-  for (std::int64_t i = 0; i < rows; ++i) {
-    result[static_cast<std::size_t>(i)] =
-        Eigen::Map<const Eigen::VectorXf>(data + i * dims, dims).cwiseMax(low).cwiseMin(high);
-  }
-  return result;
-}
-
 template <class Act>
 void Ppo::begin(VectorEnv<Act>& env, std::uint64_t seed) {
   if (env.mode() != AutoReset::kSameStep) {
@@ -200,7 +177,11 @@ RolloutBatch Ppo::minibatch(const torch::Tensor& indices) const {
           advantages_.index_select(0, indices),   returns_.index_select(0, indices)};
 }
 
-torch::Tensor Ppo::compute_loss(const RolloutBatch& batch, PpoStats& stats) {
+RolloutBatch Ppo::whole_rollout() const {
+  return {observations_, actions_, log_probs_, values_, advantages_, returns_};
+}
+
+torch::Tensor Ppo::compute_loss(const RolloutBatch& batch, UpdateStats& stats) {
   const auto evaluation = network_->evaluate(batch.observations, batch.actions);
   auto advantages = batch.advantages;
   if (config_.normalize_advantage && advantages.size(0) > 1) {
@@ -249,19 +230,13 @@ void Ppo::set_learning_rate(double lr) {
 void Ppo::gradient_step(const torch::Tensor& loss) {
   optimizer_->zero_grad();
   loss.backward();
-  if (config_.max_grad_norm > 0) {
-    torch::NoGradGuard no_grad;
-    const double norm = flat_->gradients().norm().item<double>();
-    if (norm > config_.max_grad_norm)
-      flat_->gradients().mul_(config_.max_grad_norm / (norm + 1e-6));
-  }
+  if (config_.max_grad_norm > 0) flat_->clip_gradient_norm(config_.max_grad_norm);
   optimizer_->step();
   ++updates_;
 }
 
-void Ppo::learn() {
+double Ppo::prepare_rollout() {
   if (num_envs_ == 0) throw std::logic_error("Ppo::learn before collect()");
-  const std::int64_t rows = static_cast<std::int64_t>(config_.n_steps) * num_envs_;
   RolloutSignals signals{config_.n_steps,
                          num_envs_,
                          rewards_.data_ptr<float>(),
@@ -271,13 +246,22 @@ void Ppo::learn() {
                          truncated_.data()};
   compute_gae(signals, config_.gamma, config_.gae_lambda, advantages_.data_ptr<float>(),
               returns_.data_ptr<float>());
-
   const double progress = std::min(1.0, static_cast<double>(env_steps_) / config_.total_steps);
   const double lr =
       config_.learning_rate + (config_.learning_rate_end - config_.learning_rate) * progress;
   set_learning_rate(lr);
+  return lr;
+}
 
-  PpoStats sums, batch_stats;
+double Ppo::explained_variance() const {
+  const double returns_var = returns_.var().item<double>();
+  return returns_var > 0 ? 1.0 - (returns_ - values_).var().item<double>() / returns_var : 0.0;
+}
+
+void Ppo::learn() {
+  const double lr = prepare_rollout();
+  const std::int64_t rows = observations_.size(0);
+  UpdateStats sums, batch_stats;
   int batches = 0, epochs = 0;
   bool kl_stop = false;
   for (int epoch = 0; epoch < config_.n_epochs && !kl_stop; ++epoch) {
@@ -306,12 +290,9 @@ void Ppo::learn() {
             sums.entropy / count,
             sums.approx_kl / count,
             sums.clip_fraction / count,
-            0.0,
+            explained_variance(),
             lr,
             epochs};
-  const double returns_var = returns_.var().item<double>();
-  stats_.explained_variance =
-      returns_var > 0 ? 1.0 - (returns_ - values_).var().item<double>() / returns_var : 0.0;
 }
 
 torch::Tensor Ppo::act_deterministic(const torch::Tensor& observations) {

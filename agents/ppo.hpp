@@ -63,19 +63,6 @@ struct PpoConfig {
   void bind(Config& config, const std::string& prefix = "");
 };
 
-/// A batch of policy actions as a vector env takes them: [B] integers -> ints,
-/// or [B, dims] floats -> vectors clipped to the Box [low, high].
-template <class Act>
-std::vector<Act> to_env_actions(const torch::Tensor& actions, const Eigen::VectorXf& low,
-                                const Eigen::VectorXf& high);
-template <>
-std::vector<int> to_env_actions<int>(const torch::Tensor&, const Eigen::VectorXf&,
-                                     const Eigen::VectorXf&);
-template <>
-std::vector<Eigen::VectorXf> to_env_actions<Eigen::VectorXf>(const torch::Tensor&,
-                                                             const Eigen::VectorXf&,
-                                                             const Eigen::VectorXf&);
-
 /// One minibatch of a rollout.
 struct RolloutBatch {
   torch::Tensor observations;  ///< [B, obs]
@@ -84,13 +71,6 @@ struct RolloutBatch {
   torch::Tensor values;        ///< [B] V(s) when collected
   torch::Tensor advantages;    ///< [B]
   torch::Tensor returns;       ///< [B] value targets
-};
-
-/// What one learn() did, for logs.
-struct PpoStats {
-  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
-  double explained_variance = 0, learning_rate = 0;
-  int epochs = 0;  ///< epochs run (fewer than n_epochs after a KL stop)
 };
 
 class Ppo {
@@ -111,7 +91,7 @@ class Ppo {
   // --- hooks -------------------------------------------------------------------
   virtual ActorCritic make_network() const;
   /// The loss on one minibatch (PPO's clipped objective); fills `stats`.
-  virtual torch::Tensor compute_loss(const RolloutBatch& batch, PpoStats& stats);
+  virtual torch::Tensor compute_loss(const RolloutBatch& batch, UpdateStats& stats);
   /// GAE over the rollout, then the epochs of minibatch updates.
   virtual void learn();
 
@@ -123,7 +103,7 @@ class Ppo {
 
   ActorCritic network() const { return network_; }
   const PpoConfig& config() const { return config_; }
-  const PpoStats& last_stats() const { return stats_; }
+  const UpdateStats& last_stats() const { return stats_; }
   const std::vector<EpisodeRecord>& finished_episodes() const { return finished_; }
   std::int64_t env_steps() const { return env_steps_; }
   std::int64_t updates() const { return updates_; }
@@ -134,6 +114,11 @@ class Ppo {
   void set_learning_rate(double lr);
   void gradient_step(const torch::Tensor& loss);
   RolloutBatch minibatch(const torch::Tensor& indices) const;
+  RolloutBatch whole_rollout() const;
+  /// GAE over the collected rollout and the annealed learning rate, set and returned.
+  double prepare_rollout();
+  /// 1 - Var(returns - values) / Var(returns) over the rollout.
+  double explained_variance() const;
 
   PpoConfig config_;
   int observation_size_;
@@ -154,7 +139,7 @@ class Ppo {
   std::vector<EpisodeRecord> finished_;
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
-  PpoStats stats_;
+  UpdateStats stats_;
 };
 
 }  // namespace rl

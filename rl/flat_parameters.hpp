@@ -27,6 +27,10 @@ class FlatParameters {
   /// best policy seen during training); restore() throws if the sizes differ.
   torch::Tensor snapshot() const { return values_.detach().clone(); }
   void restore(const torch::Tensor& snapshot);
+  /// Scales the gradients down so that their global L2 norm is at most
+  /// `max_norm` (torch::nn::utils::clip_grad_norm_'s rule); returns the norm
+  /// before clipping.
+  double clip_gradient_norm(double max_norm);
 
  private:
   torch::Tensor values_;

@@ -27,9 +27,9 @@ void ProgressLine::update(std::int64_t done, std::int64_t env_steps, double rece
   print(done, env_steps, recent_return, false);
 }
 
-void ProgressLine::finish(std::int64_t env_steps, double recent_return) {
+void ProgressLine::finish(std::int64_t done, std::int64_t env_steps, double recent_return) {
   if (!terminal_ && last_tenth_ == 10) return;  // the 100% line is already in the log
-  print(total_, env_steps, recent_return, true);
+  print(done, env_steps, recent_return, true);
 }
 
 void ProgressLine::print(std::int64_t done, std::int64_t env_steps, double recent_return,

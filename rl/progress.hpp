@@ -16,8 +16,9 @@ class ProgressLine {
 
   /// Reports `done` units and `env_steps` env steps so far; cheap when it prints nothing.
   void update(std::int64_t done, std::int64_t env_steps, double recent_return);
-  /// Prints the final line and a newline.
-  void finish(std::int64_t env_steps, double recent_return);
+  /// Prints the final line (`done` units: fewer than the total when the run
+  /// stopped early) and a newline.
+  void finish(std::int64_t done, std::int64_t env_steps, double recent_return);
 
  private:
   void print(std::int64_t done, std::int64_t env_steps, double recent_return, bool final);

@@ -257,7 +257,7 @@ int run(int argc, char** argv) {
           static_cast<long long>(agent.env_steps()), run_dir.c_str());
       return 0;
     }
-    line.finish(agent.env_steps(), trailing_mean(episode_returns, 100));
+    line.finish(agent.env_steps(), agent.env_steps(), trailing_mean(episode_returns, 100));
     progress.flush();
     tensorboard.flush();
     save_q_policy(agent.online(), run_dir / "policy.pt");

@@ -134,7 +134,7 @@ int run(int argc, char** argv) {
       }
     }
     train_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    line.finish(agent->steps_done(), trailing_mean(successes, 100));
+    line.finish(config.episodes, agent->steps_done(), trailing_mean(successes, 100));
     progress.flush();
     tensorboard.flush();
   }

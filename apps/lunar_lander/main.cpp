@@ -2,8 +2,9 @@
 // any registered env with Box observations: CartPole-v1, LunarLander-v3 with
 // continuous=true).
 //
-// Trains PPO on a vector of envs, evaluates the deterministic policy over 100
-// episodes through the saved TorchScript file, and writes into the run folder:
+// Trains REINFORCE, A2C or PPO (`--algo`, PPO by default) on a vector of envs,
+// evaluates the deterministic policy over 100 episodes through the saved
+// TorchScript file, and writes into the run folder:
 // config.yaml, progress.csv, tensorboard/, returns.png, policy.pt (forward(obs)
 // -> actions, value(obs)) and summary.json.
 
@@ -14,8 +15,10 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "agents/a2c.hpp"
 #include "agents/policy_export.hpp"
 #include "agents/ppo.hpp"
+#include "agents/reinforce.hpp"
 #include "agents/torch_runtime.hpp"
 #include "apps/common/app.hpp"
 #include "envs/registry.hpp"
@@ -35,8 +38,13 @@ struct PolicyGradientRunConfig {
   std::string env = "LunarLander-v3";
   Kwargs env_kwargs;
   std::string algo = "ppo";
-  int num_envs = 16;
-  PpoConfig agent;
+  int num_envs = 16;  ///< REINFORCE: the episodes of one update
+  PpoConfig agent;    ///< PPO and A2C
+  ReinforceConfig reinforce;
+  /// Stop once the mean training return of the last stop_window episodes
+  /// reaches stop_mean_return (the workshop's "solved" rule); 0 = off.
+  int stop_window = 0;
+  double stop_mean_return = 200;
   int eval_episodes = 100;
   int threads = 1;
   /// Greedy checks (off unless check.episodes > 0): stop at the first check that
@@ -46,9 +54,14 @@ struct PolicyGradientRunConfig {
   void bind(Config& binder) {
     binder.bind("env", &env, "environment ID");
     binder.bind("env_kwargs", &env_kwargs, "environment keywords");
-    binder.bind_choice("algo", &algo, {"ppo"}, "the algorithm");
-    binder.bind("num_envs", &num_envs, "envs stepped together");
+    binder.bind_choice("algo", &algo, {"ppo", "a2c", "reinforce"}, "the algorithm");
+    binder.bind("num_envs", &num_envs, "envs stepped together (REINFORCE: episodes per update)");
     agent.bind(binder);
+    reinforce.bind(binder, "reinforce.");
+    binder.bind("stop_window", &stop_window,
+                "stop when the mean of this many training returns reaches stop_mean_return "
+                "(0 = off)");
+    binder.bind("stop_mean_return", &stop_mean_return, "see stop_window");
     binder.bind("eval_episodes", &eval_episodes, "deterministic evaluation episodes");
     binder.bind("threads", &threads, "LibTorch threads");
     check.bind(binder);
@@ -56,20 +69,29 @@ struct PolicyGradientRunConfig {
   void validate() const {
     if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
     if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
-    agent.validate();
+    if (stop_window < 0) throw std::invalid_argument("stop_window must be >= 0");
+    if (algo == "reinforce")
+      reinforce.validate();
+    else
+      agent.validate();
     check.validate();
   }
 };
 
-template <class Act>
+/// How far a run has got, in the unit of its budget: env steps for PPO and
+/// A2C, episodes for REINFORCE.
+std::int64_t budget_used(const Ppo& agent) { return agent.env_steps(); }
+std::int64_t budget_used(const Reinforce& agent) { return agent.episodes(); }
+
+template <class Act, class Agent>
 int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& options,
-                       const std::filesystem::path& run_dir) {
+                       const std::filesystem::path& run_dir, Agent& agent, std::int64_t budget,
+                       const char* budget_unit) {
   auto env =
       make_vector_env<Act>(config.env, config.env_kwargs, config.num_envs, AutoReset::kSameStep);
   auto eval_env = make_env<Eigen::VectorXf, Act>(config.env, config.env_kwargs);
   const int obs_size = env.observation_size();
   const Space& action_space = env.single_action_space();
-  Ppo agent(obs_size, action_space, config.agent, options.seed);
   Eigen::VectorXf low, high;
   if (const auto* box = std::get_if<Box>(&action_space)) low = box->low, high = box->high;
 
@@ -95,13 +117,18 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
     if (checks.record(check, agent.env_steps())) best_parameters = agent.parameters_snapshot();
   };
 
-  ProgressLine line("lunar_lander", config.agent.total_steps, "steps");
+  ProgressLine line("lunar_lander", budget, budget_unit);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   agent.begin(env, derive_seed(options.seed, "env"));
-  while (agent.env_steps() < config.agent.total_steps && !checks.solved()) {
+  auto reached_stop_mean = [&] {
+    return config.stop_window > 0 &&
+           static_cast<int>(episode_returns.size()) >= config.stop_window &&
+           trailing_mean(episode_returns, config.stop_window) >= config.stop_mean_return;
+  };
+  while (budget_used(agent) < budget && !checks.solved() && !reached_stop_mean()) {
     agent.collect(env);
     for (const auto& episode : agent.finished_episodes()) {
       episode_returns.push_back(episode.episode_return);
@@ -118,7 +145,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
     tensorboard.add_scalar("losses/value_loss", s.value_loss, agent.env_steps());
     tensorboard.add_scalar("losses/entropy", s.entropy, agent.env_steps());
     tensorboard.add_scalar("losses/approx_kl", s.approx_kl, agent.env_steps());
-    line.update(agent.env_steps(), agent.env_steps(), recent);
+    line.update(budget_used(agent), agent.env_steps(), recent);
     const double trigger = trailing_mean(episode_returns, config.check.trigger_window);
     if (static_cast<int>(episode_returns.size()) >= config.check.trigger_window &&
         checks.due(trigger, agent.env_steps())) {
@@ -130,7 +157,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
     agent.restore_parameters(best_parameters);
   }
   const double train_seconds = elapsed();
-  line.finish(agent.env_steps(), trailing_mean(episode_returns, 100));
+  line.finish(budget_used(agent), agent.env_steps(), trailing_mean(episode_returns, 100));
   progress.flush();
   tensorboard.flush();
   save_actor_critic_policy(agent.network(), run_dir / "policy.pt", low, high);
@@ -170,6 +197,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
       {"num_envs", config.num_envs},
       {"episodes", episode_returns.size()},
       {"train_mean_return_100", trailing_mean(episode_returns, 100)},
+      {"stopped_at_train_mean", reached_stop_mean()},
       {"checks", checks.to_json()},
   };
   write_json_file(run_dir / "summary.json", summary);
@@ -184,10 +212,36 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
   return 0;
 }
 
+/// Builds the chosen agent for `probe`'s spaces and runs it.
+template <class Act>
+int train(PolicyGradientRunConfig& config, const CommonOptions& options,
+          const std::filesystem::path& run_dir, const AnyEnv& probe) {
+  const int obs_size = std::get<Box>(probe.observation_space()).size();
+  if (config.algo == "reinforce") {
+    Reinforce agent(obs_size, probe.action_space(), config.reinforce, options.seed);
+    return train_and_evaluate<Act>(config, options, run_dir, agent, config.reinforce.max_episodes,
+                                   "episodes");
+  }
+  if (config.algo == "a2c") {
+    A2c agent(obs_size, probe.action_space(), config.agent, options.seed);
+    return train_and_evaluate<Act>(config, options, run_dir, agent, config.agent.total_steps,
+                                   "steps");
+  }
+  Ppo agent(obs_size, probe.action_space(), config.agent, options.seed);
+  return train_and_evaluate<Act>(config, options, run_dir, agent, config.agent.total_steps,
+                                 "steps");
+}
+
 int run(int argc, char** argv) {
-  CLI::App cli{"lunar_lander: PPO on LunarLander-v3 (or any Box-observation env)"};
+  CLI::App cli{
+      "lunar_lander: REINFORCE, A2C or PPO on LunarLander-v3 (or any Box-observation env)"};
   CommonOptions options;
   add_common_options(cli, options, /*with_env=*/true);
+  std::string algo;
+  cli.add_option("--algo", algo,
+                 "reinforce | a2c | ppo; without --config, runs that algorithm's shipped "
+                 "LunarLander config")
+      ->check(CLI::IsMember({"reinforce", "a2c", "ppo"}));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -196,7 +250,8 @@ int run(int argc, char** argv) {
   PolicyGradientRunConfig config;
   Config binder("lunar_lander");
   config.bind(binder);
-  load_config(binder, options.config, "ppo", options.sets);
+  load_config(binder, options.config, algo.empty() ? "ppo" : algo, options.sets);
+  if (!algo.empty()) config.algo = algo;
   if (!options.env.empty()) config.env = options.env;
   for (const auto& [key, value] : parse_kwargs(options.kw)) config.env_kwargs[key] = value;
   config.validate();
@@ -205,9 +260,9 @@ int run(int argc, char** argv) {
   write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
   const auto probe = make(config.env, config.env_kwargs);
   if (std::holds_alternative<Box>(probe->action_space())) {
-    return train_and_evaluate<Eigen::VectorXf>(config, options, run_dir);
+    return train<Eigen::VectorXf>(config, options, run_dir, *probe);
   }
-  return train_and_evaluate<int>(config, options, run_dir);
+  return train<int>(config, options, run_dir, *probe);
 }
 
 }  // namespace

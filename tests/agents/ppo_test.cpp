@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 #include <torch/script.h>
 
+#include "agents/a2c.hpp"
 #include "agents/policy_export.hpp"
 #include "envs/registry.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"
+#include "tests/support/deterministic_return.hpp"
 #include "tests/support/scratch.hpp"
 
 namespace rl {
@@ -38,7 +40,7 @@ TEST(Ppo, ClippedSurrogateOnAHandMadeBatch) {
   batch.advantages = torch::tensor({1.0f, -1.0f, 1.0f, -1.0f});
   batch.values = torch::zeros({4});
   batch.returns = torch::zeros({4});
-  PpoStats stats;
+  UpdateStats stats;
   const double loss = agent.compute_loss(batch, stats).item<double>();
   // min(r A, clip(r, 0.8, 1.2) A): 0.5, -1.0, 1.2, -1.1; the loss is minus their mean.
   EXPECT_NEAR(loss, -(0.5 - 1.0 + 1.2 - 1.1) / 4, 1e-5);
@@ -51,6 +53,37 @@ TEST(Ppo, ClippedSurrogateOnAHandMadeBatch) {
   batch.log_probs = now2 - torch::log(ratios);
   EXPECT_NEAR(unclipped.compute_loss(batch, stats).item<double>(), -(0.5 - 1.0 + 1.5 - 1.1) / 4,
               1e-5);
+}
+
+TEST(A2c, LossIsTheAdvantageWeightedLogLikelihoodPlusTheValueError) {
+  PpoConfig config = a2c_config();
+  config.vf_coef = 0.5;
+  config.ent_coef = 0.1;
+  A2c agent(4, Discrete(2), config, 3);
+  RolloutBatch batch;
+  batch.observations = torch::randn({3, 4});
+  batch.actions = torch::tensor({0, 1, 1}, torch::kLong);
+  batch.advantages = torch::tensor({2.0f, -1.0f, 0.5f});
+  batch.returns = torch::tensor({1.0f, 0.0f, -1.0f});
+  batch.log_probs = torch::zeros({3});  // A2C does not use them
+  batch.values = torch::zeros({3});
+  const auto now = agent.network()->evaluate(batch.observations, batch.actions);
+  const double expected =
+      (-(batch.advantages * now.log_prob).mean() + 0.5 * (now.value - batch.returns).pow(2).mean() -
+       0.1 * now.entropy.mean())
+          .item<double>();
+  UpdateStats stats;
+  EXPECT_NEAR(agent.compute_loss(batch, stats).item<double>(), expected, 1e-5);
+}
+
+TEST(A2c, RejectsPpoOnlySettings) {
+  for (auto change : std::vector<void (*)(PpoConfig&)>{
+           [](PpoConfig& c) { c.n_epochs = 4; }, [](PpoConfig& c) { c.clip_range = 0.2; },
+           [](PpoConfig& c) { c.clip_range_vf = 0.2; }, [](PpoConfig& c) { c.target_kl = 0.01; }}) {
+    PpoConfig config = a2c_config();
+    change(config);
+    EXPECT_THROW(A2c(4, Discrete(2), config, 0), std::invalid_argument);
+  }
 }
 
 TEST(Ppo, RejectsAVectorEnvThatResetsOnTheNextStep) {
@@ -87,29 +120,17 @@ INSTANTIATE_TEST_SUITE_P(DiscreteAndContinuous, PolicyExport, ::testing::Bool())
 
 // Trains with `config` for its total_steps and returns the deterministic
 // policy's mean return over `episodes` evaluation episodes.
-template <class Act>
+template <class Act, class Agent = Ppo>
 double train_and_evaluate(const std::string& id, const Kwargs& kwargs, const PpoConfig& config,
                           int num_envs, std::uint64_t seed, int episodes) {
   auto env = make_vector_env<Act>(id, kwargs, num_envs, AutoReset::kSameStep);
-  Ppo agent(env.observation_size(), env.single_action_space(), config, seed);
+  Agent agent(env.observation_size(), env.single_action_space(), config, seed);
   agent.begin(env, seed);
   while (agent.env_steps() < config.total_steps) {
     agent.collect(env);
     agent.learn();
   }
-  auto eval_env = make_env<Eigen::VectorXf, Act>(id, kwargs);
-  const auto result = evaluate<Eigen::VectorXf,
-                               Act>(*eval_env, episodes, 1000, [&](const Eigen::VectorXf& obs) {
-    const auto out =
-        agent.act_deterministic(torch::from_blob(const_cast<float*>(obs.data()), {1, obs.size()}));
-    if constexpr (std::is_same_v<Act, int>) {
-      return static_cast<int>(out[0].item<std::int64_t>());
-    } else {
-      return Eigen::VectorXf(
-          Eigen::Map<const Eigen::VectorXf>(out.data_ptr<float>(), 2).cwiseMax(-1.f).cwiseMin(1.f));
-    }
-  });
-  return mean_std(result.returns).mean;
+  return testing::deterministic_mean_return<Act>(agent, id, kwargs, episodes);
 }
 
 TEST(PpoLearning, SolvesCartPoleWithAFixedSeed) {
@@ -123,6 +144,26 @@ TEST(PpoLearning, SolvesCartPoleWithAFixedSeed) {
   config.n_epochs = 20;
   config.batch_size = 256;
   EXPECT_GE(train_and_evaluate<int>("CartPole-v1", {}, config, 8, 1, 10), 475.0);
+}
+
+TEST(A2cLearning, SolvesCartPoleWithAFixedSeed) {
+  // SB3's A2C defaults with 8 envs. A2C finds a solving policy and can lose it
+  // again, so, like the apps' greedy checks, the deterministic policy is tried
+  // whenever the last 10 training episodes average 475, until one passes.
+  auto env = make_vector_env<int>("CartPole-v1", {}, 8, AutoReset::kSameStep);
+  A2c agent(4, env.single_action_space(), a2c_config(), 3);
+  agent.begin(env, 3);
+  std::vector<double> returns;
+  double best = 0;
+  while (agent.env_steps() < 150000 && best < 475) {
+    agent.collect(env);
+    agent.learn();
+    for (const auto& record : agent.finished_episodes()) returns.push_back(record.episode_return);
+    if (returns.size() >= 10 && trailing_mean(returns, 10) >= 475) {
+      best = std::max(best, testing::deterministic_mean_return<int>(agent, "CartPole-v1", {}, 10));
+    }
+  }
+  EXPECT_GE(best, 475.0) << "after " << agent.env_steps() << " env steps";
 }
 
 TEST(PpoLearning, ContinuousLunarLanderImprovesOnARandomStart) {

@@ -301,6 +301,33 @@ TEST(LunarLanderApp, ContinuousActionsRunThroughTheSavedPolicy) {
   EXPECT_TRUE(summary["eval_mean_return"].is_number());
 }
 
+TEST(LunarLanderApp, AlgoChoosesReinforceOrA2c) {
+  // REINFORCE's budget is episodes: 6 of them, 3 per update.
+  const auto reinforce_dir = scratch("reinforce");
+  const auto reinforce =
+      run(kLunarLander + " --algo reinforce --set reinforce.max_episodes=6 --set num_envs=3" +
+          " --set eval_episodes=2 --out " + reinforce_dir.string());
+  ASSERT_EQ(reinforce.status, 0) << reinforce.output;
+  const auto summary = read_json(reinforce_dir / "summary.json");
+  EXPECT_EQ(summary["algo"], "reinforce");
+  EXPECT_EQ(summary["episodes"], 6);
+  EXPECT_EQ(summary["updates"], 2);
+  EXPECT_TRUE(fs::exists(reinforce_dir / "policy.pt"));
+
+  const auto a2c_dir = scratch("a2c");
+  const auto a2c = run(kLunarLander + " --config a2c_cartpole --set total_steps=400" +
+                       " --set eval_episodes=2 --out " + a2c_dir.string());
+  ASSERT_EQ(a2c.status, 0) << a2c.output;
+  const auto a2c_summary = read_json(a2c_dir / "summary.json");
+  EXPECT_EQ(a2c_summary["algo"], "a2c");
+  EXPECT_EQ(a2c_summary["updates"], 10) << "one step per rollout of 8 envs x 5 steps";
+
+  const auto ppo_setting = run(kLunarLander + " --config a2c_cartpole --set n_epochs=4 --out " +
+                               scratch("a2c_bad").string());
+  EXPECT_NE(ppo_setting.status, 0);
+  EXPECT_NE(ppo_setting.output.find("n_epochs"), std::string::npos) << ppo_setting.output;
+}
+
 TEST(LunarLanderApp, BadSettingsAreOneLineErrors) {
   const auto bad = run(kLunarLander + " --set algo=dqn --out " + scratch("bad").string());
   EXPECT_NE(bad.status, 0);
