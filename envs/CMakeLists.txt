@@ -5,7 +5,10 @@ add_library(rl_envs
   frozen_lake_registration.cpp
   lunar_lander.cpp
   lunar_lander_registration.cpp
+  mountain_car.cpp
+  mountain_car_registration.cpp
   registry.cpp
+  windy_mountain_car.cpp
 )
 add_library(rl::envs ALIAS rl_envs)
 set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)

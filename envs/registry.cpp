@@ -17,6 +17,7 @@ const std::vector<EnvSpec>& all_specs() {
     register_frozen_lake(list);
     register_cart_pole(list);
     register_lunar_lander(list);
+    register_mountain_car(list);
     std::sort(list.begin(), list.end(),
               [](const EnvSpec& a, const EnvSpec& b) { return a.id < b.id; });
     return list;

@@ -21,5 +21,6 @@ std::unique_ptr<AnyEnv> limit_env(std::unique_ptr<AnyEnv> env, int steps) {
 void register_frozen_lake(std::vector<EnvSpec>& specs);
 void register_cart_pole(std::vector<EnvSpec>& specs);
 void register_lunar_lander(std::vector<EnvSpec>& specs);
+void register_mountain_car(std::vector<EnvSpec>& specs);
 
 }  // namespace rl

@@ -22,7 +22,7 @@ rl_add_test(rl_core_tests
   LABELS unit)
 rl_add_test(rl_envs_tests
   SOURCES envs/cart_pole_test.cpp envs/frozen_lake_test.cpp envs/registry_test.cpp
-          envs/lunar_lander_test.cpp
+          envs/lunar_lander_test.cpp envs/mountain_car_test.cpp
   LIBS rl::envs
   LABELS reference)
 rl_add_test(rl_agents_tests

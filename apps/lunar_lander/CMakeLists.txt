@@ -4,5 +4,5 @@ rl_target_warnings(lunar_lander)
 rl_target_torch_pch(lunar_lander)
 rl_ship_configs(lunar_lander
   configs/ppo.yaml configs/ppo_cartpole.yaml
-  configs/a2c_cartpole.yaml
+  configs/a2c.yaml configs/a2c_cartpole.yaml
   configs/reinforce.yaml configs/reinforce_workshop.yaml)
