@@ -13,6 +13,8 @@ add_library(rl_agents
   tabular_evaluation.cpp
   tabular_factory.cpp
   td_control.cpp
+  tile_coder.cpp
+  tile_sarsa.cpp
   torch_runtime.cpp
 )
 add_library(rl::agents ALIAS rl_agents)

@@ -1,6 +1,8 @@
 #include "rl/config.hpp"
 
 #include <fmt/format.h>
+
+#include <cmath>
 #include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
@@ -115,6 +117,24 @@ void Config::bind(const std::string& key, std::vector<int>* field, std::string h
                  fmt::format("{}: {} = '{}' is not a list of integers", where, key, text));
            }
            values.push_back(static_cast<int>(*value));
+         }
+         *field = values;
+       },
+       [field] { return fmt::format("{}", fmt::join(*field, ",")); }});
+}
+
+void Config::bind(const std::string& key, std::vector<double>* field, std::string help) {
+  add({key, std::move(help), false,
+       [key, field](const std::string& text, const std::string& where) {
+         std::vector<double> values;
+         const bool empty = text.find_first_not_of(" \t") == std::string::npos;
+         for (const auto& item : empty ? std::vector<std::string>{} : split_list(text)) {
+           const auto value = parse_double(item);
+           if (!value || !std::isfinite(*value)) {
+             throw ConfigError(
+                 fmt::format("{}: {} = '{}' is not a list of finite numbers", where, key, text));
+           }
+           values.push_back(*value);
          }
          *field = values;
        },

@@ -45,6 +45,7 @@ class Config {
                    std::string help);
   /// A list of integers: `key: [64, 64]` in YAML, `key=64,64` with set().
   void bind(const std::string& key, std::vector<int>* field, std::string help);
+  void bind(const std::string& key, std::vector<double>* field, std::string help);
   /// A map of strings (env keywords): `key: {a: 1}` in YAML, `key.a=1` with set().
   void bind(const std::string& key, Kwargs* field, std::string help);
 

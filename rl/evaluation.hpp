@@ -14,6 +14,7 @@ namespace rl {
 struct Evaluation {
   std::vector<double> returns;
   std::vector<int> lengths;
+  std::vector<std::uint8_t> terminated;  ///< 1: ended by the env (not by the time limit)
 };
 
 /// Plays `episodes` episodes; episode i resets with `seed + i`. `act` maps one
@@ -31,7 +32,10 @@ Evaluation evaluate(Env<Obs, Act>& env, int episodes, std::uint64_t seed,
       const StepStatus status = env.step(act(observation), observation);
       total += status.reward;
       ++length;
-      if (status.done()) break;
+      if (status.done()) {
+        result.terminated.push_back(status.terminated);
+        break;
+      }
     }
     result.returns.push_back(total);
     result.lengths.push_back(length);
@@ -53,6 +57,7 @@ Evaluation evaluate_batched(
   Evaluation result;
   result.returns.assign(static_cast<std::size_t>(n), 0.0);
   result.lengths.assign(static_cast<std::size_t>(n), 0);
+  result.terminated.assign(static_cast<std::size_t>(n), 0);
   std::vector<std::uint8_t> running(static_cast<std::size_t>(n), 1);
   int still_running = n;
   env.reset(seed);
@@ -64,6 +69,7 @@ Evaluation evaluate_batched(
       result.returns[k] += env.rewards()[i];
       result.lengths[k] += 1;
       if (env.done(i)) {
+        result.terminated[k] = env.terminated(i);
         running[k] = 0;
         --still_running;
       }

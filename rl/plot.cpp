@@ -174,4 +174,47 @@ void save_grid_policy(const std::filesystem::path& path, const std::string& titl
   write_png(graph, path);
 }
 
+void save_action_map(const std::filesystem::path& path, const ActionMap& map) {
+  const auto rows = map.actions.rows(), cols = map.actions.cols();
+  if (rows == 0 || cols == 0) throw std::invalid_argument("save_action_map: empty grid");
+  if (!(map.x_max > map.x_min) || !(map.y_max > map.y_min)) {
+    throw std::invalid_argument("save_action_map: empty range");
+  }
+  if (map.path_x.size() != map.path_y.size()) {
+    throw std::invalid_argument("save_action_map: path x and y of different sizes");
+  }
+  // Distinct for the colour-blind (Okabe-Ito): blue, grey, orange, then more.
+  static const char* kColours[] = {"{x0072B2}", "{xBBBBBB}", "{xE69F00}",
+                                   "{x009E73}", "{xCC79A7}", "{x56B4E9}"};
+  constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
+  mglGraph graph(0, 900, 620);
+  graph.SetFontSize(3);
+  graph.Title(plain(map.title).c_str(), "", 4.5);
+  graph.SetRanges(map.x_min, map.x_max, map.y_min, map.y_max);
+  graph.SetOrigin(map.x_min, map.y_min);
+  const double dx = (map.x_max - map.x_min) / cols, dy = (map.y_max - map.y_min) / rows;
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const int action = map.actions(r, c);
+      if (action < 0) continue;
+      const double x0 = map.x_min + c * dx, y0 = map.y_min + r * dy;
+      fill_cell(graph, x0, y0, x0 + dx, y0 + dy, kColours[action % kNumColours]);
+    }
+  }
+  graph.Axis();
+  graph.Box();
+  graph.Label('x', plain(map.x_label).c_str(), 0);
+  graph.Label('y', plain(map.y_label).c_str(), 0);
+  for (std::size_t a = 0; a < map.action_names.size(); ++a) {
+    graph.AddLegend(plain(map.action_names[a]).c_str(),
+                    fmt::format("{}s", kColours[a % kNumColours]).c_str());
+  }
+  if (!map.path_x.empty()) {
+    graph.Plot(to_data(map.path_x), to_data(map.path_y), "k2");
+    graph.AddLegend("trajectory", "k2");
+  }
+  graph.Legend(1, "#");
+  write_png(graph, path);
+}
+
 }  // namespace rl

@@ -44,4 +44,18 @@ void save_heatmaps(const std::filesystem::path& path, const std::vector<Heatmap>
 void save_grid_policy(const std::filesystem::path& path, const std::string& title,
                       const std::vector<std::string>& tiles, const std::vector<int>& arrows);
 
+/// A policy over a 2-D continuous state: the action chosen in each cell of a
+/// grid over [x_min, x_max] x [y_min, y_max] (actions(row, col), row 0 at
+/// y_min), each action in its own colour with a legend, and optionally a path
+/// drawn over it (a trajectory in the same coordinates).
+struct ActionMap {
+  std::string title;
+  std::string x_label, y_label;
+  double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
+  Eigen::MatrixXi actions;
+  std::vector<std::string> action_names;
+  std::vector<double> path_x, path_y;
+};
+void save_action_map(const std::filesystem::path& path, const ActionMap& map);
+
 }  // namespace rl

@@ -1,0 +1,384 @@
+// windy_mountain_car: exercise 4, the workshop's custom Mountain Car with wind,
+// and MountainCar-v0 itself, solved by linear Sarsa(lambda) on tile codes.
+//
+// One run trains on the chosen env and wind (--env, --kw wind_strength=...),
+// keeps the best policy of periodic greedy checks, then scores three policies
+// over the same evaluation episodes: the learned one, uniformly random actions,
+// and the classic heuristic (push in the direction of motion). It says in
+// plain words what it found and writes config.yaml, progress.csv, returns.png,
+// policy.png (the greedy action over position x velocity, with a trajectory),
+// trajectory.png (that trajectory in phase space), policy.txt (the weights)
+// and summary.json (success_rate of each policy).
+//
+// --sweep trains and scores at every wind strength of `sweep_strengths` and
+// plots the three success rates (sweep.png) and steps to the goal
+// (sweep_steps.png) against the strength; sweep.csv and summary.json list them.
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "agents/tile_sarsa.hpp"
+#include "apps/common/app.hpp"
+#include "apps/windy_mountain_car/policy_score.hpp"
+#include "envs/mountain_car.hpp"
+#include "envs/registry.hpp"
+#include "envs/windy_mountain_car.hpp"
+#include "rl/csv_log.hpp"
+#include "rl/evaluation.hpp"
+#include "rl/files.hpp"
+#include "rl/plot.hpp"
+#include "rl/progress.hpp"
+#include "rl/stats.hpp"
+
+namespace rl::app {
+namespace {
+
+struct WindyRunConfig {
+  std::string env = "WindyMountainCar-v0";
+  Kwargs env_kwargs;
+  TileSarsaConfig agent;
+  int episodes = 1000;        ///< training episodes
+  int check_every = 50;       ///< greedy check every this many episodes (0 = off)
+  int check_episodes = 100;   ///< episodes per check
+  int eval_episodes = 1000;   ///< per policy
+  std::vector<double> sweep_strengths = {0.0, 0.5, 1.0, 1.5, 2.0};
+
+  void bind(Config& binder) {
+    binder.bind("env", &env, "environment ID");
+    binder.bind("env_kwargs", &env_kwargs, "environment keywords");
+    agent.bind(binder);
+    binder.bind("episodes", &episodes, "training episodes");
+    binder.bind("check_every", &check_every,
+                "greedy check every this many episodes; the checked policy that reaches the "
+                "goal most often (then: best return) is kept (0 = keep the last)");
+    binder.bind("check_episodes", &check_episodes, "episodes per greedy check");
+    binder.bind("eval_episodes", &eval_episodes, "evaluation episodes per policy");
+    binder.bind("sweep_strengths", &sweep_strengths, "wind strengths of --sweep");
+  }
+  void validate() const {
+    if (episodes < 1) throw std::invalid_argument("episodes must be at least 1");
+    if (check_every < 0 || check_episodes < 1) {
+      throw std::invalid_argument("check_every must be >= 0 and check_episodes >= 1");
+    }
+    if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
+    if (sweep_strengths.empty()) throw std::invalid_argument("sweep_strengths is empty");
+    agent.validate();
+  }
+};
+
+using CarEnv = Env<Eigen::VectorXf, int>;
+
+struct TrainedPolicy {
+  std::unique_ptr<TileSarsa> agent;
+  std::vector<double> returns, lengths;
+  std::vector<std::uint8_t> reached;
+  double best_check = -std::numeric_limits<double>::infinity();  ///< its mean return
+  double best_check_success = 0;
+  int best_check_episode = 0;
+  double seconds = 0;
+};
+
+/// The tiled box: the config's, or the observation Box with an observed
+/// (unbounded) wind tiled over three of its standard deviations.
+TileSarsaConfig with_tiling_bounds(TileSarsaConfig agent, const CarEnv& env) {
+  const Box& box = std::get<Box>(env.observation_space());
+  if (!agent.low.empty() || box.low.allFinite()) return agent;
+  double spread = 1.0;
+  if (const auto* windy = dynamic_cast<const WindyMountainCar*>(&env.unwrapped())) {
+    spread = 3 * std::max(windy->params().wind_strength, 1e-3);
+  }
+  for (int i = 0; i < box.size(); ++i) {
+    agent.low.push_back(std::isfinite(box.low[i]) ? box.low[i] : -spread);
+    agent.high.push_back(std::isfinite(box.high[i]) ? box.high[i] : spread);
+  }
+  return agent;
+}
+
+/// Trains a fresh agent on `kwargs`; logs every episode to `progress` if given.
+TrainedPolicy train(const WindyRunConfig& config, const Kwargs& kwargs, std::uint64_t seed,
+                    CsvLog* progress) {
+  auto env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
+  auto check_env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
+  TrainedPolicy result;
+  const TileSarsaConfig agent_config = with_tiling_bounds(config.agent, *env);
+  result.agent = std::make_unique<TileSarsa>(make_tile_coder(agent_config, env->observation_space()),
+                                             std::get<Discrete>(env->action_space()).n,
+                                             agent_config, seed);
+  TileSarsa& agent = *result.agent;
+  Eigen::VectorXd best_weights = agent.weights();
+  double best_rank = -std::numeric_limits<double>::infinity();
+  const auto start = std::chrono::steady_clock::now();
+  for (int episode = 0; episode < config.episodes; ++episode) {
+    const auto record = agent.train_episode(
+        *env, episode == 0 ? std::optional<std::uint64_t>(derive_seed(seed, "env"))
+                           : std::nullopt);
+    result.returns.push_back(record.episode_return);
+    result.lengths.push_back(record.length);
+    result.reached.push_back(record.terminated);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (progress) {
+      progress->add_row({double(episode + 1), double(agent.steps()), record.episode_return,
+                         double(record.length), double(record.terminated), agent.epsilon(),
+                         seconds});
+    }
+    const bool last = episode + 1 == config.episodes;
+    if (config.check_every > 0 && ((episode + 1) % config.check_every == 0 || last)) {
+      const auto check = evaluate<Eigen::VectorXf, int>(
+          *check_env, config.check_episodes, derive_seed(seed, "check"),
+          [&](const Eigen::VectorXf& obs) { return agent.greedy(obs.data()); });
+      // Ranked by goals reached first (what the app reports), then by return.
+      const PolicyScore score = score_policy("check", check);
+      const double rank = score.success_rate * 1e6 + score.mean_return;
+      if (rank > best_rank) {
+        best_rank = rank, result.best_check_episode = episode + 1;
+        result.best_check = score.mean_return, result.best_check_success = score.success_rate;
+        best_weights = agent.weights();
+      }
+    }
+  }
+  if (config.check_every > 0) agent.set_weights(best_weights);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+struct Scores {
+  PolicyScore learned, random, heuristic;
+};
+
+Scores score_all(const WindyRunConfig& config, const Kwargs& kwargs, const TileSarsa& agent,
+                 std::uint64_t seed) {
+  auto env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
+  const std::uint64_t eval_seed = derive_seed(seed, "evaluation");
+  Rng random_actions(derive_seed(seed, "random_policy"));
+  const int actions = std::get<Discrete>(env->action_space()).n;
+  auto run = [&](const char* name, const std::function<int(const Eigen::VectorXf&)>& act) {
+    return score_policy(name, evaluate<Eigen::VectorXf, int>(*env, config.eval_episodes,
+                                                              eval_seed, act));
+  };
+  return {run("learned", [&](const Eigen::VectorXf& obs) { return agent.greedy(obs.data()); }),
+          run("random", [&](const Eigen::VectorXf&) { return uniform_int(random_actions, actions); }),
+          run("heuristic", [](const Eigen::VectorXf& obs) { return mountain_car_heuristic(obs); })};
+}
+
+/// One greedy episode's (position, velocity) path, from the evaluation's first seed.
+std::pair<std::vector<double>, std::vector<double>> greedy_trajectory(
+    const WindyRunConfig& config, const Kwargs& kwargs, const TileSarsa& agent,
+    std::uint64_t seed) {
+  auto env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
+  Eigen::VectorXf obs = env->reset(derive_seed(seed, "evaluation"));
+  std::vector<double> x{obs[0]}, v{obs[1]};
+  for (bool done = false; !done;) {
+    done = env->step(agent.greedy(obs.data()), obs).done();
+    x.push_back(obs[0]), v.push_back(obs[1]);
+  }
+  return {x, v};
+}
+
+std::string setting(const WindyRunConfig& config, const Kwargs& kwargs) {
+  std::string text = config.env;
+  for (const auto& [key, value] : kwargs) text += fmt::format(" {}={}", key, value);
+  return text;
+}
+
+int run_single(WindyRunConfig& config, const CommonOptions& options,
+               const std::filesystem::path& run_dir) {
+  CsvLog progress(run_dir / "progress.csv",
+                  {"episode", "env_steps", "return", "length", "reached_goal", "epsilon",
+                   "seconds"});
+  ProgressLine line("windy_mountain_car", config.episodes, "episodes");
+  const auto trained = train(config, config.env_kwargs, options.seed, &progress);
+  line.finish(config.episodes, trained.agent->steps(), trailing_mean(trained.returns, 100));
+  progress.flush();
+  const TileSarsa& agent = *trained.agent;
+  agent.save(run_dir / "policy.txt");
+  const Scores scores = score_all(config, config.env_kwargs, agent, options.seed);
+  const std::string words = compare_in_words(scores.learned, scores.random, scores.heuristic);
+
+  std::vector<double> episode_numbers(trained.returns.size());
+  for (std::size_t i = 0; i < episode_numbers.size(); ++i) episode_numbers[i] = double(i + 1);
+  save_line_plot(run_dir / "returns.png",
+                 {fmt::format("{}, tile-coded Sarsa(lambda), seed {}",
+                              setting(config, config.env_kwargs), options.seed),
+                  "episode",
+                  "episode return",
+                  {{"episode return", episode_numbers, trained.returns, "b"},
+                   {"moving average (100 episodes)", episode_numbers,
+                    moving_mean(trained.returns, 100), "r2"}}});
+  const auto [path_x, path_v] = greedy_trajectory(config, config.env_kwargs, agent, options.seed);
+  ActionMap map;
+  map.title = "greedy action over position x velocity";
+  map.x_label = "position", map.y_label = "velocity";
+  map.x_min = mountain_car::kMinPosition, map.x_max = mountain_car::kMaxPosition;
+  map.y_min = -mountain_car::kMaxSpeed, map.y_max = mountain_car::kMaxSpeed;
+  constexpr int kCells = 72;
+  map.actions.resize(kCells, kCells);
+  const int obs_size = std::get<Box>(make(config.env, config.env_kwargs)->observation_space()).size();
+  Eigen::VectorXf obs = Eigen::VectorXf::Zero(obs_size);  // an observed wind is shown at 0
+  for (int r = 0; r < kCells; ++r) {
+    for (int c = 0; c < kCells; ++c) {
+      obs[0] = static_cast<float>(map.x_min + (c + 0.5) * (map.x_max - map.x_min) / kCells);
+      obs[1] = static_cast<float>(map.y_min + (r + 0.5) * (map.y_max - map.y_min) / kCells);
+      map.actions(r, c) = agent.greedy(obs.data());
+    }
+  }
+  map.action_names = {"push left", "no push", "push right"};
+  map.path_x = path_x, map.path_y = path_v;
+  save_action_map(run_dir / "policy.png", map);
+  save_line_plot(run_dir / "trajectory.png",
+                 {"a greedy episode in phase space", "position", "velocity",
+                  {{"trajectory", path_x, path_v, "b2"}}});
+
+  nlohmann::json summary{
+      {"app", "windy_mountain_car"},
+      {"env", config.env},
+      {"env_kwargs", config.env_kwargs},
+      {"algo", "tile_sarsa"},
+      {"seed", options.seed},
+      {"success_rate", scores.learned.success_rate},
+      {"mean_steps_to_goal", scores.learned.mean_steps_to_goal},
+      {"eval_mean_return", scores.learned.mean_return},
+      {"eval_episodes", config.eval_episodes},
+      {"random_success_rate", scores.random.success_rate},
+      {"heuristic_success_rate", scores.heuristic.success_rate},
+      {"policies", {scores.learned.to_json(), scores.random.to_json(), scores.heuristic.to_json()}},
+      {"learned_at_least_as_good", at_least_as_good(scores.learned, scores.random) &&
+                                       at_least_as_good(scores.learned, scores.heuristic)},
+      {"finding", words},
+      {"episodes", config.episodes},
+      {"env_steps", agent.steps()},
+      {"best_check_return", trained.best_check},
+      {"best_check_success_rate", trained.best_check_success},
+      {"best_check_episode", trained.best_check_episode},
+      {"train_seconds", trained.seconds},
+      {"train_mean_return_100", trailing_mean(trained.returns, 100)},
+  };
+  write_json_file(run_dir / "summary.json", summary);
+  std::printf("%s, seed %llu\n", setting(config, config.env_kwargs).c_str(),
+              static_cast<unsigned long long>(options.seed));
+  std::printf("  learned greedy policy: mean return %.1f over %d episodes\n",
+              scores.learned.mean_return, config.eval_episodes);
+  std::printf("  %s\n", words.c_str());
+  std::printf("  trained %d episodes (%lld env steps) in %.2f s\n", config.episodes,
+              static_cast<long long>(agent.steps()), trained.seconds);
+  std::printf("  results in %s\n", run_dir.c_str());
+  return 0;
+}
+
+int run_sweep(WindyRunConfig& config, const CommonOptions& options,
+              const std::filesystem::path& run_dir) {
+  CsvLog table(run_dir / "sweep.csv",
+               {"wind_strength", "learned_success", "random_success", "heuristic_success",
+                "learned_steps", "random_steps", "heuristic_steps", "train_seconds"});
+  std::vector<double> strengths;
+  std::vector<double> success[3], steps[3];
+  nlohmann::json rows = nlohmann::json::array();
+  bool learned_matches_everywhere = true;
+  for (double strength : config.sweep_strengths) {
+    Kwargs kwargs = config.env_kwargs;
+    kwargs["wind_strength"] = fmt::format("{}", strength);
+    const auto trained = train(config, kwargs, options.seed, nullptr);
+    const Scores scores = score_all(config, kwargs, *trained.agent, options.seed);
+    const PolicyScore* all[3] = {&scores.learned, &scores.random, &scores.heuristic};
+    strengths.push_back(strength);
+    for (int p = 0; p < 3; ++p) {
+      success[p].push_back(all[p]->success_rate);
+      steps[p].push_back(all[p]->mean_steps_to_goal);
+    }
+    table.add_row({strength, scores.learned.success_rate, scores.random.success_rate,
+                   scores.heuristic.success_rate, scores.learned.mean_steps_to_goal,
+                   scores.random.mean_steps_to_goal, scores.heuristic.mean_steps_to_goal,
+                   trained.seconds});
+    const bool matches = at_least_as_good(scores.learned, scores.heuristic) &&
+                         at_least_as_good(scores.learned, scores.random);
+    learned_matches_everywhere = learned_matches_everywhere && matches;
+    const std::string words = compare_in_words(scores.learned, scores.random, scores.heuristic);
+    rows.push_back({{"wind_strength", strength},
+                    {"success_rate", scores.learned.success_rate},
+                    {"random_success_rate", scores.random.success_rate},
+                    {"heuristic_success_rate", scores.heuristic.success_rate},
+                    {"policies",
+                     {scores.learned.to_json(), scores.random.to_json(), scores.heuristic.to_json()}},
+                    {"learned_at_least_as_good", matches},
+                    {"finding", words},
+                    {"train_seconds", trained.seconds}});
+    std::printf("wind_strength %g: %s\n", strength, words.c_str());
+    std::fflush(stdout);
+  }
+  table.flush();
+  const std::string title = setting(config, config.env_kwargs) + ", seed " +
+                            std::to_string(options.seed);
+  save_line_plot(run_dir / "sweep.png",
+                 {"goal reached vs wind: " + title,
+                  "wind strength",
+                  "success rate",
+                  {{"learned (tile-coded Sarsa)", strengths, success[0], "b2"},
+                   {"random", strengths, success[1], "r2"},
+                   {"heuristic (push with the motion)", strengths, success[2], "g2"}}});
+  save_line_plot(run_dir / "sweep_steps.png",
+                 {"steps to the goal vs wind: " + title,
+                  "wind strength",
+                  "mean steps to the goal (successful episodes)",
+                  {{"learned (tile-coded Sarsa)", strengths, steps[0], "b2"},
+                   {"random", strengths, steps[1], "r2"},
+                   {"heuristic (push with the motion)", strengths, steps[2], "g2"}}});
+  write_json_file(run_dir / "summary.json",
+                  {{"app", "windy_mountain_car"},
+                   {"mode", "sweep"},
+                   {"env", config.env},
+                   {"env_kwargs", config.env_kwargs},
+                   {"algo", "tile_sarsa"},
+                   {"seed", options.seed},
+                   {"eval_episodes", config.eval_episodes},
+                   {"learned_at_least_as_good_everywhere", learned_matches_everywhere},
+                   {"sweep", rows}});
+  std::printf("  the learned policy is %s at every strength\n",
+              learned_matches_everywhere ? "at least as good as both baselines"
+                                         : "NOT at least as good as the baselines");
+  std::printf("  results in %s\n", run_dir.c_str());
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App cli{"windy_mountain_car: tile-coded Sarsa(lambda) on WindyMountainCar-v0 or "
+               "MountainCar-v0, against random and heuristic drivers"};
+  CommonOptions options;
+  add_common_options(cli, options, /*with_env=*/true);
+  bool sweep = false;
+  cli.add_flag("--sweep", sweep, "train and score at every wind strength of sweep_strengths");
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return cli.exit(error);
+  }
+  WindyRunConfig config;
+  Config binder("windy_mountain_car");
+  config.bind(binder);
+  load_config(binder, options.config, sweep ? "force_wind" : "workshop_wind", options.sets);
+  if (!options.env.empty()) config.env = options.env;
+  for (const auto& [key, value] : parse_kwargs(options.kw)) config.env_kwargs[key] = value;
+  config.validate();
+  const auto probe = make(config.env, config.env_kwargs);  // bad IDs and keywords fail here
+  if (!std::holds_alternative<Discrete>(probe->action_space())) {
+    throw std::invalid_argument(config.env + ": tile-coded Sarsa needs discrete actions");
+  }
+  const auto& keywords = spec(config.env).keywords;
+  if (sweep && std::none_of(keywords.begin(), keywords.end(), [](const KeywordSpec& k) {
+        return k.name == "wind_strength";
+      })) {
+    throw std::invalid_argument(config.env + " has no wind_strength keyword to sweep");
+  }
+  const auto run_dir = prepare_run_dir(options.out, "windy_mountain_car");
+  write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
+  return sweep ? run_sweep(config, options, run_dir) : run_single(config, options, run_dir);
+}
+
+}  // namespace
+}  // namespace rl::app
+
+int main(int argc, char** argv) {
+  return rl::app::guarded_main("windy_mountain_car", [&] { return rl::app::run(argc, argv); });
+}
