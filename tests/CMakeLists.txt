@@ -31,7 +31,7 @@ rl_add_test(rl_agents_tests
   LABELS learning)
 rl_add_test(rl_torch_tests
   SOURCES rl/replay_buffer_test.cpp rl/flat_parameters_test.cpp agents/dqn_test.cpp
-          agents/ppo_test.cpp agents/reinforce_test.cpp
+          agents/ppo_test.cpp agents/reinforce_test.cpp agents/tile_sarsa_test.cpp
   LIBS rl::agents rl::envs
   LABELS learning)
 rl_target_torch_pch(rl_torch_tests)
@@ -45,8 +45,9 @@ if(RL_BUILD_APPS)
     LABELS app)
   target_compile_definitions(rl_apps_tests PRIVATE
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
-    CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>")
-  add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander)
+    CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>"
+    WINDY_MOUNTAIN_CAR_BIN="$<TARGET_FILE:windy_mountain_car>")
+  add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car)
 endif()
 
 # The installed package works for another CMake project: install into a scratch

@@ -357,8 +357,18 @@ int run(int argc, char** argv) {
   WindyRunConfig config;
   Config binder("windy_mountain_car");
   config.bind(binder);
-  load_config(binder, options.config, sweep ? "force_wind" : "workshop_wind", options.sets);
-  if (!options.env.empty()) config.env = options.env;
+  const bool plain_car = options.env == "MountainCar-v0";
+  load_config(binder, options.config,
+              plain_car ? "mountain_car" : (sweep ? "force_wind" : "workshop_wind"), options.sets);
+  if (!options.env.empty() && options.env != config.env) {
+    // The config's keywords belong to its own env; --kw still applies.
+    if (!config.env_kwargs.empty()) {
+      std::printf("windy_mountain_car: --env %s: the config's env_kwargs (for %s) are dropped\n",
+                  options.env.c_str(), config.env.c_str());
+    }
+    config.env = options.env;
+    config.env_kwargs.clear();
+  }
   for (const auto& [key, value] : parse_kwargs(options.kw)) config.env_kwargs[key] = value;
   config.validate();
   const auto probe = make(config.env, config.env_kwargs);  // bad IDs and keywords fail here

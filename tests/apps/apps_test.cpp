@@ -48,6 +48,7 @@ const std::string kRlEnv = RL_ENV_BIN;
 const std::string kFrozenLake = FROZEN_LAKE_BIN;
 const std::string kCartPoleDqn = CARTPOLE_DQN_BIN;
 const std::string kLunarLander = LUNAR_LANDER_BIN;
+const std::string kWindyMountainCar = WINDY_MOUNTAIN_CAR_BIN;
 
 TEST(RlEnv, ListInfoAndErrors) {
   const auto list = run(kRlEnv + " list");
@@ -335,6 +336,63 @@ TEST(LunarLanderApp, BadSettingsAreOneLineErrors) {
   const auto gravity = run(kLunarLander + " --kw gravity=-20 --out " + scratch("bad2").string());
   EXPECT_NE(gravity.status, 0);
   EXPECT_NE(gravity.output.find("gravity"), std::string::npos) << gravity.output;
+}
+
+TEST(WindyMountainCarApp, ScoresTheLearnedPolicyAgainstBothBaselines) {
+  const auto dir = scratch("windy");
+  const auto train = run(kWindyMountainCar +
+                         " --set episodes=60 --set eval_episodes=50 --kw wind_strength=0.05"
+                         " --out " +
+                         dir.string());
+  ASSERT_EQ(train.status, 0) << train.output;
+  for (const char* file : {"config.yaml", "progress.csv", "summary.json", "returns.png",
+                           "policy.png", "trajectory.png", "policy.txt"}) {
+    EXPECT_TRUE(fs::exists(dir / file)) << file;
+  }
+  const auto summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["env"], "WindyMountainCar-v0");
+  EXPECT_EQ(summary["env_kwargs"]["wind_strength"], "0.05");
+  for (const char* key : {"success_rate", "random_success_rate", "heuristic_success_rate"}) {
+    ASSERT_TRUE(summary[key].is_number()) << key;
+    EXPECT_GE(summary[key].get<double>(), 0.0);
+    EXPECT_LE(summary[key].get<double>(), 1.0);
+  }
+  EXPECT_GT(summary["random_success_rate"].get<double>(), 0.5)
+      << "the workshop's wind carries even a random driver to the goal";
+  EXPECT_NE(summary["finding"].get<std::string>().find("the wind, not the driver"),
+            std::string::npos)
+      << summary["finding"];
+  EXPECT_NE(train.output.find("random reaches the goal"), std::string::npos) << train.output;
+}
+
+TEST(WindyMountainCarApp, SweepPlotsSuccessAgainstWindStrength) {
+  const auto dir = scratch("windy_sweep");
+  const auto sweep = run(kWindyMountainCar +
+                         " --sweep --set episodes=40 --set eval_episodes=20"
+                         " --set sweep_strengths=0,1 --out " +
+                         dir.string());
+  ASSERT_EQ(sweep.status, 0) << sweep.output;
+  EXPECT_TRUE(fs::exists(dir / "sweep.png"));
+  EXPECT_TRUE(fs::exists(dir / "sweep_steps.png"));
+  const auto summary = read_json(dir / "summary.json");
+  ASSERT_EQ(summary["sweep"].size(), 2u);
+  EXPECT_EQ(summary["sweep"][1]["wind_strength"], 1.0);
+  EXPECT_EQ(summary["env_kwargs"]["wind"], "force") << "the sweep's default config";
+  EXPECT_TRUE(summary["sweep"][0]["heuristic_success_rate"].is_number());
+}
+
+TEST(WindyMountainCarApp, BadSettingsAreOneLineErrors) {
+  const auto wind = run(kWindyMountainCar + " --kw wind=breeze --out " + scratch("wbad").string());
+  EXPECT_NE(wind.status, 0);
+  EXPECT_NE(wind.output.find("wind"), std::string::npos) << wind.output;
+  const auto continuous = run(kWindyMountainCar + " --env MountainCarContinuous-v0 --out " +
+                              scratch("wbad2").string());
+  EXPECT_NE(continuous.status, 0);
+  EXPECT_NE(continuous.output.find("discrete"), std::string::npos) << continuous.output;
+  const auto no_wind = run(kWindyMountainCar + " --sweep --env MountainCar-v0 --out " +
+                           scratch("wbad3").string());
+  EXPECT_NE(no_wind.status, 0);
+  EXPECT_NE(no_wind.output.find("wind_strength"), std::string::npos) << no_wind.output;
 }
 
 }  // namespace
