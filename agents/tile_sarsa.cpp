@@ -173,8 +173,8 @@ void TileSarsa::load(const std::filesystem::path& path) {
   if (!in || tag != "tile_sarsa" || version != 1) {
     throw std::runtime_error(fmt::format("{}: not a tile_sarsa weights file", path.string()));
   }
-  if (dimensions != coder_.dimensions() || tiles != coder_.tiles() ||
-      tilings != coder_.tilings() || actions != num_actions_) {
+  if (dimensions != coder_.dimensions() || tiles != coder_.tiles() || tilings != coder_.tilings() ||
+      actions != num_actions_) {
     throw std::runtime_error(fmt::format(
         "{}: tiling {} dims x {} tiles x {} tilings, {} actions; this agent has {} x {} x {}, {}",
         path.string(), dimensions, tiles, tilings, actions, coder_.dimensions(), coder_.tiles(),

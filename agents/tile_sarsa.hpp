@@ -32,15 +32,15 @@ namespace rl {
 class Config;
 
 struct TileSarsaConfig {
-  int tiles = 8;           ///< cells per dimension in each tiling
-  int tilings = 8;         ///< overlapping tilings
-  double alpha = 0.5;      ///< step size, shared among the tilings (alpha / tilings each)
-  double lambda = 0.9;     ///< trace decay
-  double gamma = 1.0;      ///< discount
-  double epsilon = 0.0;    ///< exploration at the first episode...
-  double epsilon_end = 0.0;         ///< ...decayed linearly to this...
-  int epsilon_decay_episodes = 1;   ///< ...over this many episodes
-  std::vector<double> low, high;    ///< the tiled box; empty: the env's observation Box
+  int tiles = 8;                   ///< cells per dimension in each tiling
+  int tilings = 8;                 ///< overlapping tilings
+  double alpha = 0.5;              ///< step size, shared among the tilings (alpha / tilings each)
+  double lambda = 0.9;             ///< trace decay
+  double gamma = 1.0;              ///< discount
+  double epsilon = 0.0;            ///< exploration at the first episode...
+  double epsilon_end = 0.0;        ///< ...decayed linearly to this...
+  int epsilon_decay_episodes = 1;  ///< ...over this many episodes
+  std::vector<double> low, high;   ///< the tiled box; empty: the env's observation Box
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");

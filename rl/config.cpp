@@ -1,12 +1,11 @@
 #include "rl/config.hpp"
 
 #include <fmt/format.h>
-
-#include <cmath>
 #include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "rl/files.hpp"
 

@@ -40,10 +40,10 @@ struct WindyRunConfig {
   std::string env = "WindyMountainCar-v0";
   Kwargs env_kwargs;
   TileSarsaConfig agent;
-  int episodes = 1000;        ///< training episodes
-  int check_every = 50;       ///< greedy check every this many episodes (0 = off)
-  int check_episodes = 100;   ///< episodes per check
-  int eval_episodes = 1000;   ///< per policy
+  int episodes = 1000;       ///< training episodes
+  int check_every = 50;      ///< greedy check every this many episodes (0 = off)
+  int check_episodes = 100;  ///< episodes per check
+  int eval_episodes = 1000;  ///< per policy
   std::vector<double> sweep_strengths = {0.0, 0.5, 1.0, 1.5, 2.0};
 
   void bind(Config& binder) {
@@ -104,17 +104,16 @@ TrainedPolicy train(const WindyRunConfig& config, const Kwargs& kwargs, std::uin
   auto check_env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
   TrainedPolicy result;
   const TileSarsaConfig agent_config = with_tiling_bounds(config.agent, *env);
-  result.agent = std::make_unique<TileSarsa>(make_tile_coder(agent_config, env->observation_space()),
-                                             std::get<Discrete>(env->action_space()).n,
-                                             agent_config, seed);
+  result.agent =
+      std::make_unique<TileSarsa>(make_tile_coder(agent_config, env->observation_space()),
+                                  std::get<Discrete>(env->action_space()).n, agent_config, seed);
   TileSarsa& agent = *result.agent;
   Eigen::VectorXd best_weights = agent.weights();
   double best_rank = -std::numeric_limits<double>::infinity();
   const auto start = std::chrono::steady_clock::now();
   for (int episode = 0; episode < config.episodes; ++episode) {
     const auto record = agent.train_episode(
-        *env, episode == 0 ? std::optional<std::uint64_t>(derive_seed(seed, "env"))
-                           : std::nullopt);
+        *env, episode == 0 ? std::optional<std::uint64_t>(derive_seed(seed, "env")) : std::nullopt);
     result.returns.push_back(record.episode_return);
     result.lengths.push_back(record.length);
     result.reached.push_back(record.terminated);
@@ -156,18 +155,20 @@ Scores score_all(const WindyRunConfig& config, const Kwargs& kwargs, const TileS
   Rng random_actions(derive_seed(seed, "random_policy"));
   const int actions = std::get<Discrete>(env->action_space()).n;
   auto run = [&](const char* name, const std::function<int(const Eigen::VectorXf&)>& act) {
-    return score_policy(name, evaluate<Eigen::VectorXf, int>(*env, config.eval_episodes,
-                                                              eval_seed, act));
+    return score_policy(name,
+                        evaluate<Eigen::VectorXf, int>(*env, config.eval_episodes, eval_seed, act));
   };
-  return {run("learned", [&](const Eigen::VectorXf& obs) { return agent.greedy(obs.data()); }),
-          run("random", [&](const Eigen::VectorXf&) { return uniform_int(random_actions, actions); }),
-          run("heuristic", [](const Eigen::VectorXf& obs) { return mountain_car_heuristic(obs); })};
+  return {
+      run("learned", [&](const Eigen::VectorXf& obs) { return agent.greedy(obs.data()); }),
+      run("random", [&](const Eigen::VectorXf&) { return uniform_int(random_actions, actions); }),
+      run("heuristic", [](const Eigen::VectorXf& obs) { return mountain_car_heuristic(obs); })};
 }
 
 /// One greedy episode's (position, velocity) path, from the evaluation's first seed.
-std::pair<std::vector<double>, std::vector<double>> greedy_trajectory(
-    const WindyRunConfig& config, const Kwargs& kwargs, const TileSarsa& agent,
-    std::uint64_t seed) {
+std::pair<std::vector<double>, std::vector<double>> greedy_trajectory(const WindyRunConfig& config,
+                                                                      const Kwargs& kwargs,
+                                                                      const TileSarsa& agent,
+                                                                      std::uint64_t seed) {
   auto env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
   Eigen::VectorXf obs = env->reset(derive_seed(seed, "evaluation"));
   std::vector<double> x{obs[0]}, v{obs[1]};
@@ -186,9 +187,8 @@ std::string setting(const WindyRunConfig& config, const Kwargs& kwargs) {
 
 int run_single(WindyRunConfig& config, const CommonOptions& options,
                const std::filesystem::path& run_dir) {
-  CsvLog progress(run_dir / "progress.csv",
-                  {"episode", "env_steps", "return", "length", "reached_goal", "epsilon",
-                   "seconds"});
+  CsvLog progress(run_dir / "progress.csv", {"episode", "env_steps", "return", "length",
+                                             "reached_goal", "epsilon", "seconds"});
   ProgressLine line("windy_mountain_car", config.episodes, "episodes");
   const auto trained = train(config, config.env_kwargs, options.seed, &progress);
   line.finish(config.episodes, trained.agent->steps(), trailing_mean(trained.returns, 100));
@@ -216,7 +216,8 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
   map.y_min = -mountain_car::kMaxSpeed, map.y_max = mountain_car::kMaxSpeed;
   constexpr int kCells = 72;
   map.actions.resize(kCells, kCells);
-  const int obs_size = std::get<Box>(make(config.env, config.env_kwargs)->observation_space()).size();
+  const int obs_size =
+      std::get<Box>(make(config.env, config.env_kwargs)->observation_space()).size();
   Eigen::VectorXf obs = Eigen::VectorXf::Zero(obs_size);  // an observed wind is shown at 0
   for (int r = 0; r < kCells; ++r) {
     for (int c = 0; c < kCells; ++c) {
@@ -228,9 +229,10 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
   map.action_names = {"push left", "no push", "push right"};
   map.path_x = path_x, map.path_y = path_v;
   save_action_map(run_dir / "policy.png", map);
-  save_line_plot(run_dir / "trajectory.png",
-                 {"a greedy episode in phase space", "position", "velocity",
-                  {{"trajectory", path_x, path_v, "b2"}}});
+  save_line_plot(run_dir / "trajectory.png", {"a greedy episode in phase space",
+                                              "position",
+                                              "velocity",
+                                              {{"trajectory", path_x, path_v, "b2"}}});
 
   nlohmann::json summary{
       {"app", "windy_mountain_car"},
@@ -244,6 +246,8 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
       {"eval_episodes", config.eval_episodes},
       {"random_success_rate", scores.random.success_rate},
       {"heuristic_success_rate", scores.heuristic.success_rate},
+      {"best_baseline_success_rate",
+       std::max(scores.random.success_rate, scores.heuristic.success_rate)},
       {"policies", {scores.learned.to_json(), scores.random.to_json(), scores.heuristic.to_json()}},
       {"learned_at_least_as_good", at_least_as_good(scores.learned, scores.random) &&
                                        at_least_as_good(scores.learned, scores.heuristic)},
@@ -277,6 +281,8 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
   std::vector<double> success[3], steps[3];
   nlohmann::json rows = nlohmann::json::array();
   bool learned_matches_everywhere = true;
+  // The learned success rate minus the best baseline's, at the worst strength.
+  double worst_success_gap = std::numeric_limits<double>::infinity();
   for (double strength : config.sweep_strengths) {
     Kwargs kwargs = config.env_kwargs;
     kwargs["wind_strength"] = fmt::format("{}", strength);
@@ -295,22 +301,26 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
     const bool matches = at_least_as_good(scores.learned, scores.heuristic) &&
                          at_least_as_good(scores.learned, scores.random);
     learned_matches_everywhere = learned_matches_everywhere && matches;
+    worst_success_gap = std::min(
+        worst_success_gap, scores.learned.success_rate -
+                               std::max(scores.random.success_rate, scores.heuristic.success_rate));
     const std::string words = compare_in_words(scores.learned, scores.random, scores.heuristic);
-    rows.push_back({{"wind_strength", strength},
-                    {"success_rate", scores.learned.success_rate},
-                    {"random_success_rate", scores.random.success_rate},
-                    {"heuristic_success_rate", scores.heuristic.success_rate},
-                    {"policies",
-                     {scores.learned.to_json(), scores.random.to_json(), scores.heuristic.to_json()}},
-                    {"learned_at_least_as_good", matches},
-                    {"finding", words},
-                    {"train_seconds", trained.seconds}});
+    rows.push_back(
+        {{"wind_strength", strength},
+         {"success_rate", scores.learned.success_rate},
+         {"random_success_rate", scores.random.success_rate},
+         {"heuristic_success_rate", scores.heuristic.success_rate},
+         {"policies",
+          {scores.learned.to_json(), scores.random.to_json(), scores.heuristic.to_json()}},
+         {"learned_at_least_as_good", matches},
+         {"finding", words},
+         {"train_seconds", trained.seconds}});
     std::printf("wind_strength %g: %s\n", strength, words.c_str());
     std::fflush(stdout);
   }
   table.flush();
-  const std::string title = setting(config, config.env_kwargs) + ", seed " +
-                            std::to_string(options.seed);
+  const std::string title =
+      setting(config, config.env_kwargs) + ", seed " + std::to_string(options.seed);
   save_line_plot(run_dir / "sweep.png",
                  {"goal reached vs wind: " + title,
                   "wind strength",
@@ -334,6 +344,7 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
                    {"seed", options.seed},
                    {"eval_episodes", config.eval_episodes},
                    {"learned_at_least_as_good_everywhere", learned_matches_everywhere},
+                   {"worst_success_gap", worst_success_gap},
                    {"sweep", rows}});
   std::printf("  the learned policy is %s at every strength\n",
               learned_matches_everywhere ? "at least as good as both baselines"
@@ -343,8 +354,9 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
 }
 
 int run(int argc, char** argv) {
-  CLI::App cli{"windy_mountain_car: tile-coded Sarsa(lambda) on WindyMountainCar-v0 or "
-               "MountainCar-v0, against random and heuristic drivers"};
+  CLI::App cli{
+      "windy_mountain_car: tile-coded Sarsa(lambda) on WindyMountainCar-v0 or "
+      "MountainCar-v0, against random and heuristic drivers"};
   CommonOptions options;
   add_common_options(cli, options, /*with_env=*/true);
   bool sweep = false;
@@ -376,9 +388,8 @@ int run(int argc, char** argv) {
     throw std::invalid_argument(config.env + ": tile-coded Sarsa needs discrete actions");
   }
   const auto& keywords = spec(config.env).keywords;
-  if (sweep && std::none_of(keywords.begin(), keywords.end(), [](const KeywordSpec& k) {
-        return k.name == "wind_strength";
-      })) {
+  if (sweep && std::none_of(keywords.begin(), keywords.end(),
+                            [](const KeywordSpec& k) { return k.name == "wind_strength"; })) {
     throw std::invalid_argument(config.env + " has no wind_strength keyword to sweep");
   }
   const auto run_dir = prepare_run_dir(options.out, "windy_mountain_car");

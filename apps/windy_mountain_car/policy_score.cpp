@@ -70,15 +70,15 @@ std::string compare_in_words(const PolicyScore& learned, const PolicyScore& rand
     text += " The driver matters: the heuristic clearly beats random actions.";
   }
   if (at_least_as_good(learned, best)) {
-    const bool faster = learned.mean_steps_to_goal > 0 &&
-                        learned.mean_steps_to_goal < best.mean_steps_to_goal;
+    const bool faster =
+        learned.mean_steps_to_goal > 0 && learned.mean_steps_to_goal < best.mean_steps_to_goal;
     text += fmt::format(" The learned policy is at least as good as the best baseline ({}){}.",
-                        best.policy,
-                        faster ? " and reaches the goal in fewer steps" : "");
+                        best.policy, faster ? " and reaches the goal in fewer steps" : "");
   } else {
-    text += fmt::format(" The learned policy falls short of the best baseline ({}, {:.1f}% vs "
-                        "{:.1f}%).",
-                        best.policy, 100 * learned.success_rate, 100 * best.success_rate);
+    text += fmt::format(
+        " The learned policy falls short of the best baseline ({}, {:.1f}% vs "
+        "{:.1f}%).",
+        best.policy, 100 * learned.success_rate, 100 * best.success_rate);
   }
   return text;
 }

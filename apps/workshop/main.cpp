@@ -40,6 +40,7 @@ std::vector<Entry> exercises() {
   const std::string ex1 = "1. Tabular Q-learning on FrozenLake";
   const std::string ex2 = "2. DQN on CartPole";
   const std::string ex3 = "3. Policy gradients on LunarLander";
+  const std::string ex4 = "4. Windy Mountain Car";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
   const std::vector<std::string> dqn_plots{"returns.png", "loss.png"};
   return {
@@ -124,6 +125,67 @@ std::vector<Entry> exercises() {
        "",
        false,
        {"returns.png"}},
+      {ex3,
+       "lunar_lander_reinforce_workshop",
+       "the workshop's REINFORCE, LunarLander-v3, 1,000 episodes (100-episode training mean)",
+       "lunar_lander",
+       {"--config", "reinforce_workshop"},
+       "train_mean_return_100",
+       0.0,
+       "",
+       false,
+       {"returns.png"},
+       /*report_only=*/true},
+      {ex3,
+       "lunar_lander_reinforce",
+       "REINFORCE with a value baseline, LunarLander-v3 (100-episode training mean)",
+       "lunar_lander",
+       {"--algo", "reinforce"},
+       "train_mean_return_100",
+       200.0,
+       "",
+       false,
+       {"returns.png"}},
+      {ex3,
+       "cartpole_a2c",
+       "A2C, CartPole-v1, at most 500,000 steps",
+       "lunar_lander",
+       {"--config", "a2c_cartpole"},
+       "eval_mean_return",
+       475.0,
+       "",
+       false,
+       {"returns.png"}},
+      {ex4,
+       "mountain_car",
+       "tile-coded Sarsa(lambda), MountainCar-v0",
+       "windy_mountain_car",
+       {"--env", "MountainCar-v0"},
+       "eval_mean_return",
+       -110.0,
+       "",
+       false,
+       {"returns.png", "policy.png"}},
+      {ex4,
+       "windy_mountain_car_workshop",
+       "the workshop's wind (0.05 on the velocity): learned vs the best of random and heuristic",
+       "windy_mountain_car",
+       {},
+       "success_rate",
+       -0.02,
+       "best_baseline_success_rate",
+       false,
+       {"policy.png", "trajectory.png"}},
+      {ex4,
+       "windy_mountain_car_sweep",
+       "wind as a force in gusts, strengths 0-1.5: learned minus best baseline, worst strength",
+       "windy_mountain_car",
+       {"--sweep"},
+       "worst_success_gap",
+       -0.02,
+       "",
+       false,
+       {"sweep.png", "sweep_steps.png"}},
   };
 }
 
@@ -200,6 +262,13 @@ int run(int argc, char** argv) {
     details +=
         fmt::format("\n### {}\n\nCommand: `{}`\n\n", entry.description,
                     fmt::format("{} {} --seed {}", entry.app, fmt::join(entry.args, " "), seed));
+    if (summary.contains("finding")) {
+      details += fmt::format("{}\n\n", summary.at("finding").get<std::string>());
+    }
+    for (const auto& row : summary.value("sweep", json::array())) {
+      details += fmt::format("- wind {}: {}\n", row.at("wind_strength").get<double>(),
+                             row.at("finding").get<std::string>());
+    }
     for (const auto& warning : summary.value("warnings", json::array())) {
       details += fmt::format("> warning: {}\n\n", warning.at("message").get<std::string>());
     }

@@ -385,12 +385,12 @@ TEST(WindyMountainCarApp, BadSettingsAreOneLineErrors) {
   const auto wind = run(kWindyMountainCar + " --kw wind=breeze --out " + scratch("wbad").string());
   EXPECT_NE(wind.status, 0);
   EXPECT_NE(wind.output.find("wind"), std::string::npos) << wind.output;
-  const auto continuous = run(kWindyMountainCar + " --env MountainCarContinuous-v0 --out " +
-                              scratch("wbad2").string());
+  const auto continuous =
+      run(kWindyMountainCar + " --env MountainCarContinuous-v0 --out " + scratch("wbad2").string());
   EXPECT_NE(continuous.status, 0);
   EXPECT_NE(continuous.output.find("discrete"), std::string::npos) << continuous.output;
-  const auto no_wind = run(kWindyMountainCar + " --sweep --env MountainCar-v0 --out " +
-                           scratch("wbad3").string());
+  const auto no_wind =
+      run(kWindyMountainCar + " --sweep --env MountainCar-v0 --out " + scratch("wbad3").string());
   EXPECT_NE(no_wind.status, 0);
   EXPECT_NE(no_wind.output.find("wind_strength"), std::string::npos) << no_wind.output;
 }
