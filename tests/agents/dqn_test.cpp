@@ -15,6 +15,7 @@
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"
 #include "rl/torchscript_policy.hpp"
+#include "tests/support/python_policy.hpp"
 #include "tests/support/scratch.hpp"
 
 namespace rl {
@@ -57,28 +58,9 @@ TEST(Export, PythonLoadsThePolicyAndAgrees) {
   const auto policy = scratch("python.pt");
   save_q_policy(network, policy);
   const auto obs = fixed_batch();
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < obs.size(0); ++i) {
-    rows.push_back({obs[i][0].item<double>(), obs[i][1].item<double>(), obs[i][2].item<double>(),
-                    obs[i][3].item<double>()});
-  }
-  const auto batch_file = scratch("batch.json");
-  std::ofstream(batch_file) << rows.dump();
-  const std::string script =
-      "import json, sys, torch\n"
-      "m = torch.jit.load(sys.argv[1])\n"
-      "obs = torch.tensor(json.load(open(sys.argv[2])), dtype=torch.float32)\n"
-      "print(json.dumps(m(obs).tolist()))\n";
-  const auto script_file = scratch("load.py");
-  std::ofstream(script_file) << script;
-  const std::string command = std::string(RL_SYSTEM_PYTHON) + " " + script_file.string() + " " +
-                              policy.string() + " " + batch_file.string() + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  ASSERT_EQ(pclose(pipe), 0) << output;
-  const auto python_actions = nlohmann::json::parse(output).get<std::vector<long>>();
+  const auto python_actions =
+      testing::python_forward(RL_SYSTEM_PYTHON, policy, obs, scratch("").parent_path())
+          .get<std::vector<long>>();
   torch::NoGradGuard no_grad;
   const auto cpp_actions = network->forward(obs.to(torch::kFloat32)).argmax(1);
   ASSERT_EQ(python_actions.size(), 32u);

@@ -11,6 +11,7 @@
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"
 #include "tests/support/deterministic_return.hpp"
+#include "tests/support/python_policy.hpp"
 #include "tests/support/scratch.hpp"
 
 namespace rl {
@@ -115,6 +116,34 @@ TEST_P(PolicyExport, ReloadedPolicyActsLikeTheLiveNetwork) {
   EXPECT_TRUE(torch::equal(file_actions, live));
   const auto file_values = loaded.get_method("value")({obs}).toTensor();
   EXPECT_TRUE(torch::allclose(file_values, agent.network()->value(obs)));
+}
+
+TEST_P(PolicyExport, PythonLoadsThePolicyAndAgrees) {
+  const bool continuous = GetParam();
+  const Space space = continuous ? Space(Box(2, -1.f, 1.f)) : Space(Discrete(3));
+  PpoConfig config;
+  config.hidden = {16, 8};
+  Ppo agent(5, space, config, 12);
+  const auto path = testing::scratch_path("ppo_test", continuous ? "py_gauss.pt" : "py_cat.pt");
+  Eigen::VectorXf low = Eigen::VectorXf::Constant(2, -1.f), high = -low;
+  save_actor_critic_policy(agent.network(), path, low, high);
+  torch::manual_seed(6);
+  const auto obs = torch::randn({32, 5}) * 3;
+  const auto python = testing::python_forward(RL_SYSTEM_PYTHON, path, obs, path.parent_path());
+  torch::NoGradGuard no_grad;
+  auto live = agent.act_deterministic(obs);
+  ASSERT_EQ(python.size(), 32u);
+  if (!continuous) {
+    EXPECT_EQ(python.get<std::vector<long>>(),
+              std::vector<long>(live.data_ptr<std::int64_t>(), live.data_ptr<std::int64_t>() + 32));
+  } else {
+    live = live.clamp(-1, 1);
+    for (int i = 0; i < 32; ++i) {
+      for (int d = 0; d < 2; ++d) {
+        EXPECT_NEAR(python[i][d].get<double>(), live[i][d].item<double>(), 1e-6) << i;
+      }
+    }
+  }
 }
 INSTANTIATE_TEST_SUITE_P(DiscreteAndContinuous, PolicyExport, ::testing::Bool());
 
