@@ -27,15 +27,32 @@ std::string mlp_script(torch::jit::Module& module, const std::string& prefix,
 
 }  // namespace
 
+torch::Tensor tensor_of(const Eigen::VectorXf& values) {
+  return torch::from_blob(const_cast<float*>(values.data()), {values.size()}).clone();
+}
+
 torch::jit::Module export_actor_critic_policy(const ActorCritic& network,
-                                              const Eigen::VectorXf& low,
-                                              const Eigen::VectorXf& high) {
+                                              const PolicyExportOptions& export_options) {
   const auto& options = network->options();
+  const Eigen::VectorXf& low = export_options.action_low;
+  const Eigen::VectorXf& high = export_options.action_high;
   torch::jit::Module module(options.continuous ? "rl.GaussianPolicy" : "rl.CategoricalPolicy");
-  const std::string prologue =
+  std::string prologue =
       "    x = obs.float()\n"
       "    if x.dim() == 1:\n"
       "        x = x.unsqueeze(0)\n";
+  const auto& mean = export_options.observation_mean;
+  const auto& variance = export_options.observation_variance;
+  if (mean.size() > 0 || variance.size() > 0) {
+    if (mean.size() != options.observation_size || variance.size() != options.observation_size) {
+      throw std::invalid_argument(
+          "export_actor_critic_policy: observation statistics of the wrong size");
+    }
+    module.register_buffer("observation_mean", tensor_of(mean));
+    module.register_buffer("observation_scale",
+                           tensor_of((variance.array() + 1e-8f).sqrt().matrix()));
+    prologue += "    x = (x - self.observation_mean) / self.observation_scale\n";
+  }
   std::string script = "def policy_output(self, obs: Tensor) -> Tensor:\n" + prologue +
                        mlp_script(module, "actor", network->actor_layers(), options.activation) +
                        "\ndef value(self, obs: Tensor) -> Tensor:\n" + prologue +
@@ -50,10 +67,8 @@ torch::jit::Module export_actor_critic_policy(const ActorCritic& network,
     if (low.size() != options.num_actions || high.size() != options.num_actions) {
       throw std::invalid_argument("export_actor_critic_policy: action bounds of the wrong size");
     }
-    module.register_buffer("action_low",
-                           torch::from_blob(const_cast<float*>(low.data()), {low.size()}).clone());
-    module.register_buffer(
-        "action_high", torch::from_blob(const_cast<float*>(high.data()), {high.size()}).clone());
+    module.register_buffer("action_low", tensor_of(low));
+    module.register_buffer("action_high", tensor_of(high));
     script +=
         "\ndef forward(self, obs: Tensor) -> Tensor:\n"
         "    return torch.max(torch.min(self.policy_output(obs), self.action_high), "
@@ -64,8 +79,8 @@ torch::jit::Module export_actor_critic_policy(const ActorCritic& network,
 }
 
 void save_actor_critic_policy(const ActorCritic& network, const std::filesystem::path& path,
-                              const Eigen::VectorXf& low, const Eigen::VectorXf& high) {
-  const auto module = export_actor_critic_policy(network, low, high);
+                              const PolicyExportOptions& options) {
+  const auto module = export_actor_critic_policy(network, options);
   write_via_temporary(
       path, [&](const std::filesystem::path& temporary) { module.save(temporary.string()); });
 }

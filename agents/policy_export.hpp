@@ -7,7 +7,9 @@
 //               Gaussian's mean, clipped to the action Box)
 //   both:       value(obs) -> Tensor[B], the critic's estimate
 // Observations of any dtype are converted to float32 inside; a single
-// observation [obs_size] is treated as a batch of one.
+// observation [obs_size] is treated as a batch of one. A policy trained on
+// normalised observations (rl/normalize.hpp) carries the statistics and
+// normalises raw observations itself: (obs - mean) / sqrt(variance + 1e-8).
 
 #include <torch/script.h>
 
@@ -18,13 +20,17 @@
 
 namespace rl {
 
-/// `low` and `high` bound continuous actions (ignored for discrete ones).
+struct PolicyExportOptions {
+  Eigen::VectorXf action_low, action_high;  ///< bound continuous actions (unused for discrete)
+  /// Observation statistics the network was trained with; empty: raw observations.
+  Eigen::VectorXf observation_mean, observation_variance;
+};
+
 torch::jit::Module export_actor_critic_policy(const ActorCritic& network,
-                                              const Eigen::VectorXf& low = {},
-                                              const Eigen::VectorXf& high = {});
+                                              const PolicyExportOptions& options = {});
 
 /// export_actor_critic_policy, saved atomically to `path`.
 void save_actor_critic_policy(const ActorCritic& network, const std::filesystem::path& path,
-                              const Eigen::VectorXf& low = {}, const Eigen::VectorXf& high = {});
+                              const PolicyExportOptions& options = {});
 
 }  // namespace rl

@@ -23,6 +23,7 @@ void TileSarsaConfig::validate() const {
   }
   if (epsilon_decay_episodes < 1) fail("epsilon_decay_episodes must be at least 1");
   if (low.size() != high.size()) fail("low and high need the same number of values");
+  if (!(timeout_penalty >= 0)) fail("timeout_penalty must be >= 0");
 }
 
 void TileSarsaConfig::bind(Config& config, const std::string& p) {
@@ -35,6 +36,8 @@ void TileSarsaConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "epsilon_end", &epsilon_end, "exploration after the decay");
   config.bind(p + "epsilon_decay_episodes", &epsilon_decay_episodes,
               "episodes of linear epsilon decay");
+  config.bind(p + "timeout_penalty", &timeout_penalty,
+              "training cost of a time-limit truncation, learned as a failure (0: bootstrap)");
   config.bind(p + "low", &low, "lower corner of the tiled box (empty: the observation Box's)");
   config.bind(p + "high", &high, "upper corner of the tiled box (empty: the observation Box's)");
 }
@@ -128,7 +131,9 @@ EpisodeRecord TileSarsa::train_episode(Env<Eigen::VectorXf, int>& env,
       for (int k = 0; k < tilings; ++k) z[cells[static_cast<std::size_t>(k)]] = a == action;
     }
     int next_action = 0;
-    if (!status.terminated) {
+    const bool failed = status.truncated && !status.terminated && config_.timeout_penalty > 0;
+    if (failed) delta -= config_.timeout_penalty;
+    if (!status.terminated && !failed) {
       coder_.active(observation.data(), next.data());
       next_action = explore(next.data());
       delta += config_.gamma * value(next.data(), next_action);

@@ -10,6 +10,10 @@
 //   z[a][f] = 1 for the active cells of (s, a), others decay by gamma lambda
 //   w      += (alpha / tilings) delta z
 //
+// With timeout_penalty > 0 a truncation is learned as a failure instead: a
+// terminal step costing that much more, which makes the agent prefer reaching
+// the goal within the limit to reaching it fast on average.
+//
 // Exploration is epsilon-greedy (decayed linearly per episode); with rewards of
 // -1 per step and zero initial weights the values start optimistic, so epsilon
 // 0 already explores (the book's setting). Ties between equal values are broken
@@ -41,6 +45,10 @@ struct TileSarsaConfig {
   double epsilon_end = 0.0;        ///< ...decayed linearly to this...
   int epsilon_decay_episodes = 1;  ///< ...over this many episodes
   std::vector<double> low, high;   ///< the tiled box; empty: the env's observation Box
+  /// 0: a time-limit truncation bootstraps (the task goes on, the episode is
+  /// cut). > 0: training treats it as failure, a terminal step with this much
+  /// extra cost, so the agent trades speed for reaching the goal in time.
+  double timeout_penalty = 0.0;
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");

@@ -209,6 +209,11 @@ class Wrapper : public Env<Obs, Act> {
       : Env<Obs, Act>(checked(inner).name(), checked(inner).observation_space(),
                       checked(inner).action_space()),
         inner_(std::move(inner)) {}
+  /// A wrapper that changes the observations' space (normalisation, say).
+  Wrapper(std::unique_ptr<Env<Obs, Act>>&& inner, Space observation_space)
+      : Env<Obs, Act>(checked(inner).name(), std::move(observation_space),
+                      checked(inner).action_space()),
+        inner_(std::move(inner)) {}
 
   Env<Obs, Act>& inner() { return *inner_; }
   const Env<Obs, Act>& inner() const { return *inner_; }

@@ -17,6 +17,7 @@ rl_add_test(rl_core_tests
   SOURCES rl/config_test.cpp rl/files_test.cpp rl/random_test.cpp rl/schedule_test.cpp
           rl/spaces_test.cpp rl/wrappers_test.cpp rl/env_checker_test.cpp rl/custom_env_test.cpp
           rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
+          rl/normalize_test.cpp
           rl/gae_test.cpp rl/stats_test.cpp
   LIBS rl::envs
   LABELS unit)

@@ -25,6 +25,7 @@
 #include "rl/csv_log.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/files.hpp"
+#include "rl/normalize.hpp"
 #include "rl/greedy_checks.hpp"
 #include "rl/plot.hpp"
 #include "rl/progress.hpp"
@@ -44,6 +45,8 @@ struct PolicyGradientRunConfig {
   /// Stop once the mean training return of the last stop_window episodes
   /// reaches stop_mean_return (the workshop's "solved" rule); 0 = off.
   int stop_window = 0;
+  /// Train on observations normalised by running statistics (saved in policy.pt).
+  bool normalize_observation = false;
   double stop_mean_return = 200;
   int eval_episodes = 100;
   int threads = 1;
@@ -62,6 +65,8 @@ struct PolicyGradientRunConfig {
                 "stop when the mean of this many training returns reaches stop_mean_return "
                 "(0 = off)");
     binder.bind("stop_mean_return", &stop_mean_return, "see stop_window");
+    binder.bind("normalize_observation", &normalize_observation,
+                "normalise observations with running statistics (policy.pt does it too)");
     binder.bind("eval_episodes", &eval_episodes, "deterministic evaluation episodes");
     binder.bind("threads", &threads, "LibTorch threads");
     check.bind(binder);
@@ -87,10 +92,18 @@ template <class Act, class Agent>
 int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& options,
                        const std::filesystem::path& run_dir, Agent& agent, std::int64_t budget,
                        const char* budget_unit) {
-  auto env =
-      make_vector_env<Act>(config.env, config.env_kwargs, config.num_envs, AutoReset::kSameStep);
+  // Training envs, normalising their observations with shared statistics if asked.
+  const int obs_size = std::get<Box>(make(config.env, config.env_kwargs)->observation_space()).size();
+  std::shared_ptr<NormalizerStats> obs_stats;
+  if (config.normalize_observation) obs_stats = std::make_shared<NormalizerStats>(obs_size);
+  std::vector<std::unique_ptr<Env<Eigen::VectorXf, Act>>> envs;
+  for (int i = 0; i < config.num_envs; ++i) {
+    auto single = make_env<Eigen::VectorXf, Act>(config.env, config.env_kwargs);
+    if (obs_stats) single = std::make_unique<NormalizeObservation<Act>>(std::move(single), obs_stats);
+    envs.push_back(std::move(single));
+  }
+  VectorEnv<Act> env(std::move(envs), AutoReset::kSameStep);
   auto eval_env = make_env<Eigen::VectorXf, Act>(config.env, config.env_kwargs);
-  const int obs_size = env.observation_size();
   const Space& action_space = env.single_action_space();
   Eigen::VectorXf low, high;
   if (const auto* box = std::get_if<Box>(&action_space)) low = box->low, high = box->high;
@@ -107,12 +120,22 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
     check_env.emplace(make_vector_env<Act>(config.env, config.env_kwargs, config.check.episodes,
                                            AutoReset::kNextStep));
   }
+  // The policy as exported: raw observations, normalised with the statistics so far.
+  auto policy_input = [&](const auto& obs) {
+    auto input = torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()});
+    if (!obs_stats) return input;
+    const auto& s = obs_stats->stats;
+    const auto mean = torch::from_blob(const_cast<double*>(s.mean().data()), {obs_size},
+                                       torch::kFloat64);
+    const auto var = torch::from_blob(const_cast<double*>(s.variance().data()), {obs_size},
+                                      torch::kFloat64);
+    return ((input - mean.to(torch::kFloat32)) / torch::sqrt(var.to(torch::kFloat32) + 1e-8f))
+        .contiguous();
+  };
   auto run_check = [&] {
     const auto check =
         evaluate_batched<Act>(*check_env, checks.next_seed(options.seed), [&](const auto& obs) {
-          return to_env_actions<Act>(agent.act_deterministic(torch::from_blob(
-                                         const_cast<float*>(obs.data()), {obs.rows(), obs.cols()})),
-                                     low, high);
+          return to_env_actions<Act>(agent.act_deterministic(policy_input(obs)), low, high);
         });
     if (checks.record(check, agent.env_steps())) best_parameters = agent.parameters_snapshot();
   };
@@ -160,7 +183,12 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
   line.finish(budget_used(agent), agent.env_steps(), trailing_mean(episode_returns, 100));
   progress.flush();
   tensorboard.flush();
-  save_actor_critic_policy(agent.network(), run_dir / "policy.pt", low, high);
+  PolicyExportOptions export_options{low, high, {}, {}};
+  if (obs_stats) {
+    export_options.observation_mean = obs_stats->stats.mean().cast<float>();
+    export_options.observation_variance = obs_stats->stats.variance().cast<float>();
+  }
+  save_actor_critic_policy(agent.network(), run_dir / "policy.pt", export_options);
 
   // Deterministic evaluation through the saved file: what is shipped is measured.
   auto policy = torch::jit::load((run_dir / "policy.pt").string());

@@ -105,7 +105,7 @@ TEST_P(PolicyExport, ReloadedPolicyActsLikeTheLiveNetwork) {
   Ppo agent(5, space, config, 11);
   const auto path = testing::scratch_path("ppo_test", continuous ? "gauss.pt" : "categorical.pt");
   Eigen::VectorXf low = Eigen::VectorXf::Constant(2, -1.f), high = -low;
-  save_actor_critic_policy(agent.network(), path, low, high);
+  save_actor_critic_policy(agent.network(), path, {low, high, {}, {}});
   auto loaded = torch::jit::load(path.string());
   torch::manual_seed(5);
   const auto obs = torch::randn({64, 5}) * 3;
@@ -116,6 +116,24 @@ TEST_P(PolicyExport, ReloadedPolicyActsLikeTheLiveNetwork) {
   EXPECT_TRUE(torch::equal(file_actions, live));
   const auto file_values = loaded.get_method("value")({obs}).toTensor();
   EXPECT_TRUE(torch::allclose(file_values, agent.network()->value(obs)));
+
+  // Trained on normalised observations: the file takes raw ones and normalises them.
+  Eigen::VectorXf mean(5), variance(5);
+  mean << 1, -2, 0.5, 0, 3;
+  variance << 4, 0.25, 1, 9, 2;
+  const auto normalized_path =
+      testing::scratch_path("ppo_test", continuous ? "gauss_norm.pt" : "categorical_norm.pt");
+  save_actor_critic_policy(agent.network(), normalized_path, {low, high, mean, variance});
+  auto normalizing = torch::jit::load(normalized_path.string());
+  const auto mean_t = torch::from_blob(mean.data(), {5});
+  const auto scale_t = torch::sqrt(torch::from_blob(variance.data(), {5}) + 1e-8);
+  auto live_normalized = agent.act_deterministic((obs - mean_t) / scale_t);
+  if (continuous) live_normalized = live_normalized.clamp(-1, 1);
+  EXPECT_TRUE(torch::allclose(normalizing.forward({obs}).toTensor().to(torch::kFloat32),
+                              live_normalized.to(torch::kFloat32), 1e-5, 1e-6));
+  EXPECT_THROW(save_actor_critic_policy(agent.network(), normalized_path,
+                                        {low, high, mean.head(3), variance}),
+               std::invalid_argument);
 }
 
 TEST_P(PolicyExport, PythonLoadsThePolicyAndAgrees) {
@@ -126,7 +144,7 @@ TEST_P(PolicyExport, PythonLoadsThePolicyAndAgrees) {
   Ppo agent(5, space, config, 12);
   const auto path = testing::scratch_path("ppo_test", continuous ? "py_gauss.pt" : "py_cat.pt");
   Eigen::VectorXf low = Eigen::VectorXf::Constant(2, -1.f), high = -low;
-  save_actor_critic_policy(agent.network(), path, low, high);
+  save_actor_critic_policy(agent.network(), path, {low, high, {}, {}});
   torch::manual_seed(6);
   const auto obs = torch::randn({32, 5}) * 3;
   const auto python = testing::python_forward(RL_SYSTEM_PYTHON, path, obs, path.parent_path());
