@@ -25,8 +25,8 @@ void RunningMeanStd::merge(const Eigen::VectorXd& mean, const Eigen::VectorXd& v
   const double total = count_ + count;
   const Eigen::VectorXd delta = mean - mean_;
   mean_ += delta * (count / total);
-  const Eigen::VectorXd m2 = variance_ * count_ + variance * count +
-                             delta.cwiseProduct(delta) * (count_ * count / total);
+  const Eigen::VectorXd m2 =
+      variance_ * count_ + variance * count + delta.cwiseProduct(delta) * (count_ * count / total);
   variance_ = m2 / total;
   count_ = total;
 }

@@ -25,8 +25,8 @@
 #include "rl/csv_log.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/files.hpp"
-#include "rl/normalize.hpp"
 #include "rl/greedy_checks.hpp"
+#include "rl/normalize.hpp"
 #include "rl/plot.hpp"
 #include "rl/progress.hpp"
 #include "rl/stats.hpp"
@@ -93,13 +93,15 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
                        const std::filesystem::path& run_dir, Agent& agent, std::int64_t budget,
                        const char* budget_unit) {
   // Training envs, normalising their observations with shared statistics if asked.
-  const int obs_size = std::get<Box>(make(config.env, config.env_kwargs)->observation_space()).size();
+  const int obs_size =
+      std::get<Box>(make(config.env, config.env_kwargs)->observation_space()).size();
   std::shared_ptr<NormalizerStats> obs_stats;
   if (config.normalize_observation) obs_stats = std::make_shared<NormalizerStats>(obs_size);
   std::vector<std::unique_ptr<Env<Eigen::VectorXf, Act>>> envs;
   for (int i = 0; i < config.num_envs; ++i) {
     auto single = make_env<Eigen::VectorXf, Act>(config.env, config.env_kwargs);
-    if (obs_stats) single = std::make_unique<NormalizeObservation<Act>>(std::move(single), obs_stats);
+    if (obs_stats)
+      single = std::make_unique<NormalizeObservation<Act>>(std::move(single), obs_stats);
     envs.push_back(std::move(single));
   }
   VectorEnv<Act> env(std::move(envs), AutoReset::kSameStep);
@@ -125,10 +127,10 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
     auto input = torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()});
     if (!obs_stats) return input;
     const auto& s = obs_stats->stats;
-    const auto mean = torch::from_blob(const_cast<double*>(s.mean().data()), {obs_size},
-                                       torch::kFloat64);
-    const auto var = torch::from_blob(const_cast<double*>(s.variance().data()), {obs_size},
-                                      torch::kFloat64);
+    const auto mean =
+        torch::from_blob(const_cast<double*>(s.mean().data()), {obs_size}, torch::kFloat64);
+    const auto var =
+        torch::from_blob(const_cast<double*>(s.variance().data()), {obs_size}, torch::kFloat64);
     return ((input - mean.to(torch::kFloat32)) / torch::sqrt(var.to(torch::kFloat32) + 1e-8f))
         .contiguous();
   };

@@ -5,10 +5,10 @@
 // keeps the best policy of periodic greedy checks, then scores three policies
 // over the same evaluation episodes: the learned one, uniformly random actions,
 // and the classic heuristic (push in the direction of motion). It says in
-// plain words what it found and writes config.yaml, progress.csv, returns.png,
-// policy.png (the greedy action over position x velocity, with a trajectory),
-// trajectory.png (that trajectory in phase space), policy.txt (the weights)
-// and summary.json (success_rate of each policy).
+// plain words what it found and writes config.yaml, progress.csv, tensorboard/,
+// returns.png, policy.png (the greedy action over position x velocity, with a
+// trajectory), trajectory.png (that trajectory in phase space), policy.txt
+// (the weights) and summary.json (success_rate of each policy).
 //
 // --sweep trains and scores at every wind strength of `sweep_strengths` and
 // plots the three success rates (sweep.png) and steps to the goal
@@ -32,6 +32,7 @@
 #include "rl/plot.hpp"
 #include "rl/progress.hpp"
 #include "rl/stats.hpp"
+#include "rl/tensorboard.hpp"
 
 namespace rl::app {
 namespace {
@@ -97,9 +98,15 @@ TileSarsaConfig with_tiling_bounds(TileSarsaConfig agent, const CarEnv& env) {
   return agent;
 }
 
-/// Trains a fresh agent on `kwargs`; logs every episode to `progress` if given.
+/// Where one run logs its episodes (a sweep's runs log nothing).
+struct TrainingLogs {
+  CsvLog progress;
+  TensorBoardWriter tensorboard;
+};
+
+/// Trains a fresh agent on `kwargs`; logs every episode to `logs` if given.
 TrainedPolicy train(const WindyRunConfig& config, const Kwargs& kwargs, std::uint64_t seed,
-                    CsvLog* progress) {
+                    TrainingLogs* logs) {
   auto env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
   auto check_env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
   TrainedPolicy result;
@@ -119,10 +126,12 @@ TrainedPolicy train(const WindyRunConfig& config, const Kwargs& kwargs, std::uin
     result.reached.push_back(record.terminated);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (progress) {
-      progress->add_row({double(episode + 1), double(agent.steps()), record.episode_return,
-                         double(record.length), double(record.terminated), agent.epsilon(),
-                         seconds});
+    if (logs) {
+      logs->progress.add_row({double(episode + 1), double(agent.steps()), record.episode_return,
+                              double(record.length), double(record.terminated), agent.epsilon(),
+                              seconds});
+      logs->tensorboard.add_scalar("charts/episodic_return", record.episode_return, agent.steps());
+      logs->tensorboard.add_scalar("charts/episodic_length", record.length, agent.steps());
     }
     const bool last = episode + 1 == config.episodes;
     if (config.check_every > 0 && ((episode + 1) % config.check_every == 0 || last)) {
@@ -187,12 +196,14 @@ std::string setting(const WindyRunConfig& config, const Kwargs& kwargs) {
 
 int run_single(WindyRunConfig& config, const CommonOptions& options,
                const std::filesystem::path& run_dir) {
-  CsvLog progress(run_dir / "progress.csv", {"episode", "env_steps", "return", "length",
-                                             "reached_goal", "epsilon", "seconds"});
+  TrainingLogs logs{CsvLog(run_dir / "progress.csv", {"episode", "env_steps", "return", "length",
+                                                      "reached_goal", "epsilon", "seconds"}),
+                    TensorBoardWriter(run_dir / "tensorboard")};
   ProgressLine line("windy_mountain_car", config.episodes, "episodes");
-  const auto trained = train(config, config.env_kwargs, options.seed, &progress);
+  const auto trained = train(config, config.env_kwargs, options.seed, &logs);
   line.finish(config.episodes, trained.agent->steps(), trailing_mean(trained.returns, 100));
-  progress.flush();
+  logs.progress.flush();
+  logs.tensorboard.flush();
   const TileSarsa& agent = *trained.agent;
   agent.save(run_dir / "policy.txt");
   const Scores scores = score_all(config, config.env_kwargs, agent, options.seed);

@@ -72,6 +72,30 @@ TEST(TileSarsa, OneTerminalStepMovesTheActiveWeightsByAlphaDelta) {
   EXPECT_EQ((q.array() == 0).count(), 2) << "the other actions are untouched";
 }
 
+TEST(TileSarsa, ATimeOutIsAFailureOnlyWithATimeoutPenalty) {
+  // One step that the time limit cuts: without a penalty it bootstraps from
+  // the next state (all zeros here), so Q moves by alpha * -1; with a penalty
+  // of 9 it is terminal and costs 10.
+  struct CutShort : Env<Eigen::VectorXf, int> {
+    CutShort() : Env("CutShort", Box(2, -1.f, 1.f), Discrete(2)) {}
+    void do_reset(std::optional<std::uint64_t>, Eigen::Ref<Eigen::VectorXf> out) override {
+      out << 0.1f, 0.1f;
+    }
+    StepStatus do_step(const int&, Eigen::Ref<Eigen::VectorXf> out) override {
+      out << 0.9f, 0.9f;
+      return {-1.0, false, true};
+    }
+  } env;
+  const float start[2] = {0.1f, 0.1f};
+  for (const double penalty : {0.0, 9.0}) {
+    TileSarsaConfig config;
+    config.timeout_penalty = penalty;
+    TileSarsa agent(make_tile_coder(config, env.observation_space()), 2, config, 0);
+    agent.train_episode(env);
+    EXPECT_NEAR(agent.values(start).minCoeff(), 0.5 * (-1.0 - penalty), 1e-12) << penalty;
+  }
+}
+
 TEST(TileSarsa, SavesAndLoadsItsWeightsAndRejectsAnotherTiling) {
   auto env = make_env<Eigen::VectorXf, int>("MountainCar-v0");
   TileSarsaConfig config;

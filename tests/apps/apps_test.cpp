@@ -346,7 +346,7 @@ TEST(WindyMountainCarApp, ScoresTheLearnedPolicyAgainstBothBaselines) {
                          dir.string());
   ASSERT_EQ(train.status, 0) << train.output;
   for (const char* file : {"config.yaml", "progress.csv", "summary.json", "returns.png",
-                           "policy.png", "trajectory.png", "policy.txt"}) {
+                           "policy.png", "trajectory.png", "policy.txt", "tensorboard"}) {
     EXPECT_TRUE(fs::exists(dir / file)) << file;
   }
   const auto summary = read_json(dir / "summary.json");

@@ -5,11 +5,11 @@
 # learned policy stays a few points below the heuristic's success rate (87-93%
 # vs 95-97% at strengths 0.75-1.5, measured). The agent is tile-coded
 # Sarsa(lambda) over (position, velocity, wind), the wind tiled over +-3 of its
-# standard deviations, with a smaller step size for the noisier returns. A
-# time-out is learned as a failure costing 400 extra steps (timeout_penalty):
-# rewarded only for speed, the agent learns to be fast on average and misses
-# the 200-step limit more often than the heuristic (94% vs 96% at strength 1,
-# measured); with the penalty it reaches the goal about as often and sooner.
+# standard deviations, with a smaller step size for the noisier returns.
+# Rewarded for speed, the agent is faster on average than the heuristic but
+# misses the 200-step limit a little more often in strong gusts; learning
+# time-outs as failures (timeout_penalty: 400) closed that gap at strength 1
+# on one seed but widened it elsewhere (measured over seeds 0-2), so it is off.
 # --sweep trains at each strength of sweep_strengths.
 env: WindyMountainCar-v0
 env_kwargs:
@@ -24,7 +24,7 @@ tilings: 8
 alpha: 0.1
 lambda: 0.95
 gamma: 1.0
-timeout_penalty: 400
+timeout_penalty: 0
 epsilon: 0.0
 epsilon_end: 0.0
 episodes: 5000
