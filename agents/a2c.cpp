@@ -65,8 +65,8 @@ torch::Tensor A2c::compute_loss(const RolloutBatch& batch, UpdateStats& stats) {
 void A2c::learn() {
   const double lr = prepare_rollout();
   UpdateStats stats;
-  gradient_step(compute_loss(whole_rollout(), stats));
-  stats.explained_variance = explained_variance();
+  gradient_step(compute_loss(rollout_->all(), stats));
+  stats.explained_variance = rollout_->explained_variance();
   stats.learning_rate = lr;
   stats.epochs = 1;
   stats_ = stats;

@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "rl/config.hpp"
-#include "rl/gae.hpp"
 #include "rl/random.hpp"
 
 namespace rl {
@@ -118,15 +117,7 @@ void Ppo::begin(VectorEnv<Act>& env, std::uint64_t seed) {
                                             env.observation_size(), observation_size_));
   }
   num_envs_ = env.num_envs();
-  const std::int64_t rows = static_cast<std::int64_t>(config_.n_steps) * num_envs_;
-  observations_ = torch::zeros({rows, observation_size_});
-  actions_ = continuous_ ? torch::zeros({rows, action_dims_}) : torch::zeros({rows}, torch::kLong);
-  for (torch::Tensor* t :
-       {&log_probs_, &values_, &rewards_, &next_values_, &advantages_, &returns_}) {
-    *t = torch::zeros({rows});
-  }
-  terminated_.assign(static_cast<std::size_t>(rows), 0);
-  truncated_.assign(static_cast<std::size_t>(rows), 0);
+  rollout_.emplace(config_.n_steps, num_envs_, observation_size_, continuous_ ? action_dims_ : 0);
   env.reset(seed);
   torch::NoGradGuard no_grad;
   current_values_ = network_->value(observations_of(env.observations()));
@@ -140,28 +131,21 @@ void Ppo::collect(VectorEnv<Act>& env) {
   finished_.clear();
   const int n = num_envs_;
   for (int t = 0; t < config_.n_steps; ++t) {
-    const std::int64_t row = static_cast<std::int64_t>(t) * n;
     const auto observations = observations_of(env.observations());
-    observations_.narrow(0, row, n).copy_(observations);
     const auto [actions, log_probs] = network_->sample(observations, generator_);
-    actions_.narrow(0, row, n).copy_(actions);
-    log_probs_.narrow(0, row, n).copy_(log_probs);
-    values_.narrow(0, row, n).copy_(current_values_);
+    rollout_->record_policy(t, observations, actions, log_probs, current_values_);
 
     env.step(to_env_actions<Act>(actions, action_low_, action_high_));
     env_steps_ += n;
-    rewards_.narrow(0, row, n).copy_(
-        torch::from_blob(const_cast<float*>(env.rewards().data()), {n}));
+    rollout_->record_rewards(t, env.rewards().data());
     // The next step's values, and the values of the states this step reached:
     // the same except where an episode ended, whose final observation (kept by
     // kSameStep) is valued when it was cut by the time limit.
     current_values_ = network_->value(observations_of(env.observations()));
-    auto next_values = next_values_.narrow(0, row, n);
+    auto next_values = rollout_->next_values(t);
     next_values.copy_(current_values_);
     for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(row + i);
-      terminated_[k] = env.terminated(i);
-      truncated_[k] = env.truncated(i);
+      rollout_->record_done(t, i, env.terminated(i), env.truncated(i));
       if (env.truncated(i) && !env.terminated(i)) {
         const auto final_obs = observations_of(env.final_observations()).narrow(0, i, 1);
         next_values[i] = network_->value(final_obs)[0];
@@ -169,16 +153,6 @@ void Ppo::collect(VectorEnv<Act>& env) {
     }
     for (const auto& episode : env.finished_episodes()) finished_.push_back(episode);
   }
-}
-
-RolloutBatch Ppo::minibatch(const torch::Tensor& indices) const {
-  return {observations_.index_select(0, indices), actions_.index_select(0, indices),
-          log_probs_.index_select(0, indices),    values_.index_select(0, indices),
-          advantages_.index_select(0, indices),   returns_.index_select(0, indices)};
-}
-
-RolloutBatch Ppo::whole_rollout() const {
-  return {observations_, actions_, log_probs_, values_, advantages_, returns_};
 }
 
 torch::Tensor Ppo::compute_loss(const RolloutBatch& batch, UpdateStats& stats) {
@@ -236,16 +210,8 @@ void Ppo::gradient_step(const torch::Tensor& loss) {
 }
 
 double Ppo::prepare_rollout() {
-  if (num_envs_ == 0) throw std::logic_error("Ppo::learn before collect()");
-  RolloutSignals signals{config_.n_steps,
-                         num_envs_,
-                         rewards_.data_ptr<float>(),
-                         values_.data_ptr<float>(),
-                         next_values_.data_ptr<float>(),
-                         terminated_.data(),
-                         truncated_.data()};
-  compute_gae(signals, config_.gamma, config_.gae_lambda, advantages_.data_ptr<float>(),
-              returns_.data_ptr<float>());
+  if (!rollout_) throw std::logic_error("Ppo::learn before collect()");
+  rollout_->compute_advantages(config_.gamma, config_.gae_lambda);
   const double progress = std::min(1.0, static_cast<double>(env_steps_) / config_.total_steps);
   const double lr =
       config_.learning_rate + (config_.learning_rate_end - config_.learning_rate) * progress;
@@ -253,14 +219,9 @@ double Ppo::prepare_rollout() {
   return lr;
 }
 
-double Ppo::explained_variance() const {
-  const double returns_var = returns_.var().item<double>();
-  return returns_var > 0 ? 1.0 - (returns_ - values_).var().item<double>() / returns_var : 0.0;
-}
-
 void Ppo::learn() {
   const double lr = prepare_rollout();
-  const std::int64_t rows = observations_.size(0);
+  const std::int64_t rows = rollout_->rows();
   UpdateStats sums, batch_stats;
   int batches = 0, epochs = 0;
   bool kl_stop = false;
@@ -269,7 +230,7 @@ void Ppo::learn() {
     for (std::int64_t start = 0; start < rows; start += config_.batch_size) {
       const auto indices =
           order.narrow(0, start, std::min<std::int64_t>(config_.batch_size, rows - start));
-      const auto loss = compute_loss(minibatch(indices), batch_stats);
+      const auto loss = compute_loss(rollout_->select(indices), batch_stats);
       if (config_.target_kl > 0 && batch_stats.approx_kl > 1.5 * config_.target_kl) {
         kl_stop = true;  // this minibatch's step is not taken
         break;
@@ -290,7 +251,7 @@ void Ppo::learn() {
             sums.entropy / count,
             sums.approx_kl / count,
             sums.clip_fraction / count,
-            explained_variance(),
+            rollout_->explained_variance(),
             lr,
             epochs};
 }

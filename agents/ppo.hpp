@@ -31,6 +31,7 @@
 
 #include "agents/actor_critic.hpp"
 #include "rl/flat_parameters.hpp"
+#include "rl/rollout_buffer.hpp"
 #include "rl/spaces.hpp"
 #include "rl/vector_env.hpp"
 
@@ -61,16 +62,6 @@ struct PpoConfig {
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
-};
-
-/// One minibatch of a rollout.
-struct RolloutBatch {
-  torch::Tensor observations;  ///< [B, obs]
-  torch::Tensor actions;       ///< [B] int64 or [B, dims]
-  torch::Tensor log_probs;     ///< [B] under the policy that collected them
-  torch::Tensor values;        ///< [B] V(s) when collected
-  torch::Tensor advantages;    ///< [B]
-  torch::Tensor returns;       ///< [B] value targets
 };
 
 class Ppo {
@@ -113,12 +104,8 @@ class Ppo {
   /// Adam or RMSprop over the flat parameters, at `lr`.
   void set_learning_rate(double lr);
   void gradient_step(const torch::Tensor& loss);
-  RolloutBatch minibatch(const torch::Tensor& indices) const;
-  RolloutBatch whole_rollout() const;
   /// GAE over the collected rollout and the annealed learning rate, set and returned.
   double prepare_rollout();
-  /// 1 - Var(returns - values) / Var(returns) over the rollout.
-  double explained_variance() const;
 
   PpoConfig config_;
   int observation_size_;
@@ -131,11 +118,8 @@ class Ppo {
   std::unique_ptr<torch::optim::Optimizer> optimizer_;
   int num_envs_ = 0;
 
-  // The rollout, step-major (row t * num_envs + i).
-  torch::Tensor observations_, actions_, log_probs_, values_, rewards_, next_values_;
-  std::vector<std::uint8_t> terminated_, truncated_;
-  torch::Tensor advantages_, returns_;
-  torch::Tensor current_values_;  ///< V of the envs' current observations
+  std::optional<RolloutBuffer> rollout_;  ///< sized by begin()
+  torch::Tensor current_values_;          ///< V of the envs' current observations
   std::vector<EpisodeRecord> finished_;
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;

@@ -34,6 +34,7 @@ rl_target_warnings(rl_core)
 add_library(rl_torch
   flat_parameters.cpp
   replay_buffer.cpp
+  rollout_buffer.cpp
   torchscript_policy.cpp
 )
 add_library(rl::torch ALIAS rl_torch)
