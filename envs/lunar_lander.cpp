@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rl/serialize.hpp"
+
 namespace rl {
 namespace {
 
@@ -72,6 +74,9 @@ LunarLanderWorld::LunarLanderWorld(LunarLanderParams params) : params_(params) {
 LunarLanderWorld::~LunarLanderWorld() = default;
 
 void LunarLanderWorld::reset(Rng& rng, Eigen::Ref<Eigen::VectorXf> out) {
+  built_ = true;
+  rng_at_reset_ = rng;
+  thrusts_.clear();
   bodies_ = std::make_unique<Bodies>(params_.gravity);
   b2World& world = bodies_->world;
   has_previous_shaping_ = false;
@@ -177,10 +182,50 @@ void LunarLanderWorld::reset(Rng& rng, Eigen::Ref<Eigen::VectorXf> out) {
     torque_step_ = static_cast<int>(uniform_int(rng, 19998)) - 9999;
   }
   step(LunarLanderThrust{}, rng, out);
+  thrusts_.clear();  // the no-op step is part of the reset
+}
+
+void LunarLanderWorld::save(std::ostream& out) const {
+  out << "lunar_lander_world " << built_ << ' ' << rng_at_reset_ << ' ' << thrusts_.size() << '\n';
+  for (const auto& thrust : thrusts_) {
+    write_exact(out, thrust.main_power);
+    write_exact(out, thrust.side_power);
+    out << thrust.side_direction << ' ';
+  }
+  out << '\n';
+}
+
+void LunarLanderWorld::load(std::istream& in, Rng& rng) {
+  std::string tag;
+  bool built = false;
+  Rng at_reset;
+  std::size_t steps = 0;
+  in >> tag >> built >> at_reset >> steps;
+  if (!in || tag != "lunar_lander_world") {
+    in.setstate(std::ios::failbit);
+    return;
+  }
+  std::vector<LunarLanderThrust> thrusts(steps);
+  for (auto& thrust : thrusts) {
+    thrust.main_power = read_exact(in);
+    thrust.side_power = read_exact(in);
+    in >> thrust.side_direction;
+  }
+  if (!in || !built) return;
+  Eigen::VectorXf scratch(8);
+  Rng replayed = at_reset;
+  reset(replayed, scratch);
+  for (const auto& thrust : thrusts) step(thrust, replayed, scratch);
+  if (replayed != rng) {
+    throw std::runtime_error(
+        "LunarLander: replaying the saved episode did not end in its saved "
+        "state (a different build of the physics?)");
+  }
 }
 
 StepStatus LunarLanderWorld::step(const LunarLanderThrust& thrust, Rng& rng,
                                   Eigen::Ref<Eigen::VectorXf> out) {
+  thrusts_.push_back(thrust);
   Bodies& b = *bodies_;
   b2Body& hull = *b.hull;
   if (params_.enable_wind && !(b.leg_contact[0] || b.leg_contact[1])) {
@@ -273,6 +318,30 @@ StepStatus LunarLander::do_step(const int& action, Eigen::Ref<Eigen::VectorXf> o
   }
   return world_.step(thrust, rng_, out);
 }
+
+namespace {
+
+// What both action versions checkpoint: their generator and the episode.
+void save_lander(std::ostream& out, bool seeded, const Rng& rng, const LunarLanderWorld& world) {
+  out << "lunar_lander " << seeded << ' ' << rng << '\n';
+  world.save(out);
+}
+
+void load_lander(std::istream& in, bool& seeded, Rng& rng, LunarLanderWorld& world) {
+  std::string tag;
+  in >> tag >> seeded >> rng;
+  if (tag != "lunar_lander") in.setstate(std::ios::failbit);
+  if (in) world.load(in, rng);
+}
+
+}  // namespace
+
+void LunarLander::save_state(std::ostream& out) const { save_lander(out, seeded_, rng_, world_); }
+void LunarLander::load_state(std::istream& in) { load_lander(in, seeded_, rng_, world_); }
+void LunarLanderContinuous::save_state(std::ostream& out) const {
+  save_lander(out, seeded_, rng_, world_);
+}
+void LunarLanderContinuous::load_state(std::istream& in) { load_lander(in, seeded_, rng_, world_); }
 
 LunarLanderContinuous::LunarLanderContinuous(LunarLanderParams params)
     : Env("LunarLanderContinuous", observation_box(),

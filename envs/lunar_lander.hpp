@@ -85,6 +85,13 @@ class LunarLanderWorld {
   const std::vector<double>& terrain() const { return terrain_; }
   const LunarLanderParams& params() const { return params_; }
 
+  /// Box2D's state cannot be written out, but an episode is a function of the
+  /// generator's state at its reset and the thrusts since: save() writes those,
+  /// load() rebuilds the world and replays them, leaving `rng` where it was
+  /// when saved (and failing if the replay ends elsewhere).
+  void save(std::ostream& out) const;
+  void load(std::istream& in, Rng& rng);
+
  private:
   struct Bodies;
   LunarLanderParams params_;
@@ -94,6 +101,10 @@ class LunarLanderWorld {
   bool has_previous_shaping_ = false;
   int wind_step_ = 0;
   int torque_step_ = 0;
+  // The episode so far, for save() and load().
+  bool built_ = false;
+  Rng rng_at_reset_;
+  std::vector<LunarLanderThrust> thrusts_;
 };
 
 /// LunarLander-v3: actions 0-3.
@@ -103,6 +114,8 @@ class LunarLander final : public Env<Eigen::VectorXf, int> {
   const LunarLanderWorld& world() const { return world_; }
 
  protected:
+  void save_state(std::ostream& out) const override;
+  void load_state(std::istream& in) override;
   void do_reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXf> out) override;
   StepStatus do_step(const int& action, Eigen::Ref<Eigen::VectorXf> out) override;
 
@@ -119,6 +132,8 @@ class LunarLanderContinuous final : public Env<Eigen::VectorXf, Eigen::VectorXf>
   const LunarLanderWorld& world() const { return world_; }
 
  protected:
+  void save_state(std::ostream& out) const override;
+  void load_state(std::istream& in) override;
   void do_reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXf> out) override;
   StepStatus do_step(const Eigen::VectorXf& action, Eigen::Ref<Eigen::VectorXf> out) override;
 

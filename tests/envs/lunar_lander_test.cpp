@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <sstream>
 
 #include "envs/registry.hpp"
 
@@ -198,6 +199,58 @@ TEST(LunarLander, KeywordsAreCheckedAndContinuousChangesTheActionSpace) {
   auto typed =
       make_env<Eigen::VectorXf, Eigen::VectorXf>("LunarLander-v3", {{"continuous", "true"}});
   EXPECT_EQ(typed->max_episode_steps(), 1000);
+}
+
+}  // namespace
+}  // namespace rl
+
+namespace rl {
+namespace {
+
+// A checkpoint mid-episode (the generator and the thrusts since the reset,
+// replayed into a new world) continues exactly as the original.
+TEST(LunarLanderCheckpoint, ALoadedEnvContinuesTheEpisodeExactly) {
+  for (const bool wind : {false, true}) {
+    const Kwargs kwargs{{"enable_wind", wind ? "true" : "false"}};
+    auto original = make_env<Eigen::VectorXf, int>("LunarLander-v3", kwargs);
+    original->reset(21);
+    for (int t = 0; t < 40; ++t) original->step(t % 4);
+    std::stringstream file;
+    original->save(file);
+    auto copy = make_env<Eigen::VectorXf, int>("LunarLander-v3", kwargs);
+    copy->load(file);
+    ASSERT_FALSE(file.fail());
+    for (int t = 0; t < 300; ++t) {
+      const auto a = original->step((t * 7) % 4);
+      const auto b = copy->step((t * 7) % 4);
+      ASSERT_EQ(a.observation, b.observation) << "wind " << wind << " step " << t;
+      ASSERT_EQ(a.reward, b.reward);
+      ASSERT_EQ(a.done(), b.done());
+      if (a.done()) break;
+    }
+    EXPECT_EQ(original->reset().transpose(), copy->reset().transpose())
+        << "the generators continue alike into the next episode";
+  }
+}
+
+TEST(LunarLanderCheckpoint, ContinuousActionsToo) {
+  auto original =
+      make_env<Eigen::VectorXf, Eigen::VectorXf>("LunarLander-v3", {{"continuous", "true"}});
+  original->reset(5);
+  Eigen::VectorXf action(2);
+  action << 0.8f, -0.7f;
+  for (int t = 0; t < 25; ++t) original->step(action);
+  std::stringstream file;
+  original->save(file);
+  auto copy =
+      make_env<Eigen::VectorXf, Eigen::VectorXf>("LunarLander-v3", {{"continuous", "true"}});
+  copy->load(file);
+  for (int t = 0; t < 50; ++t) {
+    const auto a = original->step(action);
+    const auto b = copy->step(action);
+    ASSERT_EQ(a.observation, b.observation) << t;
+    if (a.done()) break;
+  }
 }
 
 }  // namespace
