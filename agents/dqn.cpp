@@ -239,35 +239,27 @@ double Dqn::update() {
 void Dqn::save_checkpoint(const std::filesystem::path& dir, const VectorEnv<int>& env,
                           const std::function<void(const std::filesystem::path&)>& extra) const {
   if (!n_step_) throw std::logic_error("Dqn: nothing to checkpoint before begin()");
-  namespace fs = std::filesystem;
-  const fs::path temporary = dir.string() + ".tmp";
-  fs::remove_all(temporary);
-  fs::create_directories(temporary);
-  {
-    torch::serialize::OutputArchive networks;
-    networks.write("online", online_flat_->values().detach());
-    networks.write("target", target_flat_->values().detach());
-    networks.write("torch_generator", at::detail::getDefaultCPUGenerator().get_state());
-    networks.save_to((temporary / "networks.pt").string());
-  }
-  torch::save(*optimizer_, (temporary / "optimizer.pt").string());
-  replay_.save(temporary / "replay.pt");
-  std::ostringstream state;
-  state << "dqn " << env_steps_ << ' ' << updates_ << ' ' << next_train_ << ' '
-        << next_target_update_ << ' ';
-  write_exact(state, last_loss_);
-  write_exact(state, last_mean_q_);
-  state << rng_ << '\n';
-  n_step_->save(state);
-  env.save(state);
-  write_file_atomically(temporary / "state.txt", state.str());
-  if (extra) extra(temporary);
-  // Swap the new folder in: the old one is removed only once the new one is whole.
-  const fs::path old = dir.string() + ".old";
-  fs::remove_all(old);
-  if (fs::exists(dir)) fs::rename(dir, old);
-  fs::rename(temporary, dir);
-  fs::remove_all(old);
+  write_folder_atomically(dir, [&](const std::filesystem::path& temporary) {
+    {
+      torch::serialize::OutputArchive networks;
+      networks.write("online", online_flat_->values().detach());
+      networks.write("target", target_flat_->values().detach());
+      networks.write("torch_generator", at::detail::getDefaultCPUGenerator().get_state());
+      networks.save_to((temporary / "networks.pt").string());
+    }
+    torch::save(*optimizer_, (temporary / "optimizer.pt").string());
+    replay_.save(temporary / "replay.pt");
+    std::ostringstream state;
+    state << "dqn " << env_steps_ << ' ' << updates_ << ' ' << next_train_ << ' '
+          << next_target_update_ << ' ';
+    write_exact(state, last_loss_);
+    write_exact(state, last_mean_q_);
+    state << rng_ << '\n';
+    n_step_->save(state);
+    env.save(state);
+    write_file_atomically(temporary / "state.txt", state.str());
+    if (extra) extra(temporary);
+  });
 }
 
 void Dqn::load_checkpoint(const std::filesystem::path& dir, VectorEnv<int>& env) {

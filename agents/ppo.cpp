@@ -4,9 +4,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
+#include "agents/learner_checkpoint.hpp"
 #include "rl/config.hpp"
+#include "rl/files.hpp"
 #include "rl/random.hpp"
 
 namespace rl {
@@ -260,6 +263,46 @@ torch::Tensor Ppo::act_deterministic(const torch::Tensor& observations) {
   return network_->deterministic(observations);
 }
 
+template <class Act>
+void Ppo::save_checkpoint(const std::filesystem::path& dir, const VectorEnv<Act>& env,
+                          const std::function<void(const std::filesystem::path&)>& extra) {
+  if (num_envs_ == 0) throw std::logic_error("Ppo: nothing to checkpoint before begin()");
+  write_folder_atomically(dir, [&](const std::filesystem::path& temporary) {
+    save_learner_state(temporary, *flat_, *optimizer_, generator_);
+    std::ostringstream state;
+    state << "ppo " << env_steps_ << ' ' << updates_ << ' ' << num_envs_ << '\n';
+    env.save(state);
+    write_file_atomically(temporary / "state.txt", state.str());
+    if (extra) extra(temporary);
+  });
+}
+
+template <class Act>
+void Ppo::load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env) {
+  begin(env, 0);  // sizes the rollout; the env's state is overwritten below
+  load_learner_state(dir, *flat_, *optimizer_, generator_);
+  std::istringstream state(read_text_file(dir / "state.txt"));
+  std::string tag;
+  int num_envs = 0;
+  state >> tag >> env_steps_ >> updates_ >> num_envs;
+  if (tag != "ppo" || !state) throw std::runtime_error(dir.string() + "/state.txt is malformed");
+  if (num_envs != num_envs_) {
+    throw std::runtime_error(fmt::format("{}: the checkpoint has {} envs, this config {}",
+                                         dir.string(), num_envs, num_envs_));
+  }
+  env.load(state);
+  torch::NoGradGuard no_grad;
+  current_values_ = network_->value(observations_of(env.observations()));
+}
+
+template void Ppo::save_checkpoint<int>(const std::filesystem::path&, const VectorEnv<int>&,
+                                        const std::function<void(const std::filesystem::path&)>&);
+template void Ppo::save_checkpoint<Eigen::VectorXf>(
+    const std::filesystem::path&, const VectorEnv<Eigen::VectorXf>&,
+    const std::function<void(const std::filesystem::path&)>&);
+template void Ppo::load_checkpoint<int>(const std::filesystem::path&, VectorEnv<int>&);
+template void Ppo::load_checkpoint<Eigen::VectorXf>(const std::filesystem::path&,
+                                                    VectorEnv<Eigen::VectorXf>&);
 template void Ppo::begin<int>(VectorEnv<int>&, std::uint64_t);
 template void Ppo::begin<Eigen::VectorXf>(VectorEnv<Eigen::VectorXf>&, std::uint64_t);
 template void Ppo::collect<int>(VectorEnv<int>&);

@@ -25,6 +25,8 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -85,6 +87,16 @@ class Ppo {
   virtual torch::Tensor compute_loss(const RolloutBatch& batch, UpdateStats& stats);
   /// GAE over the rollout, then the epochs of minibatch updates.
   virtual void learn();
+
+  /// Writes a checkpoint into `dir` atomically: the learner, the counters and
+  /// `env`'s state; `extra` adds the caller's files. Between collect() calls.
+  template <class Act>
+  void save_checkpoint(const std::filesystem::path& dir, const VectorEnv<Act>& env,
+                       const std::function<void(const std::filesystem::path&)>& extra = {});
+  /// Restores save_checkpoint's folder into this agent (built with the same
+  /// config) and `env`, in place of begin().
+  template <class Act>
+  void load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env);
 
   /// Deterministic actions (argmax, or the Gaussian mean) for [B, obs].
   torch::Tensor act_deterministic(const torch::Tensor& observations);

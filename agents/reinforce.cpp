@@ -3,9 +3,12 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <fmt/format.h>
 
+#include <sstream>
 #include <stdexcept>
 
+#include "agents/learner_checkpoint.hpp"
 #include "rl/config.hpp"
+#include "rl/files.hpp"
 #include "rl/random.hpp"
 
 namespace rl {
@@ -244,6 +247,45 @@ torch::Tensor Reinforce::act_deterministic(const torch::Tensor& observations) {
   return network_->deterministic(observations);
 }
 
+template <class Act>
+void Reinforce::save_checkpoint(const std::filesystem::path& dir, const VectorEnv<Act>& env,
+                                const std::function<void(const std::filesystem::path&)>& extra) {
+  write_folder_atomically(dir, [&](const std::filesystem::path& temporary) {
+    save_learner_state(temporary, *flat_, *optimizer_, generator_);
+    std::ostringstream state;
+    state << "reinforce " << env_steps_ << ' ' << episodes_ << ' ' << updates_ << ' '
+          << first_seed_.has_value() << ' ' << first_seed_.value_or(0) << '\n';
+    env.save(state);
+    write_file_atomically(temporary / "state.txt", state.str());
+    if (extra) extra(temporary);
+  });
+}
+
+template <class Act>
+void Reinforce::load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env) {
+  begin(env, 0);
+  load_learner_state(dir, *flat_, *optimizer_, generator_);
+  std::istringstream state(read_text_file(dir / "state.txt"));
+  std::string tag;
+  bool has_first_seed = false;
+  std::uint64_t first_seed = 0;
+  state >> tag >> env_steps_ >> episodes_ >> updates_ >> has_first_seed >> first_seed;
+  if (tag != "reinforce" || !state) {
+    throw std::runtime_error(dir.string() + "/state.txt is malformed");
+  }
+  first_seed_ = has_first_seed ? std::optional<std::uint64_t>(first_seed) : std::nullopt;
+  env.load(state);
+}
+
+template void Reinforce::save_checkpoint<int>(
+    const std::filesystem::path&, const VectorEnv<int>&,
+    const std::function<void(const std::filesystem::path&)>&);
+template void Reinforce::save_checkpoint<Eigen::VectorXf>(
+    const std::filesystem::path&, const VectorEnv<Eigen::VectorXf>&,
+    const std::function<void(const std::filesystem::path&)>&);
+template void Reinforce::load_checkpoint<int>(const std::filesystem::path&, VectorEnv<int>&);
+template void Reinforce::load_checkpoint<Eigen::VectorXf>(const std::filesystem::path&,
+                                                          VectorEnv<Eigen::VectorXf>&);
 template void Reinforce::begin<int>(VectorEnv<int>&, std::uint64_t);
 template void Reinforce::begin<Eigen::VectorXf>(VectorEnv<Eigen::VectorXf>&, std::uint64_t);
 template void Reinforce::collect<int>(VectorEnv<int>&);

@@ -25,6 +25,8 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -90,6 +92,13 @@ class Reinforce {
   virtual torch::Tensor compute_loss(const EpisodeBatch& batch, UpdateStats& stats);
   /// One gradient step on the episodes of the last collect().
   virtual void learn();
+
+  /// Checkpoints between updates, as Ppo's: the learner, the counters, `env`.
+  template <class Act>
+  void save_checkpoint(const std::filesystem::path& dir, const VectorEnv<Act>& env,
+                       const std::function<void(const std::filesystem::path&)>& extra = {});
+  template <class Act>
+  void load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env);
 
   torch::Tensor act_deterministic(const torch::Tensor& observations);
   torch::Tensor parameters_snapshot() const { return flat_->snapshot(); }

@@ -19,6 +19,7 @@
 #include "agents/q_policy_export.hpp"
 #include "agents/torch_runtime.hpp"
 #include "apps/common/app.hpp"
+#include "apps/common/run_record.hpp"
 #include "envs/registry.hpp"
 #include "rl/csv_log.hpp"
 #include "rl/diagnostics.hpp"
@@ -174,13 +175,9 @@ int run(int argc, char** argv) {
   };
   // The app's own part of a checkpoint, beside the agent's.
   auto save_run_state = [&](const std::filesystem::path& dir) {
-    write_json_file(dir / "run.json", {{"seed", options.seed},
-                                       {"episode_returns", episode_returns},
-                                       {"episode_end_steps", episode_end_steps},
-                                       {"next_log", next_log},
-                                       {"checks", checks.to_json()},
-                                       {"progress", progress.rows()},
-                                       {"train_seconds", train_seconds}});
+    RunRecord{options.seed,   episode_returns, episode_end_steps,           checks.to_json(),
+              progress.rows(), train_seconds,  {{"next_log", next_log}}}
+        .save(dir);
     if (best_parameters.defined()) torch::save(best_parameters, (dir / "best.pt").string());
   };
   bool stopped = false;
@@ -188,17 +185,17 @@ int run(int argc, char** argv) {
     ProgressLine line("cartpole_dqn", config.agent.total_steps, "steps");
     if (resuming) {
       agent.load_checkpoint(run_dir / "checkpoint", env);
-      const auto state = nlohmann::json::parse(read_text_file(run_dir / "checkpoint" / "run.json"));
-      options.seed = state.at("seed").get<std::uint64_t>();
-      episode_returns = state.at("episode_returns").get<std::vector<double>>();
-      episode_end_steps = state.at("episode_end_steps").get<std::vector<double>>();
-      next_log = state.at("next_log").get<std::int64_t>();
-      checks.load_json(state.at("checks"));
+      const auto record = RunRecord::load(run_dir / "checkpoint");
+      options.seed = record.seed;
+      episode_returns = record.episode_returns;
+      episode_end_steps = record.episode_end_steps;
+      next_log = record.extra.at("next_log").get<std::int64_t>();
+      checks.load_json(record.checks);
       if (std::filesystem::exists(run_dir / "checkpoint" / "best.pt")) {
         torch::load(best_parameters, (run_dir / "checkpoint" / "best.pt").string());
       }
-      train_seconds = state.at("train_seconds").get<double>();
-      for (const auto& row : state.at("progress")) progress.add_row(row.get<std::vector<double>>());
+      train_seconds = record.train_seconds;
+      for (const auto& row : record.progress) progress.add_row(row);
     } else {
       agent.begin(env, derive_seed(options.seed, "env"));
     }

@@ -1,0 +1,43 @@
+#include "agents/learner_checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace rl {
+
+void save_learner_state(const std::filesystem::path& dir, const FlatParameters& parameters,
+                        torch::optim::Optimizer& optimizer, const at::Generator& generator) {
+  torch::serialize::OutputArchive archive;
+  archive.write("parameters", parameters.values().detach());
+  archive.write("generator", generator.get_state());
+  archive.save_to((dir / "learner.pt").string());
+  torch::save(optimizer, (dir / "optimizer.pt").string());
+}
+
+void load_learner_state(const std::filesystem::path& dir, FlatParameters& parameters,
+                        torch::optim::Optimizer& optimizer, at::Generator& generator) {
+  const auto file = dir / "learner.pt";
+  if (!std::filesystem::exists(file)) {
+    throw std::runtime_error(fmt::format("{}: no checkpoint here (learner.pt is missing)",
+                                         dir.string()));
+  }
+  torch::serialize::InputArchive archive;
+  archive.load_from(file.string());
+  torch::Tensor values, generator_state;
+  archive.read("parameters", values);
+  archive.read("generator", generator_state);
+  if (values.numel() != parameters.size()) {
+    throw std::runtime_error(fmt::format("{}: the checkpoint's network has {} parameters, this "
+                                         "config's {}",
+                                         file.string(), values.numel(), parameters.size()));
+  }
+  {
+    torch::NoGradGuard no_grad;
+    parameters.values().copy_(values);
+  }
+  generator.set_state(generator_state);
+  torch::load(optimizer, (dir / "optimizer.pt").string());
+}
+
+}  // namespace rl
