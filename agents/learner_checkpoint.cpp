@@ -19,8 +19,8 @@ void load_learner_state(const std::filesystem::path& dir, FlatParameters& parame
                         torch::optim::Optimizer& optimizer, at::Generator& generator) {
   const auto file = dir / "learner.pt";
   if (!std::filesystem::exists(file)) {
-    throw std::runtime_error(fmt::format("{}: no checkpoint here (learner.pt is missing)",
-                                         dir.string()));
+    throw std::runtime_error(
+        fmt::format("{}: no checkpoint here (learner.pt is missing)", dir.string()));
   }
   torch::serialize::InputArchive archive;
   archive.load_from(file.string());
@@ -28,9 +28,10 @@ void load_learner_state(const std::filesystem::path& dir, FlatParameters& parame
   archive.read("parameters", values);
   archive.read("generator", generator_state);
   if (values.numel() != parameters.size()) {
-    throw std::runtime_error(fmt::format("{}: the checkpoint's network has {} parameters, this "
-                                         "config's {}",
-                                         file.string(), values.numel(), parameters.size()));
+    throw std::runtime_error(
+        fmt::format("{}: the checkpoint's network has {} parameters, this "
+                    "config's {}",
+                    file.string(), values.numel(), parameters.size()));
   }
   {
     torch::NoGradGuard no_grad;

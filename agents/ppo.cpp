@@ -122,8 +122,6 @@ void Ppo::begin(VectorEnv<Act>& env, std::uint64_t seed) {
   num_envs_ = env.num_envs();
   rollout_.emplace(config_.n_steps, num_envs_, observation_size_, continuous_ ? action_dims_ : 0);
   env.reset(seed);
-  torch::NoGradGuard no_grad;
-  current_values_ = network_->value(observations_of(env.observations()));
 }
 
 template <class Act>
@@ -133,6 +131,9 @@ void Ppo::collect(VectorEnv<Act>& env) {
   torch::NoGradGuard no_grad;
   finished_.clear();
   const int n = num_envs_;
+  // V of the first observations under the current network (the last rollout's
+  // were valued before its update).
+  current_values_ = network_->value(observations_of(env.observations()));
   for (int t = 0; t < config_.n_steps; ++t) {
     const auto observations = observations_of(env.observations());
     const auto [actions, log_probs] = network_->sample(observations, generator_);
@@ -291,8 +292,6 @@ void Ppo::load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env)
                                          dir.string(), num_envs, num_envs_));
   }
   env.load(state);
-  torch::NoGradGuard no_grad;
-  current_values_ = network_->value(observations_of(env.observations()));
 }
 
 template void Ppo::save_checkpoint<int>(const std::filesystem::path&, const VectorEnv<int>&,

@@ -131,7 +131,7 @@ class Ppo {
   int num_envs_ = 0;
 
   std::optional<RolloutBuffer> rollout_;  ///< sized by begin()
-  torch::Tensor current_values_;          ///< V of the envs' current observations
+  torch::Tensor current_values_;          ///< during collect(): V of the envs' current observations
   std::vector<EpisodeRecord> finished_;
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;

@@ -175,8 +175,8 @@ int run(int argc, char** argv) {
   };
   // The app's own part of a checkpoint, beside the agent's.
   auto save_run_state = [&](const std::filesystem::path& dir) {
-    RunRecord{options.seed,   episode_returns, episode_end_steps,           checks.to_json(),
-              progress.rows(), train_seconds,  {{"next_log", next_log}}}
+    RunRecord{options.seed,    episode_returns, episode_end_steps,       checks.to_json(),
+              progress.rows(), train_seconds,   {{"next_log", next_log}}}
         .save(dir);
     if (best_parameters.defined()) torch::save(best_parameters, (dir / "best.pt").string());
   };

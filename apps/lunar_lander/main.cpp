@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "agents/a2c.hpp"
 #include "agents/policy_export.hpp"
@@ -21,6 +22,7 @@
 #include "agents/reinforce.hpp"
 #include "agents/torch_runtime.hpp"
 #include "apps/common/app.hpp"
+#include "apps/common/run_record.hpp"
 #include "envs/registry.hpp"
 #include "rl/csv_log.hpp"
 #include "rl/evaluation.hpp"
@@ -47,6 +49,8 @@ struct PolicyGradientRunConfig {
   int stop_window = 0;
   /// Train on observations normalised by running statistics (saved in policy.pt).
   bool normalize_observation = false;
+  /// Env steps between checkpoints into <run>/checkpoint (0 = none).
+  std::int64_t checkpoint_every = 0;
   double stop_mean_return = 200;
   int eval_episodes = 100;
   int threads = 1;
@@ -65,6 +69,8 @@ struct PolicyGradientRunConfig {
                 "stop when the mean of this many training returns reaches stop_mean_return "
                 "(0 = off)");
     binder.bind("stop_mean_return", &stop_mean_return, "see stop_window");
+    binder.bind("checkpoint_every", &checkpoint_every,
+                "env steps between checkpoints (0 = none); --resume continues from the last");
     binder.bind("normalize_observation", &normalize_observation,
                 "normalise observations with running statistics (policy.pt does it too)");
     binder.bind("eval_episodes", &eval_episodes, "deterministic evaluation episodes");
@@ -75,6 +81,7 @@ struct PolicyGradientRunConfig {
     if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
     if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
     if (stop_window < 0) throw std::invalid_argument("stop_window must be >= 0");
+    if (checkpoint_every < 0) throw std::invalid_argument("checkpoint_every must be >= 0");
     if (algo == "reinforce")
       reinforce.validate();
     else
@@ -88,10 +95,17 @@ struct PolicyGradientRunConfig {
 std::int64_t budget_used(const Ppo& agent) { return agent.env_steps(); }
 std::int64_t budget_used(const Reinforce& agent) { return agent.episodes(); }
 
+/// --resume and --stop-after.
+struct ResumeOptions {
+  bool resuming = false;
+  std::int64_t stop_after = 0;  ///< stop as if killed after this many env steps (0 = never)
+};
+
 template <class Act, class Agent>
 int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& options,
                        const std::filesystem::path& run_dir, Agent& agent, std::int64_t budget,
-                       const char* budget_unit) {
+                       const char* budget_unit, const ResumeOptions& resume) {
+  std::uint64_t seed = options.seed;  // a resumed run's comes from its checkpoint
   // Training envs, normalising their observations with shared statistics if asked.
   const int obs_size =
       std::get<Box>(make(config.env, config.env_kwargs)->observation_space()).size();
@@ -136,7 +150,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
   };
   auto run_check = [&] {
     const auto check =
-        evaluate_batched<Act>(*check_env, checks.next_seed(options.seed), [&](const auto& obs) {
+        evaluate_batched<Act>(*check_env, checks.next_seed(seed), [&](const auto& obs) {
           return to_env_actions<Act>(agent.act_deterministic(policy_input(obs)), low, high);
         });
     if (checks.record(check, agent.env_steps())) best_parameters = agent.parameters_snapshot();
@@ -147,13 +161,61 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  agent.begin(env, derive_seed(options.seed, "env"));
+  // The app's part of a checkpoint, beside the agent's.
+  double seconds_before = 0;
+  auto save_run_state = [&](const std::filesystem::path& dir) {
+    nlohmann::json extra = nlohmann::json::object();
+    if (obs_stats) {
+      std::ostringstream stats;
+      obs_stats->stats.save(stats);
+      extra["observation_stats"] = stats.str();
+    }
+    RunRecord{seed,
+              episode_returns,
+              episode_end_steps,
+              checks.to_json(),
+              progress.rows(),
+              seconds_before + elapsed(),
+              extra}
+        .save(dir);
+    if (best_parameters.defined()) torch::save(best_parameters, (dir / "best.pt").string());
+  };
+  if (resume.resuming) {
+    agent.load_checkpoint(run_dir / "checkpoint", env);
+    const auto record = RunRecord::load(run_dir / "checkpoint");
+    seed = record.seed;
+    episode_returns = record.episode_returns;
+    episode_end_steps = record.episode_end_steps;
+    checks.load_json(record.checks);
+    for (const auto& row : record.progress) progress.add_row(row);
+    seconds_before = record.train_seconds;
+    if (obs_stats) {
+      std::istringstream stats(record.extra.at("observation_stats").get<std::string>());
+      obs_stats->stats.load(stats);
+      if (!stats) throw std::runtime_error("the checkpoint's observation statistics are malformed");
+    }
+    if (std::filesystem::exists(run_dir / "checkpoint" / "best.pt")) {
+      torch::load(best_parameters, (run_dir / "checkpoint" / "best.pt").string());
+    }
+  } else {
+    agent.begin(env, derive_seed(seed, "env"));
+  }
+  std::int64_t next_checkpoint =
+      config.checkpoint_every > 0
+          ? (agent.env_steps() / config.checkpoint_every + 1) * config.checkpoint_every
+          : -1;
   auto reached_stop_mean = [&] {
     return config.stop_window > 0 &&
            static_cast<int>(episode_returns.size()) >= config.stop_window &&
            trailing_mean(episode_returns, config.stop_window) >= config.stop_mean_return;
   };
   while (budget_used(agent) < budget && !checks.solved() && !reached_stop_mean()) {
+    if (resume.stop_after > 0 && agent.env_steps() >= resume.stop_after) {
+      std::printf(
+          "lunar_lander: stopped after %lld env steps as asked; continue with --resume %s\n",
+          static_cast<long long>(agent.env_steps()), run_dir.c_str());
+      return 0;  // like a kill: nothing more is written
+    }
     agent.collect(env);
     for (const auto& episode : agent.finished_episodes()) {
       episode_returns.push_back(episode.episode_return);
@@ -165,7 +227,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
     const double recent = trailing_mean(episode_returns, 100);
     progress.add_row({double(agent.env_steps()), double(episode_returns.size()), recent,
                       s.policy_loss, s.value_loss, s.entropy, s.approx_kl, s.clip_fraction,
-                      s.explained_variance, elapsed()});
+                      s.explained_variance, seconds_before + elapsed()});
     tensorboard.add_scalar("losses/policy_loss", s.policy_loss, agent.env_steps());
     tensorboard.add_scalar("losses/value_loss", s.value_loss, agent.env_steps());
     tensorboard.add_scalar("losses/entropy", s.entropy, agent.env_steps());
@@ -176,12 +238,18 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
         checks.due(trigger, agent.env_steps())) {
       run_check();
     }
+    if (next_checkpoint > 0 && agent.env_steps() >= next_checkpoint) {
+      next_checkpoint += config.checkpoint_every;
+      progress.flush();
+      tensorboard.flush();
+      agent.save_checkpoint(run_dir / "checkpoint", env, save_run_state);
+    }
   }
   if (checks.enabled() && !checks.solved()) {
     run_check();  // the final policy against the best checked one
     agent.restore_parameters(best_parameters);
   }
-  const double train_seconds = elapsed();
+  const double train_seconds = seconds_before + elapsed();
   line.finish(budget_used(agent), agent.env_steps(), trailing_mean(episode_returns, 100));
   progress.flush();
   tensorboard.flush();
@@ -195,7 +263,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
   // Deterministic evaluation through the saved file: what is shipped is measured.
   auto policy = torch::jit::load((run_dir / "policy.pt").string());
   const auto evaluation = evaluate<Eigen::VectorXf, Act>(
-      *eval_env, config.eval_episodes, derive_seed(options.seed, "evaluation"),
+      *eval_env, config.eval_episodes, derive_seed(seed, "evaluation"),
       [&](const Eigen::VectorXf& obs) {
         torch::NoGradGuard no_grad;
         const auto input = torch::from_blob(const_cast<float*>(obs.data()), {1, obs_size});
@@ -205,7 +273,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
 
   const auto moving = moving_mean(episode_returns, 100);
   save_line_plot(run_dir / "returns.png",
-                 {fmt::format("{} {}, seed {}", config.env, config.algo, options.seed),
+                 {fmt::format("{} {}, seed {}", config.env, config.algo, seed),
                   "env steps",
                   "episode return",
                   {{"episode return", episode_end_steps, episode_returns, "b"},
@@ -215,7 +283,7 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
       {"env", config.env},
       {"env_kwargs", config.env_kwargs},
       {"algo", config.algo},
-      {"seed", options.seed},
+      {"seed", seed},
       {"eval_mean_return", eval_return.mean},
       {"eval_std_return", eval_return.std},
       {"eval_episodes", config.eval_episodes},
@@ -228,11 +296,12 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
       {"episodes", episode_returns.size()},
       {"train_mean_return_100", trailing_mean(episode_returns, 100)},
       {"stopped_at_train_mean", reached_stop_mean()},
+      {"resumed", resume.resuming},
       {"checks", checks.to_json()},
   };
   write_json_file(run_dir / "summary.json", summary);
   std::printf("%s %s, seed %llu\n", config.env.c_str(), config.algo.c_str(),
-              static_cast<unsigned long long>(options.seed));
+              static_cast<unsigned long long>(seed));
   std::printf("  deterministic evaluation %.1f +- %.1f over %d episodes\n", eval_return.mean,
               eval_return.std, config.eval_episodes);
   std::printf("  trained %lld env steps (%lld updates) in %.2f s on %d thread(s)\n",
@@ -245,21 +314,21 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
 /// Builds the chosen agent for `probe`'s spaces and runs it.
 template <class Act>
 int train(PolicyGradientRunConfig& config, const CommonOptions& options,
-          const std::filesystem::path& run_dir, const AnyEnv& probe) {
+          const std::filesystem::path& run_dir, const AnyEnv& probe, const ResumeOptions& resume) {
   const int obs_size = std::get<Box>(probe.observation_space()).size();
   if (config.algo == "reinforce") {
     Reinforce agent(obs_size, probe.action_space(), config.reinforce, options.seed);
     return train_and_evaluate<Act>(config, options, run_dir, agent, config.reinforce.max_episodes,
-                                   "episodes");
+                                   "episodes", resume);
   }
   if (config.algo == "a2c") {
     A2c agent(obs_size, probe.action_space(), config.agent, options.seed);
     return train_and_evaluate<Act>(config, options, run_dir, agent, config.agent.total_steps,
-                                   "steps");
+                                   "steps", resume);
   }
   Ppo agent(obs_size, probe.action_space(), config.agent, options.seed);
-  return train_and_evaluate<Act>(config, options, run_dir, agent, config.agent.total_steps,
-                                 "steps");
+  return train_and_evaluate<Act>(config, options, run_dir, agent, config.agent.total_steps, "steps",
+                                 resume);
 }
 
 int run(int argc, char** argv) {
@@ -272,6 +341,12 @@ int run(int argc, char** argv) {
                  "reinforce | a2c | ppo; without --config, runs that algorithm's shipped "
                  "LunarLander config")
       ->check(CLI::IsMember({"reinforce", "a2c", "ppo"}));
+  std::string resume_dir;
+  ResumeOptions resume;
+  cli.add_option("--resume", resume_dir,
+                 "continue the killed run in this folder from its last checkpoint");
+  cli.add_option("--stop-after", resume.stop_after,
+                 "stop after this many env steps as if killed (to try --resume)");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -280,19 +355,30 @@ int run(int argc, char** argv) {
   PolicyGradientRunConfig config;
   Config binder("lunar_lander");
   config.bind(binder);
-  load_config(binder, options.config, algo.empty() ? "ppo" : algo, options.sets);
-  if (!algo.empty()) config.algo = algo;
-  if (!options.env.empty()) config.env = options.env;
-  for (const auto& [key, value] : parse_kwargs(options.kw)) config.env_kwargs[key] = value;
+  resume.resuming = !resume_dir.empty();
+  if (resume.resuming) {  // the run's own config, as it was written
+    if (!options.config.empty() || !options.sets.empty() || !options.out.empty() ||
+        !options.env.empty() || !options.kw.empty() || !algo.empty()) {
+      throw std::invalid_argument(
+          "--resume takes the run's own config; drop --config, --set, --algo, --env, --kw and "
+          "--out");
+    }
+    binder.load_file(std::filesystem::path(resume_dir) / "config.yaml");
+  } else {
+    load_config(binder, options.config, algo.empty() ? "ppo" : algo, options.sets);
+    if (!algo.empty()) config.algo = algo;
+    if (!options.env.empty()) config.env = options.env;
+    for (const auto& [key, value] : parse_kwargs(options.kw)) config.env_kwargs[key] = value;
+  }
   config.validate();
   set_torch_threads(config.threads);
-  const auto run_dir = prepare_run_dir(options.out, "lunar_lander");
-  write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
+  const auto run_dir = prepare_run_dir(resume.resuming ? resume_dir : options.out, "lunar_lander");
+  if (!resume.resuming) write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
   const auto probe = make(config.env, config.env_kwargs);
   if (std::holds_alternative<Box>(probe->action_space())) {
-    return train<Eigen::VectorXf>(config, options, run_dir, *probe);
+    return train<Eigen::VectorXf>(config, options, run_dir, *probe, resume);
   }
-  return train<int>(config, options, run_dir, *probe);
+  return train<int>(config, options, run_dir, *probe, resume);
 }
 
 }  // namespace

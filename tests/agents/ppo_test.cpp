@@ -93,6 +93,30 @@ TEST(Ppo, RejectsAVectorEnvThatResetsOnTheNextStep) {
   EXPECT_THROW(agent.begin(env, 0), std::invalid_argument);
 }
 
+TEST(Ppo, ACheckpointContinuesExactly) {
+  PpoConfig config;
+  config.n_steps = 16;
+  config.batch_size = 32;
+  auto env = make_vector_env<int>("CartPole-v1", {}, 4, AutoReset::kSameStep);
+  Ppo agent(4, env.single_action_space(), config, 9);
+  agent.begin(env, 9);
+  for (int i = 0; i < 3; ++i) agent.collect(env), agent.learn();
+  const auto dir = testing::scratch_path("ppo_test", "checkpoint");
+  agent.save_checkpoint(dir, env);
+  auto env_copy = make_vector_env<int>("CartPole-v1", {}, 4, AutoReset::kSameStep);
+  Ppo copy(4, env_copy.single_action_space(), config, 123);  // another seed: all of it is loaded
+  copy.load_checkpoint(dir, env_copy);
+  EXPECT_TRUE(torch::equal(copy.parameters_snapshot(), agent.parameters_snapshot()));
+  for (int i = 0; i < 2; ++i) {
+    agent.collect(env), agent.learn();
+    copy.collect(env_copy), copy.learn();
+    EXPECT_EQ(copy.env_steps(), agent.env_steps());
+    EXPECT_EQ(copy.last_stats().policy_loss, agent.last_stats().policy_loss) << i;
+    EXPECT_EQ(copy.last_stats().value_loss, agent.last_stats().value_loss) << i;
+  }
+  EXPECT_TRUE(torch::equal(copy.parameters_snapshot(), agent.parameters_snapshot()));
+}
+
 class PolicyExport : public ::testing::TestWithParam<bool> {};
 
 TEST_P(PolicyExport, ReloadedPolicyActsLikeTheLiveNetwork) {

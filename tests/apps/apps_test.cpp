@@ -329,6 +329,48 @@ TEST(LunarLanderApp, AlgoChoosesReinforceOrA2c) {
   EXPECT_NE(ppo_setting.output.find("n_epochs"), std::string::npos) << ppo_setting.output;
 }
 
+// A run stopped as if killed and resumed from its last checkpoint ends with
+// the numbers of an uninterrupted one: PPO with greedy checks and normalised
+// observations on CartPole, and REINFORCE on LunarLander (whose Box2D state
+// is rebuilt by replaying the episode).
+TEST(LunarLanderApp, ResumeAfterAKillEndsWithTheSameNumbers) {
+  const std::vector<std::pair<std::string, std::string>> runs{
+      {"ppo",
+       " --config ppo_cartpole --set total_steps=12288 --set checkpoint_every=2048"
+       " --set normalize_observation=true --set check.min_gap=1000 --set eval_episodes=5"
+       " --seed 2"},
+      {"reinforce",
+       " --algo reinforce --set reinforce.max_episodes=16 --set num_envs=2"
+       " --set checkpoint_every=400 --set eval_episodes=3 --seed 3"}};
+  for (const auto& [name, settings] : runs) {
+    const auto whole = scratch("resume_whole_" + name);
+    ASSERT_EQ(run(kLunarLander + settings + " --out " + whole.string()).status, 0) << name;
+    const auto killed = scratch("resume_killed_" + name);
+    const auto first = run(kLunarLander + settings + " --stop-after " +
+                           (name == "ppo" ? "5000" : "900") + " --out " + killed.string());
+    ASSERT_EQ(first.status, 0) << first.output;
+    EXPECT_FALSE(fs::exists(killed / "summary.json")) << name;
+    ASSERT_TRUE(fs::exists(killed / "checkpoint" / "learner.pt")) << name;
+    const auto resumed = run(kLunarLander + " --resume " + killed.string());
+    ASSERT_EQ(resumed.status, 0) << resumed.output;
+    const auto a = read_json(whole / "summary.json");
+    const auto b = read_json(killed / "summary.json");
+    for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates",
+                            "episodes", "train_mean_return_100", "checks"}) {
+      EXPECT_EQ(a[key], b[key]) << name << ": " << key;
+    }
+    EXPECT_EQ(progress_without_times(whole / "progress.csv"),
+              progress_without_times(killed / "progress.csv"))
+        << name;
+    EXPECT_TRUE(b["resumed"].get<bool>());
+  }
+  const auto mixed = run(kLunarLander + " --resume " + scratch("resume_killed_ppo").string() +
+                         " --set total_steps=5");
+  EXPECT_EQ(mixed.status, 1);
+  EXPECT_NE(mixed.output.find("--resume takes the run's own config"), std::string::npos)
+      << mixed.output;
+}
+
 TEST(LunarLanderApp, BadSettingsAreOneLineErrors) {
   const auto bad = run(kLunarLander + " --set algo=dqn --out " + scratch("bad").string());
   EXPECT_NE(bad.status, 0);
