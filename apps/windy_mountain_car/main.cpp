@@ -294,6 +294,7 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
   bool learned_matches_everywhere = true;
   // The learned success rate minus the best baseline's, at the worst strength.
   double worst_success_gap = std::numeric_limits<double>::infinity();
+  double train_seconds = 0;  // over all strengths
   for (double strength : config.sweep_strengths) {
     Kwargs kwargs = config.env_kwargs;
     kwargs["wind_strength"] = fmt::format("{}", strength);
@@ -312,6 +313,7 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
     const bool matches = at_least_as_good(scores.learned, scores.heuristic) &&
                          at_least_as_good(scores.learned, scores.random);
     learned_matches_everywhere = learned_matches_everywhere && matches;
+    train_seconds += trained.seconds;
     worst_success_gap = std::min(
         worst_success_gap, scores.learned.success_rate -
                                std::max(scores.random.success_rate, scores.heuristic.success_rate));
@@ -356,6 +358,7 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
                    {"eval_episodes", config.eval_episodes},
                    {"learned_at_least_as_good_everywhere", learned_matches_everywhere},
                    {"worst_success_gap", worst_success_gap},
+                   {"train_seconds", train_seconds},
                    {"sweep", rows}});
   std::printf("  the learned policy is %s at every strength\n",
               learned_matches_everywhere ? "at least as good as both baselines"
