@@ -52,6 +52,8 @@ void PpoConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "ent_coef", &ent_coef, "entropy bonus weight");
   config.bind(p + "vf_coef", &vf_coef, "value loss weight");
   config.bind(p + "max_grad_norm", &max_grad_norm, "gradient clipping (0 = off)");
+  config.bind(p + "normalize_reward", &normalize_reward,
+              "scale stored rewards by the running std of the discounted return");
   config.bind(p + "normalize_advantage", &normalize_advantage,
               "normalise advantages per minibatch");
   config.bind(p + "target_kl", &target_kl, "stop the epochs past 1.5 x this KL (0 = off)");
@@ -121,6 +123,7 @@ void Ppo::begin(VectorEnv<Act>& env, std::uint64_t seed) {
   }
   num_envs_ = env.num_envs();
   rollout_.emplace(config_.n_steps, num_envs_, observation_size_, continuous_ ? action_dims_ : 0);
+  if (config_.normalize_reward) reward_scaler_.emplace(num_envs_, config_.gamma);
   env.reset(seed);
 }
 
@@ -141,7 +144,16 @@ void Ppo::collect(VectorEnv<Act>& env) {
 
     env.step(to_env_actions<Act>(actions, action_low_, action_high_));
     env_steps_ += n;
-    rollout_->record_rewards(t, env.rewards().data());
+    if (reward_scaler_) {
+      std::vector<float> scaled(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) {
+        scaled[static_cast<std::size_t>(i)] =
+            static_cast<float>(reward_scaler_->scale(i, env.rewards()[i], env.done(i)));
+      }
+      rollout_->record_rewards(t, scaled.data());
+    } else {
+      rollout_->record_rewards(t, env.rewards().data());
+    }
     // The next step's values, and the values of the states this step reached:
     // the same except where an episode ended, whose final observation (kept by
     // kSameStep) is valued when it was cut by the time limit.
@@ -272,6 +284,7 @@ void Ppo::save_checkpoint(const std::filesystem::path& dir, const VectorEnv<Act>
     save_learner_state(temporary, *flat_, *optimizer_, generator_);
     std::ostringstream state;
     state << "ppo " << env_steps_ << ' ' << updates_ << ' ' << num_envs_ << '\n';
+    if (reward_scaler_) reward_scaler_->save(state);
     env.save(state);
     write_file_atomically(temporary / "state.txt", state.str());
     if (extra) extra(temporary);
@@ -291,6 +304,8 @@ void Ppo::load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env)
     throw std::runtime_error(fmt::format("{}: the checkpoint has {} envs, this config {}",
                                          dir.string(), num_envs, num_envs_));
   }
+  if (reward_scaler_) reward_scaler_->load(state);
+  if (!state) throw std::runtime_error(dir.string() + "/state.txt: bad reward statistics");
   env.load(state);
 }
 

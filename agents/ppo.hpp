@@ -33,6 +33,7 @@
 
 #include "agents/actor_critic.hpp"
 #include "rl/flat_parameters.hpp"
+#include "rl/normalize.hpp"
 #include "rl/rollout_buffer.hpp"
 #include "rl/spaces.hpp"
 #include "rl/vector_env.hpp"
@@ -60,7 +61,10 @@ struct PpoConfig {
   double vf_coef = 0.5;             ///< value-loss weight
   double max_grad_norm = 0.5;       ///< global gradient-norm clip; 0 = off
   bool normalize_advantage = true;  ///< per minibatch
-  double target_kl = 0.0;           ///< stop the epochs past 1.5 * this; 0 = off
+  /// Scale rewards by the running std of the discounted return as they are
+  /// stored (rl/normalize.hpp's RewardScaler); the env's rewards stay raw.
+  bool normalize_reward = false;
+  double target_kl = 0.0;  ///< stop the epochs past 1.5 * this; 0 = off
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
@@ -130,8 +134,9 @@ class Ppo {
   std::unique_ptr<torch::optim::Optimizer> optimizer_;
   int num_envs_ = 0;
 
-  std::optional<RolloutBuffer> rollout_;  ///< sized by begin()
-  torch::Tensor current_values_;          ///< during collect(): V of the envs' current observations
+  std::optional<RolloutBuffer> rollout_;       ///< sized by begin()
+  std::optional<RewardScaler> reward_scaler_;  ///< with normalize_reward
+  torch::Tensor current_values_;  ///< during collect(): V of the envs' current observations
   std::vector<EpisodeRecord> finished_;
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;

@@ -15,6 +15,7 @@ add_library(rl_core
   random.cpp
   schedule.cpp
   spaces.cpp
+  normalize.cpp
   running_stats.cpp
   stats.cpp
   tensorboard.cpp

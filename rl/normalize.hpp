@@ -10,11 +10,15 @@
 // every episode (Gymnasium carries it over truncations; a new episode owes
 // nothing to the last one's rewards).
 //
+// RewardScaler is the reward half for agents that scale rewards as they store
+// them (PPO's normalize_reward), leaving the env and the reported returns raw.
+//
 // A policy trained on normalised observations is exported with the
 // statistics (PolicyExportOptions::observation_mean/variance), so the saved
 // module normalises its input itself.
 
 #include <memory>
+#include <vector>
 
 #include "rl/env.hpp"
 #include "rl/running_stats.hpp"
@@ -54,23 +58,47 @@ class NormalizeObservation : public Wrapper<Eigen::VectorXf, Act> {
   std::shared_ptr<NormalizerStats> stats_;
 };
 
+/// The reward half on its own, for agents that scale rewards where they store
+/// them (so that the env and the reported returns stay raw): one discounted
+/// return per env, pooled statistics.
+class RewardScaler {
+ public:
+  RewardScaler(int num_envs, double gamma);
+
+  /// Env i's reward, scaled; `episode_ended` restarts its discounted return
+  /// after this step. Frozen (set_updating(false)), the statistics stay put.
+  double scale(int i, double reward, bool episode_ended);
+  void set_updating(bool updating) { updating_ = updating; }
+  const RunningMeanStd& stats() const { return stats_; }
+
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
+
+ private:
+  double gamma_;
+  std::vector<double> returns_;
+  RunningMeanStd stats_{1};
+  bool updating_ = true;
+};
+
+/// Scales env `index`'s rewards with a RewardScaler that a vector env's
+/// wrappers share.
 template <class Obs, class Act>
 class NormalizeReward : public Wrapper<Obs, Act> {
  public:
-  NormalizeReward(std::unique_ptr<Env<Obs, Act>> inner, std::shared_ptr<NormalizerStats> stats,
-                  double gamma);
+  NormalizeReward(std::unique_ptr<Env<Obs, Act>> inner, std::shared_ptr<RewardScaler> scaler,
+                  int index);
 
  protected:
-  void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Obs> out) override {
-    discounted_return_ = 0;
-    Wrapper<Obs, Act>::do_reset(seed, out);
+  StepStatus do_step(const Act& action, ObservationRef<Obs> out) override {
+    StepStatus status = Wrapper<Obs, Act>::do_step(action, out);
+    status.reward = scaler_->scale(index_, status.reward, status.done());
+    return status;
   }
-  StepStatus do_step(const Act& action, ObservationRef<Obs> out) override;
 
  private:
-  std::shared_ptr<NormalizerStats> stats_;
-  double gamma_;
-  double discounted_return_ = 0;
+  std::shared_ptr<RewardScaler> scaler_;
+  int index_;
 };
 
 // --- implementation ---------------------------------------------------------------
@@ -110,24 +138,9 @@ void NormalizeObservation<Act>::normalize(Eigen::Ref<Eigen::VectorXf> out) {
 
 template <class Obs, class Act>
 NormalizeReward<Obs, Act>::NormalizeReward(std::unique_ptr<Env<Obs, Act>> inner,
-                                           std::shared_ptr<NormalizerStats> stats, double gamma)
-    : Wrapper<Obs, Act>(std::move(inner)), stats_(std::move(stats)), gamma_(gamma) {
-  if (!stats_ || stats_->stats.size() != 1) {
-    throw std::invalid_argument("NormalizeReward: needs statistics of size 1");
-  }
-  if (!(gamma >= 0 && gamma <= 1)) throw std::invalid_argument("NormalizeReward: gamma in [0, 1]");
-}
-
-template <class Obs, class Act>
-StepStatus NormalizeReward<Obs, Act>::do_step(const Act& action, ObservationRef<Obs> out) {
-  StepStatus status = Wrapper<Obs, Act>::do_step(action, out);
-  discounted_return_ = discounted_return_ * gamma_ + status.reward;
-  if (stats_->updating) {
-    const float sample = static_cast<float>(discounted_return_);
-    stats_->stats.update(&sample);
-  }
-  status.reward /= std::sqrt(stats_->stats.variance()[0] + kNormalizeEpsilon);
-  return status;
+                                           std::shared_ptr<RewardScaler> scaler, int index)
+    : Wrapper<Obs, Act>(std::move(inner)), scaler_(std::move(scaler)), index_(index) {
+  if (!scaler_) throw std::invalid_argument("NormalizeReward: no scaler");
 }
 
 }  // namespace rl

@@ -97,6 +97,7 @@ TEST(Ppo, ACheckpointContinuesExactly) {
   PpoConfig config;
   config.n_steps = 16;
   config.batch_size = 32;
+  config.normalize_reward = true;  // its running statistics are part of the checkpoint
   auto env = make_vector_env<int>("CartPole-v1", {}, 4, AutoReset::kSameStep);
   Ppo agent(4, env.single_action_space(), config, 9);
   agent.begin(env, 9);

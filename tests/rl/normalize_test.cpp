@@ -84,10 +84,10 @@ TEST(NormalizeObservation, ObservationsComeOutStandardisedAndStatsAreShared) {
 
 TEST(NormalizeReward, DividesByTheStdOfTheDiscountedReturn) {
   // CartPole pays 1 per step: the discounted return runs 1, 1 + g, 1 + g + g^2, ...
-  auto stats = std::make_shared<NormalizerStats>(1);
   const double gamma = 0.5;
-  NormalizeReward<Eigen::VectorXf, int> env(make_env<Eigen::VectorXf, int>("CartPole-v1"), stats,
-                                            gamma);
+  auto scaler = std::make_shared<RewardScaler>(1, gamma);
+  NormalizeReward<Eigen::VectorXf, int> env(make_env<Eigen::VectorXf, int>("CartPole-v1"), scaler,
+                                            0);
   env.reset(0);
   RunningMeanStd expected(1);
   double g = 0;
@@ -98,6 +98,28 @@ TEST(NormalizeReward, DividesByTheStdOfTheDiscountedReturn) {
     expected.update(&sample);
     EXPECT_NEAR(step.reward, 1.0 / std::sqrt(expected.variance()[0] + 1e-8), 1e-9) << t;
   }
+}
+
+TEST(RewardScaler, RestartsTheReturnAfterAnEpisodeAndRoundTrips) {
+  RewardScaler scaler(2, 1.0);
+  scaler.scale(0, 1.0, false);
+  scaler.scale(0, 1.0, true);  // env 0's return was 2, then restarts
+  scaler.scale(1, 5.0, false);
+  std::stringstream file;
+  scaler.save(file);
+  RewardScaler copy(2, 1.0);
+  copy.load(file);
+  ASSERT_FALSE(file.fail());
+  EXPECT_EQ(copy.stats().mean(), scaler.stats().mean());
+  // Env 0 starts again from 0 and env 1 continues from 5, in both.
+  EXPECT_EQ(copy.scale(0, 1.0, false), scaler.scale(0, 1.0, false));
+  EXPECT_EQ(copy.scale(1, 1.0, false), scaler.scale(1, 1.0, false));
+  EXPECT_NEAR(scaler.stats().mean()[0], (1 + 2 + 5 + 1 + 6) / 5.0, 1e-3);
+  RewardScaler other(3, 1.0);
+  std::stringstream again;
+  scaler.save(again);
+  other.load(again);
+  EXPECT_TRUE(again.fail());
 }
 
 }  // namespace
