@@ -24,6 +24,7 @@ void TileSarsaConfig::validate() const {
   if (epsilon_decay_episodes < 1) fail("epsilon_decay_episodes must be at least 1");
   if (low.size() != high.size()) fail("low and high need the same number of values");
   if (!(timeout_penalty >= 0)) fail("timeout_penalty must be >= 0");
+  if (trace != "replacing" && trace != "dutch") fail("trace must be replacing or dutch");
 }
 
 void TileSarsaConfig::bind(Config& config, const std::string& p) {
@@ -36,6 +37,8 @@ void TileSarsaConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "epsilon_end", &epsilon_end, "exploration after the decay");
   config.bind(p + "epsilon_decay_episodes", &epsilon_decay_episodes,
               "episodes of linear epsilon decay");
+  config.bind_choice(p + "trace", &trace, {"replacing", "dutch"},
+                     "eligibility traces: replacing (Sarsa(lambda)) or dutch (true online)");
   config.bind(p + "timeout_penalty", &timeout_penalty,
               "training cost of a time-limit truncation, learned as a failure (0: bootstrap)");
   config.bind(p + "low", &low, "lower corner of the tiled box (empty: the observation Box's)");
@@ -119,31 +122,56 @@ EpisodeRecord TileSarsa::train_episode(Env<Eigen::VectorXf, int>& env,
   coder_.active(observation.data(), cells.data());
   int action = explore(cells.data());
   traces_.setZero();
+  const bool dutch = config_.trace == "dutch";
+  const double decay = config_.gamma * config_.lambda;
+  double previous_next_value = 0;  // true online Sarsa's Q_old
   EpisodeRecord record;
   while (true) {
     const StepStatus status = env.step(action, observation);
     ++steps_;
     record.episode_return += status.reward;
     ++record.length;
-    double delta = status.reward - value(cells.data(), action);
-    for (int a = 0; a < num_actions_; ++a) {
-      double* z = traces_.data() + a * features;
-      for (int k = 0; k < tilings; ++k) z[cells[static_cast<std::size_t>(k)]] = a == action;
-    }
+    const double q = value(cells.data(), action);
+    double reward = status.reward, next_value = 0;
     int next_action = 0;
     const bool failed = status.truncated && !status.terminated && config_.timeout_penalty > 0;
-    if (failed) delta -= config_.timeout_penalty;
+    if (failed) reward -= config_.timeout_penalty;
     if (!status.terminated && !failed) {
       coder_.active(observation.data(), next.data());
       next_action = explore(next.data());
-      delta += config_.gamma * value(next.data(), next_action);
+      next_value = value(next.data(), next_action);
     }
-    weights_ += (step_size * delta) * traces_;
+    const double delta = reward + config_.gamma * next_value - q;
+    double* z = traces_.data() + action * features;
+    if (dutch) {
+      // z = gamma lambda z + (1 - alpha gamma lambda z.x) x, then
+      // w += alpha (delta + Q - Q_old) z - alpha (Q - Q_old) x.
+      double zx = 0;
+      for (int k = 0; k < tilings; ++k) zx += z[cells[static_cast<std::size_t>(k)]];
+      traces_ *= decay;
+      for (int k = 0; k < tilings; ++k) {
+        z[cells[static_cast<std::size_t>(k)]] += 1 - step_size * decay * zx;
+      }
+      weights_ += (step_size * (delta + q - previous_next_value)) * traces_;
+      double* w = weights_.data() + action * features;
+      for (int k = 0; k < tilings; ++k) {
+        w[cells[static_cast<std::size_t>(k)]] -= step_size * (q - previous_next_value);
+      }
+      previous_next_value = next_value;
+    } else {
+      // Replacing traces: the active cells' traces become 1, the other
+      // actions' traces of those cells 0.
+      for (int a = 0; a < num_actions_; ++a) {
+        double* za = traces_.data() + a * features;
+        for (int k = 0; k < tilings; ++k) za[cells[static_cast<std::size_t>(k)]] = a == action;
+      }
+      weights_ += (step_size * delta) * traces_;
+      traces_ *= decay;
+    }
     if (status.done()) {
       record.terminated = status.terminated;
       break;
     }
-    traces_ *= config_.gamma * config_.lambda;
     cells.swap(next);
     action = next_action;
   }

@@ -14,6 +14,11 @@
 // terminal step costing that much more, which makes the agent prefer reaching
 // the goal within the limit to reaching it fast on average.
 //
+// trace = "dutch" runs true online Sarsa(lambda) instead (van Seijen, Mahmood,
+// Pilarski, Machado & Sutton, "True Online Temporal-Difference Learning",
+// 2016; Sutton & Barto section 12.8), whose updates match the online
+// lambda-return exactly.
+//
 // Exploration is epsilon-greedy (decayed linearly per episode); with rewards of
 // -1 per step and zero initial weights the values start optimistic, so epsilon
 // 0 already explores (the book's setting). Ties between equal values are broken
@@ -49,6 +54,9 @@ struct TileSarsaConfig {
   /// cut). > 0: training treats it as failure, a terminal step with this much
   /// extra cost, so the agent trades speed for reaching the goal in time.
   double timeout_penalty = 0.0;
+  /// replacing: Sarsa(lambda) with replacing traces; dutch: true online
+  /// Sarsa(lambda) (van Seijen et al., 2016), exact online lambda-returns.
+  std::string trace = "replacing";
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");

@@ -115,16 +115,20 @@ TEST(TileSarsa, SavesAndLoadsItsWeightsAndRejectsAnotherTiling) {
 
 TEST(TileSarsaLearning, SolvesMountainCarWithAFixedSeed) {
   // The textbook settings, 600 episodes (about 0.1 s): the greedy policy
-  // averages better than Gymnasium's -110 over 100 fresh episodes.
+  // averages better than Gymnasium's -110 over 100 fresh episodes, with
+  // replacing traces and with true online Sarsa(lambda)'s dutch traces.
   auto env = make_env<Eigen::VectorXf, int>("MountainCar-v0");
-  TileSarsaConfig config;
-  TileSarsa agent(make_tile_coder(config, env->observation_space()), 3, config, 4);
-  for (int e = 0; e < 600; ++e) {
-    agent.train_episode(*env, e == 0 ? std::optional<std::uint64_t>(4) : std::nullopt);
+  for (const char* trace : {"replacing", "dutch"}) {
+    TileSarsaConfig config;
+    config.trace = trace;
+    TileSarsa agent(make_tile_coder(config, env->observation_space()), 3, config, 4);
+    for (int e = 0; e < 600; ++e) {
+      agent.train_episode(*env, e == 0 ? std::optional<std::uint64_t>(4) : std::nullopt);
+    }
+    const auto result = evaluate<Eigen::VectorXf, int>(
+        *env, 100, 1000, [&](const Eigen::VectorXf& obs) { return agent.greedy(obs.data()); });
+    EXPECT_GT(mean_std(result.returns).mean, -110.0) << trace;
   }
-  const auto result = evaluate<Eigen::VectorXf, int>(
-      *env, 100, 1000, [&](const Eigen::VectorXf& obs) { return agent.greedy(obs.data()); });
-  EXPECT_GT(mean_std(result.returns).mean, -110.0);
 }
 
 }  // namespace
