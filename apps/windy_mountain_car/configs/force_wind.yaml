@@ -10,6 +10,8 @@
 # misses the 200-step limit a little more often in strong gusts; learning
 # time-outs as failures (timeout_penalty: 400) closed that gap at strength 1
 # on one seed but widened it elsewhere (measured over seeds 0-2), so it is off.
+# 10,000 episodes with checks of 500 episodes (less luck in picking the best
+# policy than 5,000 with checks of 100) narrowed the gap at strong gusts.
 # --sweep trains at each strength of sweep_strengths.
 env: WindyMountainCar-v0
 env_kwargs:
@@ -27,8 +29,8 @@ gamma: 1.0
 timeout_penalty: 0
 epsilon: 0.0
 epsilon_end: 0.0
-episodes: 5000
-check_every: 50
-check_episodes: 100
+episodes: 10000
+check_every: 100
+check_episodes: 500
 eval_episodes: 1000
 sweep_strengths: [0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5]
