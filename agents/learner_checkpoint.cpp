@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "rl/files.hpp"
+
 namespace rl {
 
 void save_learner_state(const std::filesystem::path& dir, const FlatParameters& parameters,
@@ -39,6 +41,27 @@ void load_learner_state(const std::filesystem::path& dir, FlatParameters& parame
   }
   generator.set_state(generator_state);
   torch::load(optimizer, (dir / "optimizer.pt").string());
+}
+
+void write_agent_checkpoint(const std::filesystem::path& dir, const FlatParameters& parameters,
+                            torch::optim::Optimizer& optimizer, const at::Generator& generator,
+                            const std::function<void(std::ostream&)>& write_state,
+                            const std::function<void(const std::filesystem::path&)>& extra) {
+  write_folder_atomically(dir, [&](const std::filesystem::path& temporary) {
+    save_learner_state(temporary, parameters, optimizer, generator);
+    std::ostringstream state;
+    write_state(state);
+    write_file_atomically(temporary / "state.txt", state.str());
+    if (extra) extra(temporary);
+  });
+}
+
+std::istringstream read_agent_checkpoint(const std::filesystem::path& dir,
+                                         FlatParameters& parameters,
+                                         torch::optim::Optimizer& optimizer,
+                                         at::Generator& generator) {
+  load_learner_state(dir, parameters, optimizer, generator);
+  return std::istringstream(read_text_file(dir / "state.txt"));
 }
 
 }  // namespace rl

@@ -7,6 +7,9 @@
 #include <torch/torch.h>
 
 #include <filesystem>
+#include <functional>
+#include <ostream>
+#include <sstream>
 
 #include "rl/flat_parameters.hpp"
 
@@ -20,5 +23,20 @@ void save_learner_state(const std::filesystem::path& dir, const FlatParameters& 
 /// (a checkpoint of another network).
 void load_learner_state(const std::filesystem::path& dir, FlatParameters& parameters,
                         torch::optim::Optimizer& optimizer, at::Generator& generator);
+
+/// A whole agent checkpoint, swapped in for `dir` atomically: the learner
+/// state, state.txt written by `write_state` (the agent's counters and its
+/// env), and the caller's files (`extra`, may be empty).
+void write_agent_checkpoint(const std::filesystem::path& dir, const FlatParameters& parameters,
+                            torch::optim::Optimizer& optimizer, const at::Generator& generator,
+                            const std::function<void(std::ostream&)>& write_state,
+                            const std::function<void(const std::filesystem::path&)>& extra);
+
+/// Loads the learner state of write_agent_checkpoint's folder and returns its
+/// state.txt for the agent to read.
+std::istringstream read_agent_checkpoint(const std::filesystem::path& dir,
+                                         FlatParameters& parameters,
+                                         torch::optim::Optimizer& optimizer,
+                                         at::Generator& generator);
 
 }  // namespace rl

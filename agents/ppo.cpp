@@ -280,22 +280,20 @@ template <class Act>
 void Ppo::save_checkpoint(const std::filesystem::path& dir, const VectorEnv<Act>& env,
                           const std::function<void(const std::filesystem::path&)>& extra) {
   if (num_envs_ == 0) throw std::logic_error("Ppo: nothing to checkpoint before begin()");
-  write_folder_atomically(dir, [&](const std::filesystem::path& temporary) {
-    save_learner_state(temporary, *flat_, *optimizer_, generator_);
-    std::ostringstream state;
-    state << "ppo " << env_steps_ << ' ' << updates_ << ' ' << num_envs_ << '\n';
-    if (reward_scaler_) reward_scaler_->save(state);
-    env.save(state);
-    write_file_atomically(temporary / "state.txt", state.str());
-    if (extra) extra(temporary);
-  });
+  write_agent_checkpoint(
+      dir, *flat_, *optimizer_, generator_,
+      [&](std::ostream& state) {
+        state << "ppo " << env_steps_ << ' ' << updates_ << ' ' << num_envs_ << '\n';
+        if (reward_scaler_) reward_scaler_->save(state);
+        env.save(state);
+      },
+      extra);
 }
 
 template <class Act>
 void Ppo::load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env) {
   begin(env, 0);  // sizes the rollout; the env's state is overwritten below
-  load_learner_state(dir, *flat_, *optimizer_, generator_);
-  std::istringstream state(read_text_file(dir / "state.txt"));
+  auto state = read_agent_checkpoint(dir, *flat_, *optimizer_, generator_);
   std::string tag;
   int num_envs = 0;
   state >> tag >> env_steps_ >> updates_ >> num_envs;

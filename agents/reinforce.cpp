@@ -250,22 +250,20 @@ torch::Tensor Reinforce::act_deterministic(const torch::Tensor& observations) {
 template <class Act>
 void Reinforce::save_checkpoint(const std::filesystem::path& dir, const VectorEnv<Act>& env,
                                 const std::function<void(const std::filesystem::path&)>& extra) {
-  write_folder_atomically(dir, [&](const std::filesystem::path& temporary) {
-    save_learner_state(temporary, *flat_, *optimizer_, generator_);
-    std::ostringstream state;
-    state << "reinforce " << env_steps_ << ' ' << episodes_ << ' ' << updates_ << ' '
-          << first_seed_.has_value() << ' ' << first_seed_.value_or(0) << '\n';
-    env.save(state);
-    write_file_atomically(temporary / "state.txt", state.str());
-    if (extra) extra(temporary);
-  });
+  write_agent_checkpoint(
+      dir, *flat_, *optimizer_, generator_,
+      [&](std::ostream& state) {
+        state << "reinforce " << env_steps_ << ' ' << episodes_ << ' ' << updates_ << ' '
+              << first_seed_.has_value() << ' ' << first_seed_.value_or(0) << '\n';
+        env.save(state);
+      },
+      extra);
 }
 
 template <class Act>
 void Reinforce::load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env) {
   begin(env, 0);
-  load_learner_state(dir, *flat_, *optimizer_, generator_);
-  std::istringstream state(read_text_file(dir / "state.txt"));
+  auto state = read_agent_checkpoint(dir, *flat_, *optimizer_, generator_);
   std::string tag;
   bool has_first_seed = false;
   std::uint64_t first_seed = 0;
