@@ -137,6 +137,7 @@ void Ppo::collect(VectorEnv<Act>& env) {
   // V of the first observations under the current network (the last rollout's
   // were valued before its update).
   current_values_ = network_->value(observations_of(env.observations()));
+  std::vector<float> scaled(reward_scaler_ ? static_cast<std::size_t>(n) : 0);
   for (int t = 0; t < config_.n_steps; ++t) {
     const auto observations = observations_of(env.observations());
     const auto [actions, log_probs] = network_->sample(observations, generator_);
@@ -145,7 +146,6 @@ void Ppo::collect(VectorEnv<Act>& env) {
     env.step(to_env_actions<Act>(actions, action_low_, action_high_));
     env_steps_ += n;
     if (reward_scaler_) {
-      std::vector<float> scaled(static_cast<std::size_t>(n));
       for (int i = 0; i < n; ++i) {
         scaled[static_cast<std::size_t>(i)] =
             static_cast<float>(reward_scaler_->scale(i, env.rewards()[i], env.done(i)));

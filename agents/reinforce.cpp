@@ -112,6 +112,8 @@ void Reinforce::collect(VectorEnv<Act>& env) {
                                        observation_size_);
   };
   auto input = torch::empty({n, observation_size_});
+  std::vector<int> still_running;
+  still_running.reserve(static_cast<std::size_t>(n));
   while (!running.empty()) {
     const auto m = static_cast<std::int64_t>(running.size());
     auto batch = input.narrow(0, 0, m);
@@ -126,7 +128,7 @@ void Reinforce::collect(VectorEnv<Act>& env) {
     const float* action_values = stored.data_ptr<float>();
     const auto action_width = stored.size(1);
 
-    std::vector<int> still_running;
+    still_running.clear();
     for (std::int64_t j = 0; j < m; ++j) {
       const int i = running[static_cast<std::size_t>(j)];
       Trajectory& trajectory = trajectories_[static_cast<std::size_t>(i)];
