@@ -137,4 +137,15 @@ std::vector<Eigen::VectorXf> to_env_actions<Eigen::VectorXf>(const torch::Tensor
   return result;
 }
 
+PolicyActions::PolicyActions(const Space& space) : continuous(std::holds_alternative<Box>(space)) {
+  if (const auto* discrete = std::get_if<Discrete>(&space)) {
+    dims = discrete->n;
+  } else {
+    const Box& box = std::get<Box>(space);
+    dims = box.size();
+    low = box.low;
+    high = box.high;
+  }
+}
+
 }  // namespace rl

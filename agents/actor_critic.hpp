@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "rl/spaces.hpp"
+
 namespace rl {
 
 struct ActorCriticOptions {
@@ -65,6 +67,15 @@ class ActorCriticImpl : public torch::nn::Module {
   torch::Tensor log_std_;
 };
 TORCH_MODULE(ActorCritic);
+
+/// What a policy head needs of an action space: Discrete(n) gives n
+/// categorical actions, a Box its dimensions and bounds.
+struct PolicyActions {
+  explicit PolicyActions(const Space& space);
+  bool continuous = false;
+  int dims = 0;               ///< discrete: number of actions; continuous: dimensions
+  Eigen::VectorXf low, high;  ///< continuous only
+};
 
 /// A batch of policy actions as a vector env takes them: [B] integers -> ints,
 /// or [B, dims] floats -> vectors clipped to the Box [low, high].

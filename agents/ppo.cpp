@@ -62,17 +62,8 @@ void PpoConfig::bind(Config& config, const std::string& p) {
 Ppo::Ppo(int observation_size, const Space& action_space, PpoConfig config, std::uint64_t seed)
     : config_((config.validate(), std::move(config))),
       observation_size_(observation_size),
-      continuous_(std::holds_alternative<Box>(action_space)),
-      action_dims_(0),
+      actions_(action_space),
       generator_(at::make_generator<at::CPUGeneratorImpl>(derive_seed(seed, "ppo"))) {
-  if (const auto* discrete = std::get_if<Discrete>(&action_space)) {
-    action_dims_ = discrete->n;
-  } else {
-    const Box& box = std::get<Box>(action_space);
-    action_dims_ = box.size();
-    action_low_ = box.low;
-    action_high_ = box.high;
-  }
   {
     // The initial weights come from torch's global generator: seed it here so
     // that the network is a function of the seed.
@@ -93,8 +84,8 @@ Ppo::Ppo(int observation_size, const Space& action_space, PpoConfig config, std:
 ActorCritic Ppo::make_network() const {
   ActorCriticOptions options;
   options.observation_size = observation_size_;
-  options.num_actions = action_dims_;
-  options.continuous = continuous_;
+  options.num_actions = actions_.dims;
+  options.continuous = actions_.continuous;
   options.hidden = config_.hidden;
   options.activation = config_.activation;
   options.log_std_init = config_.log_std_init;
@@ -122,7 +113,8 @@ void Ppo::begin(VectorEnv<Act>& env, std::uint64_t seed) {
                                             env.observation_size(), observation_size_));
   }
   num_envs_ = env.num_envs();
-  rollout_.emplace(config_.n_steps, num_envs_, observation_size_, continuous_ ? action_dims_ : 0);
+  rollout_.emplace(config_.n_steps, num_envs_, observation_size_,
+                   actions_.continuous ? actions_.dims : 0);
   if (config_.normalize_reward) reward_scaler_.emplace(num_envs_, config_.gamma);
   env.reset(seed);
 }
@@ -143,7 +135,7 @@ void Ppo::collect(VectorEnv<Act>& env) {
     const auto [actions, log_probs] = network_->sample(observations, generator_);
     rollout_->record_policy(t, observations, actions, log_probs, current_values_);
 
-    env.step(to_env_actions<Act>(actions, action_low_, action_high_));
+    env.step(to_env_actions<Act>(actions, actions_.low, actions_.high));
     env_steps_ += n;
     if (reward_scaler_) {
       for (int i = 0; i < n; ++i) {

@@ -114,7 +114,7 @@ class Ppo {
   const std::vector<EpisodeRecord>& finished_episodes() const { return finished_; }
   std::int64_t env_steps() const { return env_steps_; }
   std::int64_t updates() const { return updates_; }
-  bool continuous() const { return continuous_; }
+  bool continuous() const { return actions_.continuous; }
 
  protected:
   /// Adam or RMSprop over the flat parameters, at `lr`.
@@ -125,9 +125,7 @@ class Ppo {
 
   PpoConfig config_;
   int observation_size_;
-  bool continuous_;
-  int action_dims_;  ///< discrete: number of actions; continuous: dimensions
-  Eigen::VectorXf action_low_, action_high_;
+  PolicyActions actions_;
   at::Generator generator_;
   ActorCritic network_{nullptr};
   std::optional<FlatParameters> flat_;

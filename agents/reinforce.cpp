@@ -52,17 +52,8 @@ Reinforce::Reinforce(int observation_size, const Space& action_space, ReinforceC
                      std::uint64_t seed)
     : config_((config.validate(), std::move(config))),
       observation_size_(observation_size),
-      continuous_(std::holds_alternative<Box>(action_space)),
-      action_dims_(0),
+      actions_(action_space),
       generator_(at::make_generator<at::CPUGeneratorImpl>(derive_seed(seed, "reinforce"))) {
-  if (const auto* discrete = std::get_if<Discrete>(&action_space)) {
-    action_dims_ = discrete->n;
-  } else {
-    const Box& box = std::get<Box>(action_space);
-    action_dims_ = box.size();
-    action_low_ = box.low;
-    action_high_ = box.high;
-  }
   {
     torch::manual_seed(derive_seed(seed, "reinforce_network"));  // the initial weights
     network_ = make_network();
@@ -76,8 +67,8 @@ Reinforce::Reinforce(int observation_size, const Space& action_space, ReinforceC
 ActorCritic Reinforce::make_network() const {
   ActorCriticOptions options;
   options.observation_size = observation_size_;
-  options.num_actions = action_dims_;
-  options.continuous = continuous_;
+  options.num_actions = actions_.dims;
+  options.continuous = actions_.continuous;
   options.hidden = config_.hidden;
   options.activation = config_.activation;
   options.log_std_init = config_.log_std_init;
@@ -123,7 +114,7 @@ void Reinforce::collect(VectorEnv<Act>& env) {
           row(running[static_cast<std::size_t>(j)]);
     }
     const auto sampled = network_->sample(batch, generator_).first;
-    const auto env_actions = to_env_actions<Act>(sampled, action_low_, action_high_);
+    const auto env_actions = to_env_actions<Act>(sampled, actions_.low, actions_.high);
     const auto stored = sampled.to(torch::kFloat32).contiguous().view({m, -1});
     const float* action_values = stored.data_ptr<float>();
     const auto action_width = stored.size(1);
@@ -164,7 +155,8 @@ EpisodeBatch Reinforce::batch() const {
   EpisodeBatch batch;
   batch.episodes = static_cast<int>(trajectories_.size());
   batch.observations = torch::empty({steps, observation_size_});
-  batch.actions = continuous_ ? torch::empty({steps, action_dims_}) : torch::empty({steps});
+  batch.actions =
+      actions_.continuous ? torch::empty({steps, actions_.dims}) : torch::empty({steps});
   batch.returns = torch::empty({steps});
   batch.episode_of = torch::empty({steps}, torch::kLong);
   float* obs = batch.observations.data_ptr<float>();
@@ -178,7 +170,7 @@ EpisodeBatch Reinforce::batch() const {
     std::copy(trajectory.observations.begin(), trajectory.observations.end(),
               obs + start * observation_size_);
     std::copy(trajectory.actions.begin(), trajectory.actions.end(),
-              actions + start * (continuous_ ? action_dims_ : 1));
+              actions + start * (actions_.continuous ? actions_.dims : 1));
     double g = trajectory.tail_value;
     for (std::int64_t t = length - 1; t >= 0; --t) {
       g = trajectory.rewards[static_cast<std::size_t>(t)] + config_.gamma * g;
@@ -188,7 +180,7 @@ EpisodeBatch Reinforce::batch() const {
     if (!config_.reward_to_go) std::fill(returns + start, returns + start + length, returns[start]);
     start += length;
   }
-  if (!continuous_) batch.actions = batch.actions.to(torch::kLong);
+  if (!actions_.continuous) batch.actions = batch.actions.to(torch::kLong);
   return batch;
 }
 

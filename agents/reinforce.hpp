@@ -111,7 +111,7 @@ class Reinforce {
   std::int64_t env_steps() const { return env_steps_; }
   std::int64_t episodes() const { return episodes_; }
   std::int64_t updates() const { return updates_; }
-  bool continuous() const { return continuous_; }
+  bool continuous() const { return actions_.continuous; }
 
  protected:
   /// The batch of the last collect(), with returns computed from its rewards.
@@ -119,9 +119,7 @@ class Reinforce {
 
   ReinforceConfig config_;
   int observation_size_;
-  bool continuous_;
-  int action_dims_;
-  Eigen::VectorXf action_low_, action_high_;
+  PolicyActions actions_;
   at::Generator generator_;
   ActorCritic network_{nullptr};
   std::optional<FlatParameters> flat_;
