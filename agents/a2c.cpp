@@ -62,10 +62,17 @@ torch::Tensor A2c::compute_loss(const RolloutBatch& batch, UpdateStats& stats) {
   return policy_loss + config_.vf_coef * value_loss - config_.ent_coef * entropy;
 }
 
+PolicyGradientLoss A2c::closed_form_loss() const {
+  auto loss = Ppo::closed_form_loss();
+  loss.surrogate = PolicyGradientLoss::Surrogate::kLogProb;
+  return loss;
+}
+
 void A2c::learn() {
   const double lr = prepare_rollout();
   UpdateStats stats;
-  gradient_step(compute_loss(rollout_->all(), stats));
+  compute_gradient(rollout_->all(), stats);
+  apply_gradient();
   stats.explained_variance = rollout_->explained_variance();
   stats.learning_rate = lr;
   stats.epochs = 1;

@@ -23,6 +23,7 @@ class A2c : public Ppo {
   A2c(int observation_size, const Space& action_space, PpoConfig config, std::uint64_t seed);
 
   torch::Tensor compute_loss(const RolloutBatch& batch, UpdateStats& stats) override;
+  PolicyGradientLoss closed_form_loss() const override;
   /// GAE, then one gradient step on the whole rollout.
   void learn() override;
 };

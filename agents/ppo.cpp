@@ -57,6 +57,8 @@ void PpoConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "normalize_advantage", &normalize_advantage,
               "normalise advantages per minibatch");
   config.bind(p + "target_kl", &target_kl, "stop the epochs past 1.5 x this KL (0 = off)");
+  config.bind(p + "closed_form_gradient", &closed_form_gradient,
+              "minibatch gradients written out by hand, checked against autograd once");
 }
 
 Ppo::Ppo(int observation_size, const Space& action_space, PpoConfig config, std::uint64_t seed)
@@ -71,6 +73,10 @@ Ppo::Ppo(int observation_size, const Space& action_space, PpoConfig config, std:
     network_ = make_network();
   }
   flat_.emplace(*network_);
+  if (config_.closed_form_gradient) {
+    closed_form_.emplace(network_);
+    closed_form_state_ = ClosedForm::kUntried;
+  }
   const std::vector<torch::Tensor> parameters{flat_->values()};
   if (config_.optimizer == "adam") {
     optimizer_ = std::make_unique<torch::optim::Adam>(
@@ -209,9 +215,52 @@ void Ppo::set_learning_rate(double lr) {
   }
 }
 
-void Ppo::gradient_step(const torch::Tensor& loss) {
-  optimizer_->zero_grad();
+PolicyGradientLoss Ppo::closed_form_loss() const {
+  PolicyGradientLoss loss;
+  loss.surrogate = PolicyGradientLoss::Surrogate::kClippedRatio;
+  loss.clip_range = config_.clip_range;
+  loss.clip_range_vf = config_.clip_range_vf;
+  loss.ent_coef = config_.ent_coef;
+  loss.vf_coef = config_.vf_coef;
+  loss.normalize_advantage = config_.normalize_advantage;
+  return loss;
+}
+
+void Ppo::compute_gradient(const RolloutBatch& batch, UpdateStats& stats) {
+  if (closed_form_state_ == ClosedForm::kOn) {
+    closed_form_->compute(batch, closed_form_loss(), stats);
+    return;
+  }
+  const auto loss = compute_loss(batch, stats);
+  flat_->zero_grad();
   loss.backward();
+  if (closed_form_state_ == ClosedForm::kUntried) verify_closed_form(batch, stats);
+}
+
+void Ppo::verify_closed_form(const RolloutBatch& batch, UpdateStats& stats) {
+  torch::NoGradGuard no_grad;
+  const auto by_autograd = flat_->gradients().clone();
+  UpdateStats closed_form_stats;
+  closed_form_->compute(batch, closed_form_loss(), closed_form_stats);
+  const double scale = by_autograd.abs().max().item<double>();
+  const double difference = (flat_->gradients() - by_autograd).abs().max().item<double>();
+  // Float rounding makes the two differ by ~1e-7 of the largest entry; a
+  // different loss, even a small extra term, by far more.
+  if (difference <= 1e-5 * scale + 1e-9) {
+    // Continue exactly as every later minibatch will: on the closed form's numbers.
+    closed_form_state_ = ClosedForm::kOn;
+    stats = closed_form_stats;
+    return;
+  }
+  closed_form_state_ = ClosedForm::kOff;
+  flat_->gradients().copy_(by_autograd);
+  fmt::print(stderr,
+             "ppo: compute_loss() is not the loss closed_form_loss() describes (gradients "
+             "differ by up to {:.3g}, largest entry {:.3g}); training through autograd\n",
+             difference, scale);
+}
+
+void Ppo::apply_gradient() {
   if (config_.max_grad_norm > 0) flat_->clip_gradient_norm(config_.max_grad_norm);
   optimizer_->step();
   ++updates_;
@@ -238,12 +287,12 @@ void Ppo::learn() {
     for (std::int64_t start = 0; start < rows; start += config_.batch_size) {
       const auto indices =
           order.narrow(0, start, std::min<std::int64_t>(config_.batch_size, rows - start));
-      const auto loss = compute_loss(rollout_->select(indices), batch_stats);
+      compute_gradient(rollout_->select(indices), batch_stats);
       if (config_.target_kl > 0 && batch_stats.approx_kl > 1.5 * config_.target_kl) {
         kl_stop = true;  // this minibatch's step is not taken
         break;
       }
-      gradient_step(loss);
+      apply_gradient();
       sums.policy_loss += batch_stats.policy_loss;
       sums.value_loss += batch_stats.value_loss;
       sums.entropy += batch_stats.entropy;

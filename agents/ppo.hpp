@@ -19,8 +19,8 @@
 // AutoReset::kSameStep so that a truncated episode's final observation can be
 // valued for bootstrapping.
 //
-// Hooks for subclasses: make_network(), compute_loss() (A2C overrides it),
-// learn().
+// Hooks for subclasses: make_network(), compute_loss() (A2C overrides it; with
+// closed_form_gradient, also closed_form_loss()), learn().
 
 #include <torch/torch.h>
 
@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "agents/actor_critic.hpp"
+#include "agents/actor_critic_gradient.hpp"
 #include "rl/flat_parameters.hpp"
 #include "rl/normalize.hpp"
 #include "rl/rollout_buffer.hpp"
@@ -65,6 +66,12 @@ struct PpoConfig {
   /// stored (rl/normalize.hpp's RewardScaler); the env's rewards stay raw.
   bool normalize_reward = false;
   double target_kl = 0.0;  ///< stop the epochs past 1.5 * this; 0 = off
+  /// Take each minibatch's gradient in closed form (agents/actor_critic_gradient)
+  /// instead of through autograd: same arithmetic, several times faster for
+  /// small networks. The first minibatch is computed both ways; if they differ
+  /// (a subclass's compute_loss() is not the built-in loss), the run notes it on
+  /// stderr and stays on autograd.
+  bool closed_form_gradient = true;
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
@@ -91,6 +98,8 @@ class Ppo {
   virtual torch::Tensor compute_loss(const RolloutBatch& batch, UpdateStats& stats);
   /// GAE over the rollout, then the epochs of minibatch updates.
   virtual void learn();
+  /// The loss compute_loss() implements, for the closed-form gradient.
+  virtual PolicyGradientLoss closed_form_loss() const;
 
   /// Writes a checkpoint into `dir` atomically: the learner, the counters and
   /// `env`'s state; `extra` adds the caller's files. Between collect() calls.
@@ -115,11 +124,17 @@ class Ppo {
   std::int64_t env_steps() const { return env_steps_; }
   std::int64_t updates() const { return updates_; }
   bool continuous() const { return actions_.continuous; }
+  /// Whether minibatch gradients are being taken in closed form (after the
+  /// first minibatch's check; before it, whether they will be tried).
+  bool uses_closed_form_gradient() const { return closed_form_state_ != ClosedForm::kOff; }
 
  protected:
   /// Adam or RMSprop over the flat parameters, at `lr`.
   void set_learning_rate(double lr);
-  void gradient_step(const torch::Tensor& loss);
+  /// d loss / d parameters on `batch` into the flat gradients, and `stats`.
+  void compute_gradient(const RolloutBatch& batch, UpdateStats& stats);
+  /// Clips the gradient and takes one optimizer step.
+  void apply_gradient();
   /// GAE over the collected rollout and the annealed learning rate, set and returned.
   double prepare_rollout();
 
@@ -139,6 +154,13 @@ class Ppo {
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
   UpdateStats stats_;
+
+ private:
+  void verify_closed_form(const RolloutBatch& batch, UpdateStats& stats);
+
+  enum class ClosedForm { kUntried, kOn, kOff };
+  ClosedForm closed_form_state_ = ClosedForm::kOff;
+  std::optional<ActorCriticGradient> closed_form_;
 };
 
 }  // namespace rl
