@@ -1,7 +1,7 @@
 add_library(rl_agents
   a2c.cpp
   actor_critic.cpp
-  actor_critic_gradient.cpp
+  fast_actor_critic.cpp
   dqn.cpp
   learner_checkpoint.cpp
   planning.cpp

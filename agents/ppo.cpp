@@ -73,10 +73,8 @@ Ppo::Ppo(int observation_size, const Space& action_space, PpoConfig config, std:
     network_ = make_network();
   }
   flat_.emplace(*network_);
-  if (config_.closed_form_gradient) {
-    closed_form_.emplace(network_);
-    closed_form_state_ = ClosedForm::kUntried;
-  }
+  fast_.emplace(network_);
+  if (config_.closed_form_gradient) closed_form_state_ = ClosedForm::kUntried;
   const std::vector<torch::Tensor> parameters{flat_->values()};
   if (config_.optimizer == "adam") {
     optimizer_ = std::make_unique<torch::optim::Adam>(
@@ -132,16 +130,17 @@ void Ppo::collect(VectorEnv<Act>& env) {
   torch::NoGradGuard no_grad;
   finished_.clear();
   const int n = num_envs_;
-  // V of the first observations under the current network (the last rollout's
-  // were valued before its update).
-  current_values_ = network_->value(observations_of(env.observations()));
   std::vector<float> scaled(reward_scaler_ ? static_cast<std::size_t>(n) : 0);
+  // Episodes the time limit cut: (step, env) and the final observation, valued
+  // with the rest after the last step.
+  std::vector<std::pair<int, int>> cut;
+  std::vector<float> cut_observations;
   for (int t = 0; t < config_.n_steps; ++t) {
     const auto observations = observations_of(env.observations());
-    const auto [actions, log_probs] = network_->sample(observations, generator_);
-    rollout_->record_policy(t, observations, actions, log_probs, current_values_);
+    fast_->sample(observations, generator_, step_actions_, step_log_probs_);
+    rollout_->record_policy(t, observations, step_actions_, step_log_probs_);
 
-    env.step(to_env_actions<Act>(actions, actions_.low, actions_.high));
+    env.step(to_env_actions<Act>(step_actions_, actions_.low, actions_.high));
     env_steps_ += n;
     if (reward_scaler_) {
       for (int i = 0; i < n; ++i) {
@@ -152,20 +151,27 @@ void Ppo::collect(VectorEnv<Act>& env) {
     } else {
       rollout_->record_rewards(t, env.rewards().data());
     }
-    // The next step's values, and the values of the states this step reached:
-    // the same except where an episode ended, whose final observation (kept by
-    // kSameStep) is valued when it was cut by the time limit.
-    current_values_ = network_->value(observations_of(env.observations()));
-    auto next_values = rollout_->next_values(t);
-    next_values.copy_(current_values_);
     for (int i = 0; i < n; ++i) {
       rollout_->record_done(t, i, env.terminated(i), env.truncated(i));
       if (env.truncated(i) && !env.terminated(i)) {
-        const auto final_obs = observations_of(env.final_observations()).narrow(0, i, 1);
-        next_values[i] = network_->value(final_obs)[0];
+        cut.emplace_back(t, i);
+        const float* final_obs = env.final_observations().row(i).data();
+        cut_observations.insert(cut_observations.end(), final_obs, final_obs + observation_size_);
       }
     }
     for (const auto& episode : env.finished_episodes()) finished_.push_back(episode);
+  }
+  // One batch of values for the whole rollout, under the network that collected it.
+  fast_->value(rollout_->observations(), rollout_values_);
+  fast_->value(observations_of(env.observations()), last_values_);
+  rollout_->record_values(rollout_values_, last_values_);
+  if (!cut.empty()) {
+    const auto final_obs = torch::from_blob(
+        cut_observations.data(), {static_cast<std::int64_t>(cut.size()), observation_size_});
+    fast_->value(final_obs, last_values_);
+    for (std::size_t k = 0; k < cut.size(); ++k) {
+      rollout_->next_values(cut[k].first)[cut[k].second] = last_values_[k];
+    }
   }
 }
 
@@ -228,7 +234,7 @@ PolicyGradientLoss Ppo::closed_form_loss() const {
 
 void Ppo::compute_gradient(const RolloutBatch& batch, UpdateStats& stats) {
   if (closed_form_state_ == ClosedForm::kOn) {
-    closed_form_->compute(batch, closed_form_loss(), stats);
+    fast_->gradient(batch, closed_form_loss(), stats);
     return;
   }
   const auto loss = compute_loss(batch, stats);
@@ -241,7 +247,7 @@ void Ppo::verify_closed_form(const RolloutBatch& batch, UpdateStats& stats) {
   torch::NoGradGuard no_grad;
   const auto by_autograd = flat_->gradients().clone();
   UpdateStats closed_form_stats;
-  closed_form_->compute(batch, closed_form_loss(), closed_form_stats);
+  fast_->gradient(batch, closed_form_loss(), closed_form_stats);
   const double scale = by_autograd.abs().max().item<double>();
   const double difference = (flat_->gradients() - by_autograd).abs().max().item<double>();
   // Float rounding makes the two differ by ~1e-7 of the largest entry; a

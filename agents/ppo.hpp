@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "agents/actor_critic.hpp"
-#include "agents/actor_critic_gradient.hpp"
+#include "agents/fast_actor_critic.hpp"
 #include "rl/flat_parameters.hpp"
 #include "rl/normalize.hpp"
 #include "rl/rollout_buffer.hpp"
@@ -66,7 +66,7 @@ struct PpoConfig {
   /// stored (rl/normalize.hpp's RewardScaler); the env's rewards stay raw.
   bool normalize_reward = false;
   double target_kl = 0.0;  ///< stop the epochs past 1.5 * this; 0 = off
-  /// Take each minibatch's gradient in closed form (agents/actor_critic_gradient)
+  /// Take each minibatch's gradient in closed form (agents/fast_actor_critic)
   /// instead of through autograd: same arithmetic, several times faster for
   /// small networks. The first minibatch is computed both ways; if they differ
   /// (a subclass's compute_loss() is not the built-in loss), the run notes it on
@@ -145,11 +145,14 @@ class Ppo {
   ActorCritic network_{nullptr};
   std::optional<FlatParameters> flat_;
   std::unique_ptr<torch::optim::Optimizer> optimizer_;
+  /// The network's forward pass, sampling and gradient without autograd.
+  std::optional<FastActorCritic> fast_;
   int num_envs_ = 0;
 
-  std::optional<RolloutBuffer> rollout_;       ///< sized by begin()
-  std::optional<RewardScaler> reward_scaler_;  ///< with normalize_reward
-  torch::Tensor current_values_;  ///< during collect(): V of the envs' current observations
+  std::optional<RolloutBuffer> rollout_;         ///< sized by begin()
+  std::optional<RewardScaler> reward_scaler_;    ///< with normalize_reward
+  torch::Tensor step_actions_, step_log_probs_;  ///< collect()'s per-step buffers
+  torch::Tensor rollout_values_, last_values_;   ///< ...and its values
   std::vector<EpisodeRecord> finished_;
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
@@ -160,7 +163,6 @@ class Ppo {
 
   enum class ClosedForm { kUntried, kOn, kOff };
   ClosedForm closed_form_state_ = ClosedForm::kOff;
-  std::optional<ActorCriticGradient> closed_form_;
 };
 
 }  // namespace rl

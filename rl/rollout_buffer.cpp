@@ -1,6 +1,7 @@
 #include "rl/rollout_buffer.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "rl/gae.hpp"
 
@@ -24,13 +25,22 @@ RolloutBuffer::RolloutBuffer(int n_steps, int num_envs, int observation_size, in
 }
 
 void RolloutBuffer::record_policy(int t, const torch::Tensor& observations,
-                                  const torch::Tensor& actions, const torch::Tensor& log_probs,
-                                  const torch::Tensor& values) {
+                                  const torch::Tensor& actions, const torch::Tensor& log_probs) {
   const std::int64_t row = std::int64_t{t} * num_envs_;
   observations_.narrow(0, row, num_envs_).copy_(observations);
   actions_.narrow(0, row, num_envs_).copy_(actions);
   log_probs_.narrow(0, row, num_envs_).copy_(log_probs);
-  values_.narrow(0, row, num_envs_).copy_(values);
+}
+
+void RolloutBuffer::record_values(const torch::Tensor& values, const torch::Tensor& last_values) {
+  if (values.numel() != rows() || last_values.numel() != num_envs_) {
+    throw std::invalid_argument("RolloutBuffer::record_values: expected " + std::to_string(rows()) +
+                                " and " + std::to_string(num_envs_) + " values");
+  }
+  values_.copy_(values.reshape({rows()}));
+  const std::int64_t after_first = rows() - num_envs_;
+  next_values_.narrow(0, 0, after_first).copy_(values_.narrow(0, num_envs_, after_first));
+  next_values_.narrow(0, after_first, num_envs_).copy_(last_values.reshape({num_envs_}));
 }
 
 void RolloutBuffer::record_rewards(int t, const float* rewards) {

@@ -4,10 +4,12 @@
 // with GAE(lambda) advantages and value targets computed over it (rl/gae.hpp).
 //
 // Per step the collector writes what the policy saw and did (observations,
-// actions, their log-probabilities, V(s)), then what the envs gave back
-// (rewards, done flags) and the value of the state each env reached: V of
-// the next observation, or of the final observation of an episode cut by the
-// time limit (GAE bootstraps from it; a terminal state is never bootstrapped).
+// actions, their log-probabilities), then what the envs gave back (rewards,
+// done flags). After the last step it values every recorded observation in one
+// batch, which also gives the value of the state each step reached (the next
+// step's observation), and then sets the values of the final observations of
+// episodes cut by the time limit (GAE bootstraps from them; a terminal state
+// is never bootstrapped).
 
 #include <torch/torch.h>
 
@@ -35,14 +37,20 @@ class RolloutBuffer {
   int envs() const { return num_envs_; }
   std::int64_t rows() const { return observations_.size(0); }
 
-  /// Step t's observations [N, obs], actions, log-probabilities and values.
+  /// Step t's observations [N, obs], actions and their log-probabilities.
   void record_policy(int t, const torch::Tensor& observations, const torch::Tensor& actions,
-                     const torch::Tensor& log_probs, const torch::Tensor& values);
+                     const torch::Tensor& log_probs);
   /// Step t's rewards (N floats).
   void record_rewards(int t, const float* rewards);
   /// Env i at step t: its done flags.
   void record_done(int t, int i, bool terminated, bool truncated);
-  /// The values of the states step t reached, [N], as a view to write into.
+  /// Every recorded observation, [rows, obs], to be valued after the last step.
+  const torch::Tensor& observations() const { return observations_; }
+  /// V of every recorded observation [rows] and of the envs' observations after
+  /// the last step [N]; the states step t reached are step t + 1's.
+  void record_values(const torch::Tensor& values, const torch::Tensor& last_values);
+  /// The values of the states step t reached, [N], as a view to write into
+  /// (after record_values: for the episodes the time limit cut).
   torch::Tensor next_values(int t);
 
   /// GAE(lambda) advantages and returns over the recorded rollout.

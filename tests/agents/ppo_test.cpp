@@ -240,15 +240,17 @@ TEST(A2cLearning, SolvesCartPoleWithAFixedSeed) {
 
 TEST(PpoLearning, ContinuousLunarLanderImprovesOnARandomStart) {
   // Untrained, the Gaussian mean is near 0: main engine at half throttle or off,
-  // side engines off; it crashes at about -230 on these seeds. 80k steps must
-  // do clearly better (about -130 here; solving takes a million).
+  // side engines off; it crashes at about -230 on these seeds. 160k steps must
+  // do clearly better (-150 to +130 on seeds 0-5, -33 on this one; solving
+  // takes a million).
   PpoConfig config;
   config.n_steps = 256;
-  config.total_steps = 81920;
+  config.total_steps = 163840;
   config.gamma = 0.99;
   config.gae_lambda = 0.95;
+  config.learning_rate = 1e-3;
   config.n_epochs = 4;
-  config.batch_size = 256;
+  config.batch_size = 64;
   config.ent_coef = 0.0;
   const Kwargs continuous{{"continuous", "true"}};
   PpoConfig untrained = config;

@@ -13,15 +13,18 @@ TEST(RolloutBuffer, RecordsStepMajorAndComputesGaeOverIt) {
   EXPECT_EQ(buffer.rows(), 4);
   for (int t = 0; t < 2; ++t) {
     const auto obs = torch::full({2, 3}, float(t));
-    buffer.record_policy(t, obs, torch::tensor({t, 1 - t}, torch::kLong), torch::zeros({2}),
-                         torch::tensor({1.0f, 2.0f}));
+    buffer.record_policy(t, obs, torch::tensor({t, 1 - t}, torch::kLong), torch::zeros({2}));
     const float rewards[2] = {1.0f, 1.0f};
     buffer.record_rewards(t, rewards);
   }
   buffer.record_done(0, 0, true, false);
   buffer.record_done(1, 1, false, true);
-  buffer.next_values(0).copy_(torch::tensor({0.0f, 2.0f}));   // env 0's terminal: unused
-  buffer.next_values(1).copy_(torch::tensor({1.0f, 10.0f}));  // env 1's final observation
+  // V = 1 for env 0 and 2 for env 1 at both steps, and after the last.
+  buffer.record_values(torch::tensor({1.0f, 2.0f, 1.0f, 2.0f}), torch::tensor({1.0f, 2.0f}));
+  EXPECT_TRUE(torch::equal(buffer.next_values(0), torch::tensor({1.0f, 2.0f})))
+      << "step 0 reached step 1's observations";
+  buffer.next_values(1)[1] = 10.0f;  // env 1's final observation
+  EXPECT_THROW(buffer.record_values(torch::zeros({3}), torch::zeros({2})), std::invalid_argument);
   buffer.compute_advantages(0.5, 1.0);
   const auto all = buffer.all();
   // Env 0: step 0 terminal, A = 1 - 1 = 0; step 1 (new episode), A = 1 + 0.5 * 1 - 1 = 0.5.

@@ -39,36 +39,49 @@ struct PolicyGradientLoss {
   bool normalize_advantage = true;
 };
 
-class ActorCriticGradient {
+class FastActorCritic {
  public:
   /// `network`'s parameters must have gradient tensors (FlatParameters gives
-  /// them views of its flat gradient); compute() overwrites them.
-  explicit ActorCriticGradient(ActorCritic network);
+  /// them views of its flat gradient); gradient() overwrites them.
+  explicit FastActorCritic(ActorCritic network);
 
   /// Writes d loss / d parameters for `batch` into the parameters' gradients
   /// and the loss terms, entropy, approximate KL and clip fraction into
   /// `stats` (as Ppo::compute_loss reports them).
-  void compute(const RolloutBatch& batch, const PolicyGradientLoss& loss, UpdateStats& stats);
+  void gradient(const RolloutBatch& batch, const PolicyGradientLoss& loss, UpdateStats& stats);
+
+  /// Samples one action per row of `observations` [B, obs] with `generator`
+  /// into `actions` (discrete: int64 [B]; continuous: float [B, dims], not
+  /// clipped) and their log-probabilities into `log_probs` [B], float32; both
+  /// are resized as needed. The same distribution as ActorCritic::sample, drawn
+  /// from the generator differently.
+  void sample(const torch::Tensor& observations, at::Generator& generator, torch::Tensor& actions,
+              torch::Tensor& log_probs);
+  /// V(s) for [B, obs] into `values` [B] (resized as needed).
+  void value(const torch::Tensor& observations, torch::Tensor& values);
 
  private:
   struct Layer {
     torch::Tensor weight, bias, weight_grad, bias_grad;
   };
-  struct Mlp {
-    std::vector<Layer> layers;
+  /// One pass's buffers, kept between calls of the same batch size.
+  struct Activations {
     std::vector<torch::Tensor> outputs;   ///< per layer, [B, width]; activated but the last
     std::vector<torch::Tensor> d_inputs;  ///< per layer but the first: d loss / d its input
   };
 
-  static Mlp wrap(const std::vector<torch::nn::Linear>& layers);
-  /// Runs `mlp` on x, keeping its activations; returns the output [B, out].
-  const torch::Tensor& forward(Mlp& mlp, const torch::Tensor& x) const;
+  static std::vector<Layer> wrap(const std::vector<torch::nn::Linear>& layers);
+  /// Runs `layers` on x, keeping the activations in `a`; returns the output [B, out].
+  const torch::Tensor& forward(const std::vector<Layer>& layers, const torch::Tensor& x,
+                               Activations& a) const;
   /// From d loss / d output to the layers' gradients.
-  void backward(Mlp& mlp, const torch::Tensor& x, const torch::Tensor& d_output) const;
+  void backward(std::vector<Layer>& layers, const torch::Tensor& x, Activations& a,
+                const torch::Tensor& d_output) const;
 
   ActorCritic network_;
   bool tanh_;
-  Mlp actor_, critic_;
+  std::vector<Layer> actor_, critic_;
+  Activations actor_learning_, critic_learning_, actor_acting_, critic_acting_;
   torch::Tensor d_policy_output_, d_value_;  ///< [B, out], [B, 1]
 };
 

@@ -1,8 +1,12 @@
-#include "agents/actor_critic_gradient.hpp"
+#include "agents/fast_actor_critic.hpp"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <ATen/core/DistributionsHelper.h>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 
 namespace rl {
@@ -81,41 +85,42 @@ SurrogateTerm surrogate_term(const PolicyGradientLoss& loss, double advantage, d
 
 }  // namespace
 
-ActorCriticGradient::Mlp ActorCriticGradient::wrap(const std::vector<torch::nn::Linear>& layers) {
-  Mlp mlp;
+std::vector<FastActorCritic::Layer> FastActorCritic::wrap(
+    const std::vector<torch::nn::Linear>& layers) {
+  std::vector<Layer> result;
   for (const auto& linear : layers) {
     Layer layer{linear->weight, linear->bias, linear->weight.grad(), linear->bias.grad()};
     if (!layer.weight_grad.defined() || !layer.bias_grad.defined()) {
       throw std::invalid_argument(
-          "ActorCriticGradient: the network's parameters have no gradient tensors (wrap it in "
+          "FastActorCritic: the network's parameters have no gradient tensors (wrap it in "
           "FlatParameters first)");
     }
-    mlp.layers.push_back(layer);
+    result.push_back(layer);
   }
-  mlp.outputs.resize(layers.size());
-  mlp.d_inputs.resize(layers.size());
-  return mlp;
+  return result;
 }
 
-ActorCriticGradient::ActorCriticGradient(ActorCritic network)
+FastActorCritic::FastActorCritic(ActorCritic network)
     : network_(std::move(network)),
       tanh_(network_->options().activation == "tanh"),
       actor_(wrap(network_->actor_layers())),
       critic_(wrap(network_->critic_layers())) {
   if (network_->options().continuous && !network_->log_std().grad().defined()) {
-    throw std::invalid_argument("ActorCriticGradient: log_std has no gradient tensor");
+    throw std::invalid_argument("FastActorCritic: log_std has no gradient tensor");
   }
 }
 
-const torch::Tensor& ActorCriticGradient::forward(Mlp& mlp, const torch::Tensor& x) const {
+const torch::Tensor& FastActorCritic::forward(const std::vector<Layer>& layers,
+                                              const torch::Tensor& x, Activations& a) const {
   const auto rows = x.size(0);
+  a.outputs.resize(layers.size());
   const torch::Tensor* input = &x;
-  for (std::size_t k = 0; k < mlp.layers.size(); ++k) {
-    const Layer& layer = mlp.layers[k];
-    torch::Tensor& output = mlp.outputs[k];
+  for (std::size_t k = 0; k < layers.size(); ++k) {
+    const Layer& layer = layers[k];
+    torch::Tensor& output = a.outputs[k];
     ensure_shape(output, rows, layer.weight.size(0));
     at::addmm_out(output, layer.bias, *input, layer.weight.t());
-    if (k + 1 < mlp.layers.size()) {
+    if (k + 1 < layers.size()) {
       if (tanh_) {
         tanh_in_place(output);
       } else {
@@ -124,43 +129,112 @@ const torch::Tensor& ActorCriticGradient::forward(Mlp& mlp, const torch::Tensor&
     }
     input = &output;
   }
-  return mlp.outputs.back();
+  return a.outputs.back();
 }
 
-void ActorCriticGradient::backward(Mlp& mlp, const torch::Tensor& x,
-                                   const torch::Tensor& d_output) const {
+void FastActorCritic::backward(std::vector<Layer>& layers, const torch::Tensor& x, Activations& a,
+                               const torch::Tensor& d_output) const {
+  a.d_inputs.resize(layers.size());
   const torch::Tensor* d_out = &d_output;
-  for (std::size_t k = mlp.layers.size(); k-- > 0;) {
-    Layer& layer = mlp.layers[k];
-    const torch::Tensor& input = k == 0 ? x : mlp.outputs[k - 1];
+  for (std::size_t k = layers.size(); k-- > 0;) {
+    Layer& layer = layers[k];
+    const torch::Tensor& input = k == 0 ? x : a.outputs[k - 1];
     at::mm_out(layer.weight_grad, d_out->t(), input);
     at::sum_out(layer.bias_grad, *d_out, {0});
     if (k == 0) break;
-    torch::Tensor& d_in = mlp.d_inputs[k];
+    torch::Tensor& d_in = a.d_inputs[k];
     ensure_shape(d_in, input.size(0), input.size(1));
     at::mm_out(d_in, *d_out, layer.weight);
     // Through the activation, from its output: tanh' = 1 - tanh^2; relu' = [out > 0].
     float* d = d_in.data_ptr<float>();
-    const float* a = floats(input);
+    const float* out = floats(input);
     const auto n = d_in.numel();
     if (tanh_) {
-      for (std::int64_t j = 0; j < n; ++j) d[j] *= 1.0f - a[j] * a[j];
+      for (std::int64_t j = 0; j < n; ++j) d[j] *= 1.0f - out[j] * out[j];
     } else {
-      for (std::int64_t j = 0; j < n; ++j) d[j] = a[j] > 0.0f ? d[j] : 0.0f;
+      for (std::int64_t j = 0; j < n; ++j) d[j] = out[j] > 0.0f ? d[j] : 0.0f;
     }
     d_out = &d_in;
   }
 }
 
-void ActorCriticGradient::compute(const RolloutBatch& batch, const PolicyGradientLoss& loss,
-                                  UpdateStats& stats) {
+void FastActorCritic::sample(const torch::Tensor& observations, at::Generator& generator,
+                             torch::Tensor& actions, torch::Tensor& log_probs) {
+  torch::NoGradGuard no_grad;
+  const auto& options = network_->options();
+  const auto& output = forward(actor_, observations, actor_acting_);
+  const auto rows = observations.size(0);
+  const int dims = options.num_actions;
+  const float* out = floats(output);
+  if (!log_probs.defined() || log_probs.size(0) != rows) {
+    log_probs = torch::empty({rows}, torch::kFloat32);
+  }
+  float* log_prob = log_probs.data_ptr<float>();
+  auto* engine = at::check_generator<at::CPUGeneratorImpl>(generator);
+  std::lock_guard<std::mutex> lock(generator.mutex());
+  if (!options.continuous) {
+    if (!actions.defined() || actions.size(0) != rows || actions.scalar_type() != torch::kLong) {
+      actions = torch::empty({rows}, torch::kLong);
+    }
+    std::int64_t* action = actions.data_ptr<std::int64_t>();
+    at::uniform_real_distribution<double> uniform(0.0, 1.0);
+    for (std::int64_t i = 0; i < rows; ++i) {
+      const float* logits = out + i * dims;
+      const double top = *std::max_element(logits, logits + dims);
+      double sum = 0;
+      for (int j = 0; j < dims; ++j) sum += std::exp(logits[j] - top);
+      // Inverse CDF: the first action whose cumulative probability passes u.
+      const double u = uniform(engine) * sum;
+      int chosen = dims - 1;
+      double cumulative = 0;
+      for (int j = 0; j + 1 < dims; ++j) {
+        cumulative += std::exp(logits[j] - top);
+        if (u < cumulative) {
+          chosen = j;
+          break;
+        }
+      }
+      action[i] = chosen;
+      log_prob[i] = static_cast<float>(logits[chosen] - top - std::log(sum));
+    }
+    return;
+  }
+  if (!actions.defined() || actions.size(0) != rows || actions.dim() != 2 ||
+      actions.size(1) != dims || actions.scalar_type() != torch::kFloat32) {
+    actions = torch::empty({rows, dims}, torch::kFloat32);
+  }
+  float* action = actions.data_ptr<float>();
+  const auto log_std = network_->log_std().detach().contiguous();
+  const float* s = floats(log_std);
+  at::normal_distribution<double> normal(0.0, 1.0);
+  for (std::int64_t i = 0; i < rows; ++i) {
+    double total = 0;
+    for (int j = 0; j < dims; ++j) {
+      const double noise = normal(engine);
+      action[i * dims + j] = static_cast<float>(out[i * dims + j] + noise * std::exp(s[j]));
+      total += -0.5 * noise * noise - s[j] - kLogSqrtTwoPi;
+    }
+    log_prob[i] = static_cast<float>(total);
+  }
+}
+
+void FastActorCritic::value(const torch::Tensor& observations, torch::Tensor& values) {
+  torch::NoGradGuard no_grad;
+  const auto& output = forward(critic_, observations, critic_acting_);
+  const auto rows = observations.size(0);
+  if (!values.defined() || values.size(0) != rows) values = torch::empty({rows}, torch::kFloat32);
+  std::copy_n(floats(output), rows, values.data_ptr<float>());
+}
+
+void FastActorCritic::gradient(const RolloutBatch& batch, const PolicyGradientLoss& loss,
+                               UpdateStats& stats) {
   torch::NoGradGuard no_grad;
   const auto& options = network_->options();
   const auto observations = batch.observations.to(torch::kFloat32).contiguous();
   const auto rows = observations.size(0);
-  if (rows == 0) throw std::invalid_argument("ActorCriticGradient: empty batch");
-  const auto& policy_output = forward(actor_, observations);
-  const auto& value_output = forward(critic_, observations);
+  if (rows == 0) throw std::invalid_argument("FastActorCritic: empty batch");
+  const auto& policy_output = forward(actor_, observations, actor_learning_);
+  const auto& value_output = forward(critic_, observations, critic_learning_);
   const int dims = options.num_actions;
   ensure_shape(d_policy_output_, rows, dims);
   ensure_shape(d_value_, rows, 1);
@@ -192,8 +266,7 @@ void ActorCriticGradient::compute(const RolloutBatch& batch, const PolicyGradien
         entropy -= std::exp(log_p[j]) * log_p[j];
       }
       const auto a = action[i];
-      if (a < 0 || a >= dims)
-        throw std::invalid_argument("ActorCriticGradient: action out of range");
+      if (a < 0 || a >= dims) throw std::invalid_argument("FastActorCritic: action out of range");
       const auto term = surrogate_term(loss, advantages[i], log_p[a], floats(old_log_probs)[i], b);
       // d log pi(a) / d logit_j = [j = a] - p_j; d H / d logit_j = -p_j (log p_j + H).
       for (int j = 0; j < dims; ++j) {
@@ -254,8 +327,8 @@ void ActorCriticGradient::compute(const RolloutBatch& batch, const PolicyGradien
     d_value[i] = static_cast<float>(loss.vf_coef * 2 * error / b * passes);
   }
 
-  backward(actor_, observations, d_policy_output_);
-  backward(critic_, observations, d_value_);
+  backward(actor_, observations, actor_learning_, d_policy_output_);
+  backward(critic_, observations, critic_learning_, d_value_);
 
   stats.policy_loss = policy_loss;
   stats.value_loss = value_loss;

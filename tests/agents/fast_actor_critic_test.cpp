@@ -2,7 +2,7 @@
 // gets from Ppo's and A2c's compute_loss(), on batches that exercise every
 // branch: ratios clipped on both sides, value changes clipped, entropy bonus,
 // advantage normalisation, discrete and Gaussian heads, tanh and relu.
-#include "agents/actor_critic_gradient.hpp"
+#include "agents/fast_actor_critic.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,8 +27,8 @@ class GradientProbe : public Agent {
   }
   torch::Tensor in_closed_form(const RolloutBatch& batch, UpdateStats& stats) {
     this->flat_->gradients().fill_(123.0f);  // every entry must be overwritten
-    ActorCriticGradient gradient(this->network_);
-    gradient.compute(batch, this->closed_form_loss(), stats);
+    FastActorCritic fast(this->network_);
+    fast.gradient(batch, this->closed_form_loss(), stats);
     return this->flat_->gradients().clone();
   }
 };
