@@ -17,7 +17,10 @@ void GreedyCheckConfig::bind(Config& config, const std::string& prefix) {
               "a check passes, and training stops, when its episodes reach this");
   config.bind(prefix + "min_gap", &min_gap, "env steps from one check to the next, at least");
   config.bind(prefix + "trigger_window", &trigger_window,
-              "training episodes whose mean must reach solved_return to trigger a check");
+              "training episodes whose mean must reach solved_return - trigger_margin to "
+              "trigger a check");
+  config.bind(prefix + "trigger_margin", &trigger_margin,
+              "how far below solved_return training returns still trigger a check");
   config.bind_choice(prefix + "criterion", &criterion, {"every", "mean"},
                      "every episode, or their mean, must reach solved_return");
 }
@@ -26,13 +29,16 @@ void GreedyCheckConfig::validate() const {
   if (episodes < 0) throw std::invalid_argument("check.episodes must be >= 0");
   if (min_gap < 0) throw std::invalid_argument("check.min_gap must be >= 0");
   if (trigger_window < 1) throw std::invalid_argument("check.trigger_window must be >= 1");
+  if (!(trigger_margin >= 0)) throw std::invalid_argument("check.trigger_margin must be >= 0");
   if (criterion != "every" && criterion != "mean") {
     throw std::invalid_argument("check.criterion must be every or mean");
   }
 }
 
 bool GreedyChecks::due(double training_return, std::int64_t env_steps) const {
-  if (!enabled() || solved_ || training_return < config_.solved_return) return false;
+  if (!enabled() || solved_ || training_return < config_.solved_return - config_.trigger_margin) {
+    return false;
+  }
   return last_step_ < 0 || env_steps - last_step_ >= config_.min_gap;
 }
 

@@ -22,9 +22,12 @@ struct GreedyCheckConfig {
   int episodes = 0;             ///< greedy episodes per check; 0 = no checks
   double solved_return = 475;   ///< the return a check's episodes must reach
   std::int64_t min_gap = 1000;  ///< env steps from one check to the next, at least
-  /// Training episodes whose mean return must reach solved_return to trigger a
-  /// check (1: any single episode).
+  /// Training episodes whose mean return must reach solved_return -
+  /// trigger_margin to trigger a check (1: any single episode).
   int trigger_window = 1;
+  /// How far below solved_return training returns may be and still trigger a
+  /// check: exploration can keep them below what the greedy policy reaches.
+  double trigger_margin = 0.0;
   /// "every": a check passes when every episode reaches solved_return (for envs
   /// with a ceiling, like CartPole); "mean": when their mean does (LunarLander).
   std::string criterion = "every";

@@ -48,6 +48,18 @@ TEST(GreedyChecks, DueOnlyAfterAGoodTrainingEpisodeAndAGap) {
   EXPECT_FALSE(GreedyChecks({0, 475, 0}).due(500, 100)) << "episodes = 0 turns checks off";
 }
 
+TEST(GreedyChecks, ATriggerMarginStartsChecksBelowTheBarButPassesOnlyAtIt) {
+  GreedyCheckConfig config{5, 475, 0};
+  config.trigger_margin = 275;
+  GreedyChecks checks(config);
+  EXPECT_FALSE(checks.due(199, 100));
+  EXPECT_TRUE(checks.due(200, 100));
+  checks.record(returns_of({470, 500}), 100);
+  EXPECT_FALSE(checks.solved()) << "the pass criterion is still 475";
+  config.trigger_margin = -1;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
 TEST(GreedyChecks, KeepsTheBestAndPassesOnlyWhenEveryEpisodeReachesTheBar) {
   GreedyChecks checks({3, 475, 0});
   EXPECT_TRUE(checks.record(returns_of({400, 450, 500}), 10));

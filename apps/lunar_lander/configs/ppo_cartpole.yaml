@@ -1,7 +1,9 @@
 # PPO for CartPole-v1, after the RL Zoo's settings for this task: 8 envs x 32
 # steps per rollout, 20 epochs over it as one minibatch of 256, learning rate
 # 1e-3 annealed to 0, gamma 0.98, GAE lambda 0.8, no entropy bonus. Greedy checks
-# as for DQN: training stops once 20 deterministic episodes all reach 475.
+# as for DQN: training stops once 20 deterministic episodes all reach 475. A
+# training episode of 200 (475 - trigger_margin) is enough to try one: the
+# greedy policy solves CartPole while sampled actions still drop the pole.
 env: CartPole-v1
 algo: ppo
 num_envs: 8
@@ -26,4 +28,5 @@ check:
   solved_return: 475
   criterion: every
   trigger_window: 1
-  min_gap: 2000
+  trigger_margin: 275
+  min_gap: 2048
