@@ -2,6 +2,7 @@ add_library(rl_agents
   a2c.cpp
   actor_critic.cpp
   fast_actor_critic.cpp
+  fast_tanh.cpp
   dqn.cpp
   learner_checkpoint.cpp
   planning.cpp

@@ -3,11 +3,12 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <ATen/core/DistributionsHelper.h>
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
+
+#include "agents/fast_tanh.hpp"
 
 namespace rl {
 namespace {
@@ -23,12 +24,7 @@ void ensure_shape(torch::Tensor& t, std::int64_t rows, std::int64_t cols) {
 
 const float* floats(const torch::Tensor& t) { return t.data_ptr<float>(); }
 
-/// Eigen's vectorised rational tanh: within a few ulp of torch's, and at this
-/// size several times faster (torch's tanh was a quarter of PPO's run time).
-void tanh_in_place(torch::Tensor& t) {
-  Eigen::Map<Eigen::ArrayXf> values(t.data_ptr<float>(), t.numel());
-  values = values.tanh();
-}
+void tanh_in_place(torch::Tensor& t) { rl::tanh_in_place(t.data_ptr<float>(), t.numel()); }
 
 /// Advantages as the loss sees them: normalised with the minibatch's mean and
 /// unbiased standard deviation (torch's std) when asked.

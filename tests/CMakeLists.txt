@@ -33,7 +33,7 @@ rl_add_test(rl_agents_tests
 rl_add_test(rl_torch_tests
   SOURCES rl/replay_buffer_test.cpp rl/rollout_buffer_test.cpp rl/flat_parameters_test.cpp
           agents/dqn_test.cpp
-          agents/fast_actor_critic_test.cpp agents/ppo_test.cpp agents/reinforce_test.cpp agents/tile_sarsa_test.cpp
+          agents/fast_actor_critic_test.cpp agents/fast_tanh_test.cpp agents/ppo_test.cpp agents/reinforce_test.cpp agents/tile_sarsa_test.cpp
   LIBS rl::agents rl::envs
   LABELS learning)
 rl_target_torch_pch(rl_torch_tests)

@@ -206,9 +206,12 @@ double train_and_evaluate(const std::string& id, const Kwargs& kwargs, const Ppo
 }
 
 TEST(PpoLearning, SolvesCartPoleWithAFixedSeed) {
-  PpoConfig config;  // the RL Zoo's CartPole settings, over a shorter run
+  // The RL Zoo's CartPole settings and its 100k steps (2.5 s here): the end of
+  // a shorter run, with the learning rate annealed only part way, is a matter
+  // of luck.
+  PpoConfig config;
   config.n_steps = 32;
-  config.total_steps = 40960;
+  config.total_steps = 100000;
   config.gamma = 0.98;
   config.gae_lambda = 0.8;
   config.learning_rate = 1e-3;
