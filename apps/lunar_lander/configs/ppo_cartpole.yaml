@@ -1,6 +1,9 @@
 # PPO for CartPole-v1, after the RL Zoo's settings for this task: 8 envs x 32
 # steps per rollout, 20 epochs over it as one minibatch of 256, learning rate
-# 1e-3 annealed to 0, gamma 0.98, GAE lambda 0.8, no entropy bonus. Greedy checks
+# annealed to 0, gamma 0.98, GAE lambda 0.8, no entropy bonus. The learning rate
+# starts at 1.5e-3 (the zoo's: 1e-3): a greedy check first passes after 4k-22k
+# steps on seeds 0-19 (1e-3: 13k-31k on seeds 0-9), and whole runs without
+# checks still end at 500 on seeds 0-9 (measured). Greedy checks
 # as for DQN: training stops once 20 deterministic episodes all reach 475. A
 # training episode of 200 (475 - trigger_margin) is enough to try one: the
 # greedy policy solves CartPole while sampled actions still drop the pole.
@@ -13,7 +16,7 @@ n_steps: 32
 total_steps: 100000
 gamma: 0.98
 gae_lambda: 0.8
-learning_rate: 0.001
+learning_rate: 0.0015
 learning_rate_end: 0.0
 n_epochs: 20
 batch_size: 256
