@@ -107,7 +107,7 @@ std::vector<Entry> exercises() {
        dqn_plots},
       {ex3,
        "lunar_lander_ppo",
-       "tuned PPO, LunarLander-v3, at most 1,000,000 steps",
+       "tuned PPO, LunarLander-v3, at most 1,500,000 steps",
        "lunar_lander",
        {},
        "eval_mean_return",
