@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -286,6 +287,11 @@ int train_and_evaluate(PolicyGradientRunConfig& config, const CommonOptions& opt
       {"seed", seed},
       {"eval_mean_return", eval_return.mean},
       {"eval_std_return", eval_return.std},
+      // LunarLander: landed or crashed; Mountain Car: reached the goal.
+      {"eval_terminated_share",
+       static_cast<double>(std::count(evaluation.terminated.begin(), evaluation.terminated.end(),
+                                      std::uint8_t{1})) /
+           std::max<std::size_t>(evaluation.terminated.size(), 1)},
       {"eval_episodes", config.eval_episodes},
       {"env_steps", agent.env_steps()},
       {"updates", agent.updates()},

@@ -1,5 +1,6 @@
 // windy_mountain_car: exercise 4, the workshop's custom Mountain Car with wind,
-// and MountainCar-v0 itself, solved by linear Sarsa(lambda) on tile codes.
+// and MountainCar-v0 itself, solved by linear Sarsa(lambda) on tile codes
+// (algo: tile_sarsa) or by PPO (algo: ppo, ppo_learner.hpp).
 //
 // One run trains on the chosen env and wind (--env, --kw wind_strength=...),
 // keeps the best policy of periodic greedy checks, then scores three policies
@@ -8,7 +9,8 @@
 // plain words what it found and writes config.yaml, progress.csv, tensorboard/,
 // returns.png, policy.png (the greedy action over position x velocity, with a
 // trajectory), trajectory.png (that trajectory in phase space), policy.txt
-// (the weights) and summary.json (success_rate of each policy).
+// (tile_sarsa's weights) or policy.pt (PPO's TorchScript policy) and
+// summary.json (success_rate of each policy).
 //
 // --sweep trains and scores at every wind strength of `sweep_strengths` and
 // plots the three success rates (sweep.png) and steps to the goal
@@ -23,6 +25,7 @@
 #include "agents/tile_sarsa.hpp"
 #include "apps/common/app.hpp"
 #include "apps/windy_mountain_car/policy_score.hpp"
+#include "apps/windy_mountain_car/ppo_learner.hpp"
 #include "envs/mountain_car.hpp"
 #include "envs/registry.hpp"
 #include "envs/windy_mountain_car.hpp"
@@ -40,8 +43,10 @@ namespace {
 struct WindyRunConfig {
   std::string env = "WindyMountainCar-v0";
   Kwargs env_kwargs;
+  std::string algo = "tile_sarsa";  ///< tile_sarsa | ppo
   TileSarsaConfig agent;
-  int episodes = 1000;       ///< training episodes
+  PpoLearnerConfig ppo;
+  int episodes = 1000;       ///< tile_sarsa: training episodes
   int check_every = 50;      ///< greedy check every this many episodes (0 = off)
   int check_episodes = 100;  ///< episodes per check
   int eval_episodes = 1000;  ///< per policy
@@ -50,11 +55,13 @@ struct WindyRunConfig {
   void bind(Config& binder) {
     binder.bind("env", &env, "environment ID");
     binder.bind("env_kwargs", &env_kwargs, "environment keywords");
+    binder.bind_choice("algo", &algo, {"tile_sarsa", "ppo"}, "the learner");
     agent.bind(binder);
-    binder.bind("episodes", &episodes, "training episodes");
+    ppo.bind(binder);
+    binder.bind("episodes", &episodes, "tile_sarsa: training episodes");
     binder.bind("check_every", &check_every,
-                "greedy check every this many episodes; the checked policy that reaches the "
-                "goal most often (then: best return) is kept (0 = keep the last)");
+                "tile_sarsa: greedy check every this many episodes; the checked policy that "
+                "reaches the goal most often (then: best return) is kept (0 = keep the last)");
     binder.bind("check_episodes", &check_episodes, "episodes per greedy check");
     binder.bind("eval_episodes", &eval_episodes, "evaluation episodes per policy");
     binder.bind("sweep_strengths", &sweep_strengths, "wind strengths of --sweep");
@@ -67,13 +74,19 @@ struct WindyRunConfig {
     if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
     if (sweep_strengths.empty()) throw std::invalid_argument("sweep_strengths is empty");
     agent.validate();
+    ppo.validate();
   }
+  /// The learner's name in plots and reports.
+  std::string learner() const { return algo == "ppo" ? "PPO" : "tile-coded Sarsa(lambda)"; }
 };
 
 using CarEnv = Env<Eigen::VectorXf, int>;
 
 struct TrainedPolicy {
-  std::unique_ptr<TileSarsa> agent;
+  std::function<int(const Eigen::VectorXf&)> act;          ///< the greedy policy
+  std::function<void(const std::filesystem::path&)> save;  ///< into the run folder
+  std::string policy_file;                                 ///< policy.txt | policy.pt
+  std::int64_t env_steps = 0;
   std::vector<double> returns, lengths;
   std::vector<std::uint8_t> reached;
   double best_check = -std::numeric_limits<double>::infinity();  ///< its mean return
@@ -104,17 +117,20 @@ struct TrainingLogs {
   TensorBoardWriter tensorboard;
 };
 
-/// Trains a fresh agent on `kwargs`; logs every episode to `logs` if given.
-TrainedPolicy train(const WindyRunConfig& config, const Kwargs& kwargs, std::uint64_t seed,
-                    TrainingLogs* logs) {
+/// Trains fresh tile-coded Sarsa on `kwargs`; logs every episode to `logs` if given.
+TrainedPolicy train_tile_sarsa(const WindyRunConfig& config, const Kwargs& kwargs,
+                               std::uint64_t seed, TrainingLogs* logs) {
   auto env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
   auto check_env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
   TrainedPolicy result;
   const TileSarsaConfig agent_config = with_tiling_bounds(config.agent, *env);
-  result.agent =
-      std::make_unique<TileSarsa>(make_tile_coder(agent_config, env->observation_space()),
+  const auto owned =
+      std::make_shared<TileSarsa>(make_tile_coder(agent_config, env->observation_space()),
                                   std::get<Discrete>(env->action_space()).n, agent_config, seed);
-  TileSarsa& agent = *result.agent;
+  TileSarsa& agent = *owned;
+  result.act = [owned](const Eigen::VectorXf& obs) { return owned->greedy(obs.data()); };
+  result.save = [owned](const std::filesystem::path& dir) { owned->save(dir / "policy.txt"); };
+  result.policy_file = "policy.txt";
   Eigen::VectorXd best_weights = agent.weights();
   double best_rank = -std::numeric_limits<double>::infinity();
   const auto start = std::chrono::steady_clock::now();
@@ -150,14 +166,48 @@ TrainedPolicy train(const WindyRunConfig& config, const Kwargs& kwargs, std::uin
   }
   if (config.check_every > 0) agent.set_weights(best_weights);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.env_steps = agent.steps();
   return result;
+}
+
+/// Trains fresh PPO on `kwargs` (its final policy: no checks); logs as above.
+TrainedPolicy train_ppo(const WindyRunConfig& config, const Kwargs& kwargs, std::uint64_t seed,
+                        TrainingLogs* logs) {
+  TrainedPolicy result;
+  const auto start = std::chrono::steady_clock::now();
+  auto [policy, env_steps] = train_ppo(
+      config.ppo, config.env, kwargs, seed,
+      [&](const EpisodeRecord& episode, std::int64_t steps, double seconds) {
+        result.returns.push_back(episode.episode_return);
+        result.lengths.push_back(episode.length);
+        result.reached.push_back(episode.terminated);
+        if (!logs) return;
+        logs->progress.add_row({double(result.returns.size()), double(steps),
+                                episode.episode_return, double(episode.length),
+                                double(episode.terminated), 0.0, seconds});
+        logs->tensorboard.add_scalar("charts/episodic_return", episode.episode_return, steps);
+        logs->tensorboard.add_scalar("charts/episodic_length", episode.length, steps);
+      });
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.env_steps = env_steps;
+  const auto owned = std::make_shared<LearnedPpo>(std::move(policy));
+  result.act = [owned](const Eigen::VectorXf& obs) { return owned->act(obs); };
+  result.save = [owned](const std::filesystem::path& dir) { owned->save(dir / "policy.pt"); };
+  result.policy_file = "policy.pt";
+  return result;
+}
+
+TrainedPolicy train(const WindyRunConfig& config, const Kwargs& kwargs, std::uint64_t seed,
+                    TrainingLogs* logs) {
+  return config.algo == "ppo" ? train_ppo(config, kwargs, seed, logs)
+                              : train_tile_sarsa(config, kwargs, seed, logs);
 }
 
 struct Scores {
   PolicyScore learned, random, heuristic;
 };
 
-Scores score_all(const WindyRunConfig& config, const Kwargs& kwargs, const TileSarsa& agent,
+Scores score_all(const WindyRunConfig& config, const Kwargs& kwargs, const TrainedPolicy& learned,
                  std::uint64_t seed) {
   auto env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
   const std::uint64_t eval_seed = derive_seed(seed, "evaluation");
@@ -168,7 +218,7 @@ Scores score_all(const WindyRunConfig& config, const Kwargs& kwargs, const TileS
                         evaluate<Eigen::VectorXf, int>(*env, config.eval_episodes, eval_seed, act));
   };
   return {
-      run("learned", [&](const Eigen::VectorXf& obs) { return agent.greedy(obs.data()); }),
+      run("learned", learned.act),
       run("random", [&](const Eigen::VectorXf&) { return uniform_int(random_actions, actions); }),
       run("heuristic", [](const Eigen::VectorXf& obs) { return mountain_car_heuristic(obs); })};
 }
@@ -176,13 +226,13 @@ Scores score_all(const WindyRunConfig& config, const Kwargs& kwargs, const TileS
 /// One greedy episode's (position, velocity) path, from the evaluation's first seed.
 std::pair<std::vector<double>, std::vector<double>> greedy_trajectory(const WindyRunConfig& config,
                                                                       const Kwargs& kwargs,
-                                                                      const TileSarsa& agent,
+                                                                      const TrainedPolicy& learned,
                                                                       std::uint64_t seed) {
   auto env = make_env<Eigen::VectorXf, int>(config.env, kwargs);
   Eigen::VectorXf obs = env->reset(derive_seed(seed, "evaluation"));
   std::vector<double> x{obs[0]}, v{obs[1]};
   for (bool done = false; !done;) {
-    done = env->step(agent.greedy(obs.data()), obs).done();
+    done = env->step(learned.act(obs), obs).done();
     x.push_back(obs[0]), v.push_back(obs[1]);
   }
   return {x, v};
@@ -199,27 +249,29 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
   TrainingLogs logs{CsvLog(run_dir / "progress.csv", {"episode", "env_steps", "return", "length",
                                                       "reached_goal", "epsilon", "seconds"}),
                     TensorBoardWriter(run_dir / "tensorboard")};
-  ProgressLine line("windy_mountain_car", config.episodes, "episodes");
+  const bool by_steps = config.algo == "ppo";
+  ProgressLine line("windy_mountain_car", by_steps ? config.ppo.agent.total_steps : config.episodes,
+                    by_steps ? "steps" : "episodes");
   const auto trained = train(config, config.env_kwargs, options.seed, &logs);
-  line.finish(config.episodes, trained.agent->steps(), trailing_mean(trained.returns, 100));
+  line.finish(by_steps ? trained.env_steps : std::int64_t(trained.returns.size()),
+              trained.env_steps, trailing_mean(trained.returns, 100));
   logs.progress.flush();
   logs.tensorboard.flush();
-  const TileSarsa& agent = *trained.agent;
-  agent.save(run_dir / "policy.txt");
-  const Scores scores = score_all(config, config.env_kwargs, agent, options.seed);
+  trained.save(run_dir);
+  const Scores scores = score_all(config, config.env_kwargs, trained, options.seed);
   const std::string words = compare_in_words(scores.learned, scores.random, scores.heuristic);
 
   std::vector<double> episode_numbers(trained.returns.size());
   for (std::size_t i = 0; i < episode_numbers.size(); ++i) episode_numbers[i] = double(i + 1);
   save_line_plot(run_dir / "returns.png",
-                 {fmt::format("{}, tile-coded Sarsa(lambda), seed {}",
-                              setting(config, config.env_kwargs), options.seed),
+                 {fmt::format("{}, {}, seed {}", setting(config, config.env_kwargs),
+                              config.learner(), options.seed),
                   "episode",
                   "episode return",
                   {{"episode return", episode_numbers, trained.returns, "b"},
                    {"moving average (100 episodes)", episode_numbers,
                     moving_mean(trained.returns, 100), "r2"}}});
-  const auto [path_x, path_v] = greedy_trajectory(config, config.env_kwargs, agent, options.seed);
+  const auto [path_x, path_v] = greedy_trajectory(config, config.env_kwargs, trained, options.seed);
   ActionMap map;
   map.title = "greedy action over position x velocity";
   map.x_label = "position", map.y_label = "velocity";
@@ -234,7 +286,7 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
     for (int c = 0; c < kCells; ++c) {
       obs[0] = static_cast<float>(map.x_min + (c + 0.5) * (map.x_max - map.x_min) / kCells);
       obs[1] = static_cast<float>(map.y_min + (r + 0.5) * (map.y_max - map.y_min) / kCells);
-      map.actions(r, c) = agent.greedy(obs.data());
+      map.actions(r, c) = trained.act(obs);
     }
   }
   map.action_names = {"push left", "no push", "push right"};
@@ -249,7 +301,7 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
       {"app", "windy_mountain_car"},
       {"env", config.env},
       {"env_kwargs", config.env_kwargs},
-      {"algo", "tile_sarsa"},
+      {"algo", config.algo},
       {"seed", options.seed},
       {"success_rate", scores.learned.success_rate},
       {"mean_steps_to_goal", scores.learned.mean_steps_to_goal},
@@ -263,8 +315,9 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
       {"learned_at_least_as_good", at_least_as_good(scores.learned, scores.random) &&
                                        at_least_as_good(scores.learned, scores.heuristic)},
       {"finding", words},
-      {"episodes", config.episodes},
-      {"env_steps", agent.steps()},
+      {"episodes", trained.returns.size()},
+      {"env_steps", trained.env_steps},
+      {"policy_file", trained.policy_file},
       {"best_check_return", trained.best_check},
       {"best_check_success_rate", trained.best_check_success},
       {"best_check_episode", trained.best_check_episode},
@@ -277,8 +330,9 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
   std::printf("  learned greedy policy: mean return %.1f over %d episodes\n",
               scores.learned.mean_return, config.eval_episodes);
   std::printf("  %s\n", words.c_str());
-  std::printf("  trained %d episodes (%lld env steps) in %.2f s\n", config.episodes,
-              static_cast<long long>(agent.steps()), trained.seconds);
+  std::printf("  trained %s for %zu episodes (%lld env steps) in %.2f s\n",
+              config.learner().c_str(), trained.returns.size(),
+              static_cast<long long>(trained.env_steps), trained.seconds);
   std::printf("  results in %s\n", run_dir.c_str());
   return 0;
 }
@@ -299,7 +353,7 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
     Kwargs kwargs = config.env_kwargs;
     kwargs["wind_strength"] = fmt::format("{}", strength);
     const auto trained = train(config, kwargs, options.seed, nullptr);
-    const Scores scores = score_all(config, kwargs, *trained.agent, options.seed);
+    const Scores scores = score_all(config, kwargs, trained, options.seed);
     const PolicyScore* all[3] = {&scores.learned, &scores.random, &scores.heuristic};
     strengths.push_back(strength);
     for (int p = 0; p < 3; ++p) {
@@ -338,14 +392,14 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
                  {"goal reached vs wind: " + title,
                   "wind strength",
                   "success rate",
-                  {{"learned (tile-coded Sarsa)", strengths, success[0], "b2"},
+                  {{"learned (" + config.learner() + ")", strengths, success[0], "b2"},
                    {"random", strengths, success[1], "r2"},
                    {"heuristic (push with the motion)", strengths, success[2], "g2"}}});
   save_line_plot(run_dir / "sweep_steps.png",
                  {"steps to the goal vs wind: " + title,
                   "wind strength",
                   "mean steps to the goal (successful episodes)",
-                  {{"learned (tile-coded Sarsa)", strengths, steps[0], "b2"},
+                  {{"learned (" + config.learner() + ")", strengths, steps[0], "b2"},
                    {"random", strengths, steps[1], "r2"},
                    {"heuristic (push with the motion)", strengths, steps[2], "g2"}}});
   write_json_file(run_dir / "summary.json",
@@ -353,7 +407,7 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
                    {"mode", "sweep"},
                    {"env", config.env},
                    {"env_kwargs", config.env_kwargs},
-                   {"algo", "tile_sarsa"},
+                   {"algo", config.algo},
                    {"seed", options.seed},
                    {"eval_episodes", config.eval_episodes},
                    {"learned_at_least_as_good_everywhere", learned_matches_everywhere},
@@ -369,7 +423,7 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
 
 int run(int argc, char** argv) {
   CLI::App cli{
-      "windy_mountain_car: tile-coded Sarsa(lambda) on WindyMountainCar-v0 or "
+      "windy_mountain_car: tile-coded Sarsa(lambda) or PPO on WindyMountainCar-v0 or "
       "MountainCar-v0, against random and heuristic drivers"};
   CommonOptions options;
   add_common_options(cli, options, /*with_env=*/true);
@@ -399,7 +453,7 @@ int run(int argc, char** argv) {
   config.validate();
   const auto probe = make(config.env, config.env_kwargs);  // bad IDs and keywords fail here
   if (!std::holds_alternative<Discrete>(probe->action_space())) {
-    throw std::invalid_argument(config.env + ": tile-coded Sarsa needs discrete actions");
+    throw std::invalid_argument(config.env + ": this app's learners need discrete actions");
   }
   const auto& keywords = spec(config.env).keywords;
   if (sweep && std::none_of(keywords.begin(), keywords.end(),

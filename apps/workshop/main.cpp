@@ -178,16 +178,15 @@ std::vector<Entry> exercises() {
        {"policy.png", "trajectory.png"}},
       {ex4,
        "windy_mountain_car_sweep",
-       "wind as a force in gusts, strengths 0-1.5: learned minus best baseline success, "
-       "worst strength (the goal, >= -0.02, is not reached yet)",
+       "wind as a force in gusts, strengths 0-1.5, PPO: learned minus best baseline success, "
+       "worst strength",
        "windy_mountain_car",
        {"--sweep"},
        "worst_success_gap",
-       0.0,
+       -0.02,
        "",
        false,
-       {"sweep.png", "sweep_steps.png"},
-       /*report_only=*/true},
+       {"sweep.png", "sweep_steps.png"}},
   };
 }
 

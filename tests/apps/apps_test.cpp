@@ -410,7 +410,7 @@ TEST(WindyMountainCarApp, ScoresTheLearnedPolicyAgainstBothBaselines) {
 TEST(WindyMountainCarApp, SweepPlotsSuccessAgainstWindStrength) {
   const auto dir = scratch("windy_sweep");
   const auto sweep = run(kWindyMountainCar +
-                         " --sweep --set episodes=40 --set eval_episodes=20"
+                         " --sweep --set ppo.total_steps=2048 --set eval_episodes=20"
                          " --set sweep_strengths=0,1 --out " +
                          dir.string());
   ASSERT_EQ(sweep.status, 0) << sweep.output;
@@ -420,7 +420,26 @@ TEST(WindyMountainCarApp, SweepPlotsSuccessAgainstWindStrength) {
   ASSERT_EQ(summary["sweep"].size(), 2u);
   EXPECT_EQ(summary["sweep"][1]["wind_strength"], 1.0);
   EXPECT_EQ(summary["env_kwargs"]["wind"], "force") << "the sweep's default config";
+  EXPECT_EQ(summary["algo"], "ppo") << "the sweep's default learner";
   EXPECT_TRUE(summary["sweep"][0]["heuristic_success_rate"].is_number());
+}
+
+TEST(WindyMountainCarApp, PpoDrivesThroughStrongGusts) {
+  // Gusts of 1.5 engine pushes: a random driver reaches the goal about half the
+  // time, the heuristic 94-96 %; PPO matches it after 100k steps (94.5-96 % on
+  // seeds 0-2 over 200 episodes; 1.3 s).
+  const auto dir = scratch("windy_ppo");
+  const auto train = run(kWindyMountainCar +
+                         " --config force_wind --kw wind_strength=1.5"
+                         " --set ppo.total_steps=100000 --set eval_episodes=200 --seed 4 --out " +
+                         dir.string());
+  ASSERT_EQ(train.status, 0) << train.output;
+  EXPECT_TRUE(fs::exists(dir / "policy.pt"));
+  const auto summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["algo"], "ppo");
+  EXPECT_GE(summary["success_rate"].get<double>(), 0.9) << summary["finding"];
+  EXPECT_GT(summary["success_rate"].get<double>(),
+            summary["random_success_rate"].get<double>() + 0.3);
 }
 
 TEST(WindyMountainCarApp, BadSettingsAreOneLineErrors) {

@@ -1,17 +1,16 @@
 # The better exercise: wind as a force in units of the engine's push, in gusts
 # that last about 10 steps (gust_persistence 0.9), on MountainCar-v0's physics,
 # with the sparse reward (-1 per step) and its random start. The car feels the
-# wind (observe_wind): without it the gusts make the state non-Markov and the
-# learned policy stays a few points below the heuristic's success rate (87-93%
-# vs 95-97% at strengths 0.75-1.5, measured). The agent is tile-coded
-# Sarsa(lambda) over (position, velocity, wind), the wind tiled over +-3 of its
-# standard deviations, with a smaller step size for the noisier returns.
-# Rewarded for speed, the agent is faster on average than the heuristic but
-# misses the 200-step limit a little more often in strong gusts; learning
-# time-outs as failures (timeout_penalty: 400) closed that gap at strength 1
-# on one seed but widened it elsewhere (measured over seeds 0-2), so it is off.
-# 10,000 episodes with checks of 500 episodes (less luck in picking the best
-# policy than 5,000 with checks of 100) narrowed the gap at strong gusts.
+# wind (observe_wind): without it the gusts make the state non-Markov.
+#
+# The learner is PPO (algo: ppo), after the RL Zoo's MountainCar-v0 settings:
+# 16 envs x 16 steps, minibatches of 256, gamma 0.99, GAE lambda 0.98, lr 3e-4
+# annealed to 0, normalised observations and rewards, 1M steps (about 13 s);
+# but 10 epochs per rollout, not 4: with 4 it matched the heuristic's success
+# but took more steps than it in light winds (124-131 vs 117-119 at 0-0.25). Tile-coded Sarsa(lambda) (algo: tile_sarsa, the settings below)
+# stays within two standard errors of the heuristic up to strength 1.25 but is
+# 2-2.6 points below it at 1.5 on seeds 0-2, and four times the training, other
+# step sizes, lambdas or finer tiles did not close that (measured).
 # --sweep trains at each strength of sweep_strengths.
 env: WindyMountainCar-v0
 env_kwargs:
@@ -21,6 +20,21 @@ env_kwargs:
   random_start: true
   wind_strength: 1.0
   observe_wind: true
+algo: ppo
+ppo:
+  num_envs: 16
+  n_steps: 16
+  total_steps: 1000000
+  gamma: 0.99
+  gae_lambda: 0.98
+  learning_rate: 0.0003
+  learning_rate_end: 0.0
+  n_epochs: 10
+  batch_size: 256
+  clip_range: 0.2
+  ent_coef: 0.0
+  normalize_reward: true
+# tile_sarsa's settings: 10,000 episodes, greedy checks of 500 every 100.
 tiles: 8
 tilings: 8
 alpha: 0.1
