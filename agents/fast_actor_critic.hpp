@@ -1,15 +1,17 @@
 #pragma once
-// The gradient of the policy-gradient family's loss for the built-in MLP
-// actor-critic, written out by hand: the forward pass keeps each layer's
-// activations, the loss's derivative is taken per sample in closed form, and
-// the backward pass is two matrix products per layer.
+// The built-in MLP actor-critic without autograd: sampling actions and valuing
+// states while collecting, and the gradient of the policy-gradient family's
+// loss written out by hand (the forward pass keeps each layer's activations,
+// the loss's derivative is taken per sample in closed form, the backward pass
+// is two matrix products per layer).
 //
 // Why: with 64-unit layers and minibatches of a few hundred, autograd's cost is
 // bookkeeping, not arithmetic. One PPO minibatch step through autograd runs
-// ~150 small tensor operations (~0.7 ms on one core); this runs ~25 (the matrix
-// products, the activations) plus plain loops over the batch, for the same
-// arithmetic up to float rounding. Ppo checks that the two agree on its first
-// minibatch before relying on this (see PpoConfig::closed_form_gradient).
+// ~150 small tensor operations; this runs ~25 (the matrix products) plus plain
+// loops over the batch, for the same arithmetic up to float rounding: 0.24 ms
+// instead of 0.67 ms for a minibatch of 256 on one core (tests/bench/
+// ppo_bench.cpp). Ppo checks that the two agree on its first minibatch before
+// relying on this (see PpoConfig::closed_form_gradient).
 //
 // The loss, over a minibatch of B transitions (A: advantages, normalised per
 // minibatch if asked; r = exp(log pi(a|s) - log pi_old(a|s))):
