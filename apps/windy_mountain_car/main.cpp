@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agents/tile_sarsa.hpp"
+#include "agents/torch_runtime.hpp"
 #include "apps/common/app.hpp"
 #include "apps/windy_mountain_car/policy_score.hpp"
 #include "apps/windy_mountain_car/ppo_learner.hpp"
@@ -50,6 +51,7 @@ struct WindyRunConfig {
   int check_every = 50;      ///< greedy check every this many episodes (0 = off)
   int check_episodes = 100;  ///< episodes per check
   int eval_episodes = 1000;  ///< per policy
+  int threads = 1;           ///< LibTorch threads (PPO); results depend on the count
   std::vector<double> sweep_strengths = {0.0, 0.5, 1.0, 1.5, 2.0};
 
   void bind(Config& binder) {
@@ -64,6 +66,7 @@ struct WindyRunConfig {
                 "reaches the goal most often (then: best return) is kept (0 = keep the last)");
     binder.bind("check_episodes", &check_episodes, "episodes per greedy check");
     binder.bind("eval_episodes", &eval_episodes, "evaluation episodes per policy");
+    binder.bind("threads", &threads, "LibTorch threads (PPO)");
     binder.bind("sweep_strengths", &sweep_strengths, "wind strengths of --sweep");
   }
   void validate() const {
@@ -72,6 +75,7 @@ struct WindyRunConfig {
       throw std::invalid_argument("check_every must be >= 0 and check_episodes >= 1");
     }
     if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
+    if (threads < 1) throw std::invalid_argument("threads must be at least 1");
     if (sweep_strengths.empty()) throw std::invalid_argument("sweep_strengths is empty");
     agent.validate();
     ppo.validate();
@@ -460,6 +464,7 @@ int run(int argc, char** argv) {
                             [](const KeywordSpec& k) { return k.name == "wind_strength"; })) {
     throw std::invalid_argument(config.env + " has no wind_strength keyword to sweep");
   }
+  set_torch_threads(config.threads);
   const auto run_dir = prepare_run_dir(options.out, "windy_mountain_car");
   write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
   return sweep ? run_sweep(config, options, run_dir) : run_single(config, options, run_dir);
