@@ -26,6 +26,14 @@ const float* floats(const torch::Tensor& t) { return t.data_ptr<float>(); }
 
 void tanh_in_place(torch::Tensor& t) { rl::tanh_in_place(t.data_ptr<float>(), t.numel()); }
 
+/// log(sum_j exp(logits[j])), shifted by the largest logit for stability.
+double log_sum_exp(const float* logits, int dims) {
+  const double top = *std::max_element(logits, logits + dims);
+  double sum = 0;
+  for (int j = 0; j < dims; ++j) sum += std::exp(logits[j] - top);
+  return top + std::log(sum);
+}
+
 /// Advantages as the loss sees them: normalised with the minibatch's mean and
 /// unbiased standard deviation (torch's std) when asked.
 std::vector<double> loss_advantages(const torch::Tensor& advantages, bool normalize) {
@@ -176,22 +184,20 @@ void FastActorCritic::sample(const torch::Tensor& observations, at::Generator& g
     at::uniform_real_distribution<double> uniform(0.0, 1.0);
     for (std::int64_t i = 0; i < rows; ++i) {
       const float* logits = out + i * dims;
-      const double top = *std::max_element(logits, logits + dims);
-      double sum = 0;
-      for (int j = 0; j < dims; ++j) sum += std::exp(logits[j] - top);
+      const double log_sum = log_sum_exp(logits, dims);
       // Inverse CDF: the first action whose cumulative probability passes u.
-      const double u = uniform(engine) * sum;
+      const double u = uniform(engine);
       int chosen = dims - 1;
       double cumulative = 0;
       for (int j = 0; j + 1 < dims; ++j) {
-        cumulative += std::exp(logits[j] - top);
+        cumulative += std::exp(logits[j] - log_sum);
         if (u < cumulative) {
           chosen = j;
           break;
         }
       }
       action[i] = chosen;
-      log_prob[i] = static_cast<float>(logits[chosen] - top - std::log(sum));
+      log_prob[i] = static_cast<float>(logits[chosen] - log_sum);
     }
     return;
   }
@@ -240,6 +246,7 @@ void FastActorCritic::gradient(const RolloutBatch& batch, const PolicyGradientLo
   const auto old_log_probs = batch.log_probs.to(torch::kFloat32).contiguous();
   const auto returns = batch.returns.to(torch::kFloat32).contiguous();
   const auto old_values = batch.values.to(torch::kFloat32).contiguous();
+  const float* old_log_prob = floats(old_log_probs);
   const float* out = floats(policy_output);
   float* d_out = d_policy_output_.data_ptr<float>();
   const double b = static_cast<double>(rows);
@@ -252,10 +259,7 @@ void FastActorCritic::gradient(const RolloutBatch& batch, const PolicyGradientLo
     std::vector<double> log_p(static_cast<std::size_t>(dims));
     for (std::int64_t i = 0; i < rows; ++i) {
       const float* logits = out + i * dims;
-      const double top = *std::max_element(logits, logits + dims);
-      double sum = 0;
-      for (int j = 0; j < dims; ++j) sum += std::exp(logits[j] - top);
-      const double log_sum = top + std::log(sum);
+      const double log_sum = log_sum_exp(logits, dims);
       double entropy = 0;
       for (int j = 0; j < dims; ++j) {
         log_p[j] = logits[j] - log_sum;
@@ -263,7 +267,7 @@ void FastActorCritic::gradient(const RolloutBatch& batch, const PolicyGradientLo
       }
       const auto a = action[i];
       if (a < 0 || a >= dims) throw std::invalid_argument("FastActorCritic: action out of range");
-      const auto term = surrogate_term(loss, advantages[i], log_p[a], floats(old_log_probs)[i], b);
+      const auto term = surrogate_term(loss, advantages[i], log_p[a], old_log_prob[i], b);
       // d log pi(a) / d logit_j = [j = a] - p_j; d H / d logit_j = -p_j (log p_j + H).
       for (int j = 0; j < dims; ++j) {
         const double p = std::exp(log_p[j]);
@@ -281,20 +285,23 @@ void FastActorCritic::gradient(const RolloutBatch& batch, const PolicyGradientLo
     const auto log_std = network_->log_std().contiguous();
     const float* s = floats(log_std);
     std::vector<double> d_log_std(static_cast<std::size_t>(dims), 0.0);
+    std::vector<double> inverse_std(static_cast<std::size_t>(dims)), z(inverse_std.size());
     double entropy = 0;
-    for (int j = 0; j < dims; ++j) entropy += s[j] + 0.5 + kLogSqrtTwoPi;
+    for (int j = 0; j < dims; ++j) {
+      entropy += s[j] + 0.5 + kLogSqrtTwoPi;
+      inverse_std[j] = std::exp(-s[j]);
+    }
     for (std::int64_t i = 0; i < rows; ++i) {
       double log_prob = 0;
       for (int j = 0; j < dims; ++j) {
-        const double z = (action[i * dims + j] - out[i * dims + j]) * std::exp(-s[j]);
-        log_prob += -0.5 * z * z - s[j] - kLogSqrtTwoPi;
+        z[j] = (action[i * dims + j] - out[i * dims + j]) * inverse_std[j];
+        log_prob += -0.5 * z[j] * z[j] - s[j] - kLogSqrtTwoPi;
       }
-      const auto term = surrogate_term(loss, advantages[i], log_prob, floats(old_log_probs)[i], b);
+      const auto term = surrogate_term(loss, advantages[i], log_prob, old_log_prob[i], b);
       // d log pi / d mean_j = z_j / sigma_j; d log pi / d log_std_j = z_j^2 - 1.
       for (int j = 0; j < dims; ++j) {
-        const double z = (action[i * dims + j] - out[i * dims + j]) * std::exp(-s[j]);
-        d_out[i * dims + j] = static_cast<float>(term.d_log_prob * z * std::exp(-s[j]));
-        d_log_std[j] += term.d_log_prob * (z * z - 1);
+        d_out[i * dims + j] = static_cast<float>(term.d_log_prob * z[j] * inverse_std[j]);
+        d_log_std[j] += term.d_log_prob * (z[j] * z[j] - 1);
       }
       policy_loss += term.loss;
       entropy_sum += entropy;
@@ -309,16 +316,18 @@ void FastActorCritic::gradient(const RolloutBatch& batch, const PolicyGradientLo
   double value_loss = 0;
   const float* value = floats(value_output);
   float* d_value = d_value_.data_ptr<float>();
+  const float* old_value = floats(old_values);
+  const float* target = floats(returns);
   for (std::int64_t i = 0; i < rows; ++i) {
     double predicted = value[i];
     double passes = 1.0;
     if (loss.clip_range_vf > 0) {
-      const double old = floats(old_values)[i];
+      const double old = old_value[i];
       const double change = predicted - old;
       predicted = old + std::clamp(change, -loss.clip_range_vf, loss.clip_range_vf);
       passes = std::abs(change) <= loss.clip_range_vf ? 1.0 : 0.0;
     }
-    const double error = predicted - floats(returns)[i];
+    const double error = predicted - target[i];
     value_loss += error * error / b;
     d_value[i] = static_cast<float>(loss.vf_coef * 2 * error / b * passes);
   }

@@ -175,8 +175,8 @@ TrainedPolicy train_tile_sarsa(const WindyRunConfig& config, const Kwargs& kwarg
 }
 
 /// Trains fresh PPO on `kwargs` (its final policy: no checks); logs as above.
-TrainedPolicy train_ppo(const WindyRunConfig& config, const Kwargs& kwargs, std::uint64_t seed,
-                        TrainingLogs* logs) {
+TrainedPolicy train_ppo_policy(const WindyRunConfig& config, const Kwargs& kwargs,
+                               std::uint64_t seed, TrainingLogs* logs) {
   TrainedPolicy result;
   const auto start = std::chrono::steady_clock::now();
   auto [policy, env_steps] = train_ppo(
@@ -203,7 +203,7 @@ TrainedPolicy train_ppo(const WindyRunConfig& config, const Kwargs& kwargs, std:
 
 TrainedPolicy train(const WindyRunConfig& config, const Kwargs& kwargs, std::uint64_t seed,
                     TrainingLogs* logs) {
-  return config.algo == "ppo" ? train_ppo(config, kwargs, seed, logs)
+  return config.algo == "ppo" ? train_ppo_policy(config, kwargs, seed, logs)
                               : train_tile_sarsa(config, kwargs, seed, logs);
 }
 
