@@ -18,6 +18,8 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
+# Installed headers live under include/rl/ (see cmake/RlInstall.cmake).
+set(RL_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/rl)
 include(RlCcache)
 include(RlWarnings)
 include(RlTorch)

@@ -1,23 +1,23 @@
 add_library(rl_agents
-  a2c.cpp
-  actor_critic.cpp
-  fast_actor_critic.cpp
-  fast_tanh.cpp
-  dqn.cpp
+  policy_gradient/a2c.cpp
+  policy_gradient/actor_critic.cpp
+  policy_gradient/fast_actor_critic.cpp
+  policy_gradient/fast_tanh.cpp
+  value_based/dqn.cpp
   learner_checkpoint.cpp
-  planning.cpp
-  policy_export.cpp
-  ppo.cpp
-  reinforce.cpp
-  q_network.cpp
-  q_policy_export.cpp
-  q_table_file.cpp
-  tabular_agent.cpp
-  tabular_evaluation.cpp
-  tabular_factory.cpp
-  td_control.cpp
-  tile_coder.cpp
-  tile_sarsa.cpp
+  tabular/planning.cpp
+  policy_gradient/policy_export.cpp
+  policy_gradient/ppo.cpp
+  policy_gradient/reinforce.cpp
+  value_based/q_network.cpp
+  value_based/q_policy_export.cpp
+  tabular/q_table_file.cpp
+  tabular/tabular_agent.cpp
+  tabular/tabular_evaluation.cpp
+  tabular/tabular_factory.cpp
+  tabular/td_control.cpp
+  linear/tile_coder.cpp
+  linear/tile_sarsa.cpp
   torch_runtime.cpp
 )
 add_library(rl::agents ALIAS rl_agents)

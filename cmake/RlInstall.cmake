@@ -6,9 +6,12 @@ include(CMakePackageConfigHelpers)
 install(TARGETS rl_core rl_torch rl_envs rl_agents EXPORT rlTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+        INCLUDES DESTINATION ${RL_INSTALL_INCLUDEDIR})
+# Headers keep the spelling the project's own code uses ("rl/spaces.hpp",
+# "agents/value_based/dqn.hpp") under one folder of ours, include/rl/, so that
+# nothing lands in a bare include/agents/ that other projects could also use.
 foreach(dir rl envs agents)
-  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${dir}/" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${dir}
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/${dir}/" DESTINATION ${RL_INSTALL_INCLUDEDIR}/${dir}
           FILES_MATCHING PATTERN "*.hpp")
 endforeach()
 

@@ -1,14 +1,14 @@
 add_library(rl_envs
-  cart_pole.cpp
-  cart_pole_registration.cpp
-  frozen_lake.cpp
-  frozen_lake_registration.cpp
-  lunar_lander.cpp
-  lunar_lander_registration.cpp
-  mountain_car.cpp
-  mountain_car_registration.cpp
+  classic_control/cart_pole.cpp
+  classic_control/cart_pole_registration.cpp
+  toy_text/frozen_lake.cpp
+  toy_text/frozen_lake_registration.cpp
+  box2d/lunar_lander.cpp
+  box2d/lunar_lander_registration.cpp
+  classic_control/mountain_car.cpp
+  classic_control/mountain_car_registration.cpp
   registry.cpp
-  windy_mountain_car.cpp
+  classic_control/windy_mountain_car.cpp
 )
 add_library(rl::envs ALIAS rl_envs)
 set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)

@@ -23,7 +23,7 @@ add_library(rl_core
 add_library(rl::core ALIAS rl_core)
 set_target_properties(rl_core PROPERTIES EXPORT_NAME core)
 target_include_directories(rl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+                                          $<INSTALL_INTERFACE:${RL_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rl_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp MathGL::mgl)

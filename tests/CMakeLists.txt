@@ -22,18 +22,18 @@ rl_add_test(rl_core_tests
   LIBS rl::envs
   LABELS unit)
 rl_add_test(rl_envs_tests
-  SOURCES envs/cart_pole_test.cpp envs/frozen_lake_test.cpp envs/registry_test.cpp
-          envs/lunar_lander_test.cpp envs/mountain_car_test.cpp
+  SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp
+          envs/box2d/lunar_lander_test.cpp envs/classic_control/mountain_car_test.cpp
   LIBS rl::envs
   LABELS reference)
 rl_add_test(rl_agents_tests
-  SOURCES agents/planning_test.cpp agents/tabular_agents_test.cpp agents/q_table_file_test.cpp
+  SOURCES agents/tabular/planning_test.cpp agents/tabular/tabular_agents_test.cpp agents/tabular/q_table_file_test.cpp
   LIBS rl::agents rl::envs
   LABELS learning)
 rl_add_test(rl_torch_tests
   SOURCES rl/replay_buffer_test.cpp rl/rollout_buffer_test.cpp rl/flat_parameters_test.cpp
-          agents/dqn_test.cpp
-          agents/fast_actor_critic_test.cpp agents/fast_tanh_test.cpp agents/ppo_test.cpp agents/reinforce_test.cpp agents/tile_sarsa_test.cpp
+          agents/value_based/dqn_test.cpp
+          agents/policy_gradient/fast_actor_critic_test.cpp agents/policy_gradient/fast_tanh_test.cpp agents/policy_gradient/ppo_test.cpp agents/policy_gradient/reinforce_test.cpp agents/linear/tile_sarsa_test.cpp
   LIBS rl::agents rl::envs
   LABELS learning)
 rl_target_torch_pch(rl_torch_tests)

@@ -15,8 +15,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "agents/dqn.hpp"
-#include "agents/q_policy_export.hpp"
+#include "agents/value_based/dqn.hpp"
+#include "agents/value_based/q_policy_export.hpp"
 #include "agents/torch_runtime.hpp"
 #include "apps/common/app.hpp"
 #include "apps/common/run_record.hpp"

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "agents/tabular_agent.hpp"
+#include "agents/tabular/tabular_agent.hpp"
 #include "rl/diagnostics.hpp"
 
 namespace rl::app {

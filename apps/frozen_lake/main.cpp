@@ -13,15 +13,15 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "agents/planning.hpp"
-#include "agents/q_table_file.hpp"
-#include "agents/tabular_evaluation.hpp"
-#include "agents/tabular_factory.hpp"
+#include "agents/tabular/planning.hpp"
+#include "agents/tabular/q_table_file.hpp"
+#include "agents/tabular/tabular_evaluation.hpp"
+#include "agents/tabular/tabular_factory.hpp"
 #include "apps/common/app.hpp"
 #include "apps/frozen_lake/diagnose.hpp"
 #include "apps/frozen_lake/report.hpp"
 #include "apps/frozen_lake/run_config.hpp"
-#include "envs/frozen_lake.hpp"
+#include "envs/toy_text/frozen_lake.hpp"
 #include "envs/registry.hpp"
 #include "rl/csv_log.hpp"
 #include "rl/files.hpp"
@@ -32,7 +32,7 @@
 namespace rl::app {
 namespace {
 
-// What a Q-table can be measured against (see agents/planning.hpp).
+// What a Q-table can be measured against (see agents/tabular/planning.hpp).
 struct References {
   double finite_horizon_optimum;   ///< best time-dependent policy within the limit
   StationaryReference stationary;  ///< best value-iteration policy within the limit

@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "agents/tabular_factory.hpp"
+#include "agents/tabular/tabular_factory.hpp"
 
 namespace rl::app {
 

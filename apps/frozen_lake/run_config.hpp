@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "agents/tabular_agent.hpp"
+#include "agents/tabular/tabular_agent.hpp"
 #include "rl/config.hpp"
 #include "rl/parse.hpp"
 

@@ -17,10 +17,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "agents/a2c.hpp"
-#include "agents/policy_export.hpp"
-#include "agents/ppo.hpp"
-#include "agents/reinforce.hpp"
+#include "agents/policy_gradient/a2c.hpp"
+#include "agents/policy_gradient/policy_export.hpp"
+#include "agents/policy_gradient/ppo.hpp"
+#include "agents/policy_gradient/reinforce.hpp"
 #include "agents/torch_runtime.hpp"
 #include "apps/common/app.hpp"
 #include "apps/common/run_record.hpp"

@@ -22,14 +22,14 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "agents/tile_sarsa.hpp"
+#include "agents/linear/tile_sarsa.hpp"
 #include "agents/torch_runtime.hpp"
 #include "apps/common/app.hpp"
 #include "apps/windy_mountain_car/policy_score.hpp"
 #include "apps/windy_mountain_car/ppo_learner.hpp"
-#include "envs/mountain_car.hpp"
+#include "envs/classic_control/mountain_car.hpp"
 #include "envs/registry.hpp"
-#include "envs/windy_mountain_car.hpp"
+#include "envs/classic_control/windy_mountain_car.hpp"
 #include "rl/csv_log.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/files.hpp"

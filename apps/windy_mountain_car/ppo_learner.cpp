@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "agents/policy_export.hpp"
+#include "agents/policy_gradient/policy_export.hpp"
 #include "rl/config.hpp"
 #include "rl/files.hpp"
 #include "rl/normalize.hpp"

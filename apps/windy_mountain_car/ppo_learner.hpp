@@ -13,7 +13,7 @@
 #include <functional>
 #include <string>
 
-#include "agents/ppo.hpp"
+#include "agents/policy_gradient/ppo.hpp"
 #include "envs/registry.hpp"
 #include "rl/wrappers.hpp"
 

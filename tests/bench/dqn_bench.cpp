@@ -5,7 +5,7 @@
 // comparable with a plain LibTorch Adam step of the same MLP (~230 us here).
 #include <benchmark/benchmark.h>
 
-#include "agents/dqn.hpp"
+#include "agents/value_based/dqn.hpp"
 #include "agents/torch_runtime.hpp"
 #include "envs/registry.hpp"
 

@@ -7,7 +7,7 @@
 // BM_PpoCollect: one rollout of 8 envs x 32 steps (sampling, storing, values).
 #include <benchmark/benchmark.h>
 
-#include "agents/ppo.hpp"
+#include "agents/policy_gradient/ppo.hpp"
 #include "agents/torch_runtime.hpp"
 #include "envs/registry.hpp"
 

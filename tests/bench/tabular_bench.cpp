@@ -2,7 +2,7 @@
 // training episode on slippery FrozenLake 4x4; items are env steps.
 #include <benchmark/benchmark.h>
 
-#include "agents/tabular_factory.hpp"
+#include "agents/tabular/tabular_factory.hpp"
 #include "envs/registry.hpp"
 
 namespace {

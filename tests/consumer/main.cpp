@@ -1,11 +1,11 @@
 // Subclasses the installed Q-learning agent (greedy-only exploration after a
 // fixed number of episodes) and trains it on FrozenLake; exits non-zero unless it
 // learns the deterministic map.
-#include <agents/q_learning.hpp>
-#include <agents/tabular_evaluation.hpp>
+#include <agents/tabular/q_learning.hpp>
+#include <agents/tabular/tabular_evaluation.hpp>
 #include <cstdio>
-#include <envs/frozen_lake.hpp>
 #include <envs/registry.hpp>
+#include <envs/toy_text/frozen_lake.hpp>
 
 class CountingQLearning : public rl::QLearning {
  public:

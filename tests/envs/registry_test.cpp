@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "envs/frozen_lake.hpp"
+#include "envs/toy_text/frozen_lake.hpp"
 
 namespace rl {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "envs/cart_pole.hpp"
+#include "envs/classic_control/cart_pole.hpp"
 #include "envs/registry.hpp"
 
 namespace rl {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "envs/cart_pole.hpp"
+#include "envs/classic_control/cart_pole.hpp"
 #include "envs/registry.hpp"
 
 namespace rl {

@@ -5,7 +5,7 @@
 #include <string>
 #include <variant>
 
-#include "agents/actor_critic.hpp"
+#include "agents/policy_gradient/actor_critic.hpp"
 #include "envs/registry.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"

@@ -1,0 +1,183 @@
+// DQN: exported TorchScript policies (reloaded in C++ and in Python), bad policy
+// files, a user subclass that replaces exploration, and short learning runs.
+#include "agents/value_based/dqn.hpp"
+
+#include <gtest/gtest.h>
+#include <torch/script.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "agents/value_based/q_policy_export.hpp"
+#include "envs/registry.hpp"
+#include "rl/evaluation.hpp"
+#include "rl/stats.hpp"
+#include "rl/torchscript_policy.hpp"
+#include "tests/support/python_policy.hpp"
+#include "tests/support/scratch.hpp"
+
+namespace rl {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) { return testing::scratch_path("dqn_test", name); }
+
+torch::Tensor fixed_batch() {
+  torch::manual_seed(123);
+  return torch::randn({32, 4}) * 0.5;
+}
+
+class Export : public ::testing::TestWithParam<bool> {};
+
+TEST_P(Export, ReloadedPolicyMatchesTheLiveNetwork) {
+  torch::manual_seed(7);
+  QNetwork network(QNetworkOptions{4, 2, {16, 8}, /*dueling=*/GetParam()});
+  const auto path = scratch(GetParam() ? "dueling.pt" : "plain.pt");
+  save_q_policy(network, path);
+  auto loaded = torch::jit::load(path.string());
+  const auto obs = fixed_batch();
+  torch::NoGradGuard no_grad;
+  const auto live_q = network->forward(obs);
+  const auto loaded_q = loaded.get_method("q_values")({obs}).toTensor();
+  EXPECT_TRUE(torch::allclose(live_q, loaded_q, 1e-6, 1e-6));
+  const auto actions = loaded.forward({obs}).toTensor();
+  EXPECT_EQ(actions.scalar_type(), torch::kInt64);
+  EXPECT_TRUE(torch::equal(actions, live_q.argmax(1)));
+  // The whole predict() is inside: doubles and a single observation work too.
+  EXPECT_TRUE(torch::equal(loaded.forward({obs.to(torch::kFloat64)}).toTensor(), actions));
+  EXPECT_EQ(loaded.forward({obs[0]}).toTensor().size(0), 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(PlainAndDueling, Export, ::testing::Bool());
+
+TEST(Export, PythonLoadsThePolicyAndAgrees) {
+  torch::manual_seed(11);
+  QNetwork network(QNetworkOptions{4, 2, {32, 32}, false});
+  const auto policy = scratch("python.pt");
+  save_q_policy(network, policy);
+  const auto obs = fixed_batch();
+  const auto python_actions =
+      testing::python_forward(RL_SYSTEM_PYTHON, policy, obs, scratch("").parent_path())
+          .get<std::vector<long>>();
+  torch::NoGradGuard no_grad;
+  const auto cpp_actions = network->forward(obs.to(torch::kFloat32)).argmax(1);
+  ASSERT_EQ(python_actions.size(), 32u);
+  for (int i = 0; i < 32; ++i)
+    EXPECT_EQ(python_actions[i], cpp_actions[i].item<long>()) << "row " << i;
+}
+
+TEST(TorchScriptPolicy, BadFilesAreClearErrors) {
+  auto message_of = [](const fs::path& path, int obs, int actions) {
+    try {
+      TorchScriptPolicy policy(path, obs, actions);
+    } catch (const std::runtime_error& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  const auto missing = scratch("missing.pt");
+  EXPECT_NE(message_of(missing, 4, 2).find("no such file"), std::string::npos);
+  const auto corrupt = scratch("corrupt.pt");
+  std::ofstream(corrupt) << "this is not a zip archive";
+  EXPECT_NE(message_of(corrupt, 4, 2).find("not a TorchScript file"), std::string::npos);
+  QNetwork network(QNetworkOptions{4, 2, {8}, false});
+  const auto good = scratch("good.pt");
+  save_q_policy(network, good);
+  EXPECT_NE(message_of(good, 6, 2).find("[B, 6]"), std::string::npos) << message_of(good, 6, 2);
+  // A module whose forward returns Q-values (floats), not actions.
+  torch::jit::Module floats("rl.Floats");
+  floats.define("def forward(self, obs: Tensor) -> Tensor:\n    return obs\n");
+  const auto float_file = scratch("floats.pt");
+  floats.save(float_file.string());
+  EXPECT_NE(message_of(float_file, 4, 2).find("one integer action"), std::string::npos);
+}
+
+DqnConfig short_config() {
+  DqnConfig config;
+  config.total_steps = 20000;
+  config.learning_rate = 2.5e-3;
+  config.learning_rate_end = 0.0;
+  config.batch_size = 64;
+  config.n_step = 3;
+  config.target_update_interval = 500;
+  config.epsilon = Schedule::linear(1.0, 0.02, 6000, "step");
+  return config;
+}
+
+double train(Dqn& agent, std::uint64_t seed, std::int64_t steps) {
+  auto env = make_vector_env<int>("CartPole-v1", {}, 4, AutoReset::kSameStep);
+  agent.begin(env, seed);
+  std::vector<double> returns;
+  while (agent.env_steps() < steps) {
+    agent.step(env);
+    for (const auto& e : env.finished_episodes()) returns.push_back(e.episode_return);
+  }
+  return trailing_mean(returns, 20);
+}
+
+double evaluate_greedy(Dqn& agent, int episodes) {
+  auto env = make_env<Eigen::VectorXf, int>("CartPole-v1");
+  const auto result =
+      evaluate<Eigen::VectorXf, int>(*env, episodes, 1000, [&](const Eigen::VectorXf& obs) {
+        return agent.greedy(torch::from_blob(const_cast<float*>(obs.data()), {1, 4}))[0];
+      });
+  return mean_std(result.returns).mean;
+}
+
+TEST(Dqn, LearnsCartPoleInAShortRun) {
+  torch::set_num_threads(1);
+  Dqn agent(4, 2, short_config(), /*seed=*/1);
+  const double training = train(agent, 1, 20000);
+  const double greedy = evaluate_greedy(agent, 10);
+  EXPECT_GT(std::max(training, greedy), 150.0) << "training " << training << ", greedy " << greedy;
+  EXPECT_GT(agent.updates(), 4000);
+}
+
+// A user's subclass: Boltzmann exploration over the online Q-values, replacing
+// one hook without copying the agent.
+class BoltzmannDqn : public Dqn {
+ public:
+  using Dqn::Dqn;
+  std::vector<int> explore(const torch::Tensor& observations) override {
+    ++calls;
+    const double temperature = std::max(0.05, 1.0 - env_steps() / 8000.0);
+    const auto probabilities = torch::softmax(q_values(observations) / temperature, 1);
+    const auto chosen = torch::multinomial(probabilities, 1).squeeze(1);
+    std::vector<int> actions(static_cast<std::size_t>(chosen.size(0)));
+    for (std::size_t i = 0; i < actions.size(); ++i)
+      actions[i] = static_cast<int>(chosen[static_cast<long>(i)].item<long>());
+    return actions;
+  }
+  long calls = 0;
+};
+
+TEST(Dqn, SubclassReplacesExploration) {
+  torch::set_num_threads(1);
+  torch::manual_seed(3);
+  BoltzmannDqn agent(4, 2, short_config(), /*seed=*/3);
+  const double training = train(agent, 3, 20000);
+  EXPECT_EQ(agent.calls, 20000 / 4);
+  EXPECT_GT(std::max(training, evaluate_greedy(agent, 10)), 100.0);
+}
+
+TEST(Dqn, ConfigValidationNamesTheField) {
+  DqnConfig config;
+  config.gamma = 1.5;
+  EXPECT_THROW(Dqn(4, 2, config, 0), std::invalid_argument);
+  config = {};
+  config.loss = "l1";
+  try {
+    Dqn(4, 2, config, 0);
+    FAIL();
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("loss"), std::string::npos);
+  }
+  Dqn agent(4, 2, {}, 0);
+  auto env = make_vector_env<int>("CartPole-v1", {}, 1, AutoReset::kSameStep);
+  EXPECT_THROW(agent.step(env), std::logic_error) << "step() before begin()";
+}
+
+}  // namespace
+}  // namespace rl
