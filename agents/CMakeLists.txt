@@ -1,5 +1,7 @@
 add_library(rl_agents
   policy_gradient/a2c.cpp
+  policy_gradient/policy_gradient_agent.cpp
+  policy_gradient/rollout_agent.cpp
   policy_gradient/actor_critic.cpp
   policy_gradient/fast_actor_critic.cpp
   policy_gradient/fast_tanh.cpp
@@ -18,6 +20,8 @@ add_library(rl_agents
   tabular/td_control.cpp
   linear/tile_coder.cpp
   linear/tile_sarsa.cpp
+  torch_generator.cpp
+  training/trainees.cpp
   torch_runtime.cpp
 )
 add_library(rl::agents ALIAS rl_agents)

@@ -1,7 +1,7 @@
 #pragma once
 // LibTorch's global setting that every run sets explicitly: the thread count, so
-// reported timings say what they used. (Each agent seeds the weights it creates
-// from its own seed.)
+// reported timings say what they used. (Agents draw their weights from
+// generators of their own: agents/torch_generator.hpp.)
 
 namespace rl {
 

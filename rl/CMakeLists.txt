@@ -17,6 +17,8 @@ add_library(rl_core
   spaces.cpp
   normalize.cpp
   running_stats.cpp
+  run_record.cpp
+  training_run.cpp
   stats.cpp
   tensorboard.cpp
 )

@@ -145,7 +145,26 @@ void Config::bind(const std::string& key, Kwargs* field, std::string help) {
   add(std::move(entry));
 }
 
+void Config::bind_shorthand(const std::string& key, std::function<void(double)> assign,
+                            std::string help) {
+  Field entry{key,
+              std::move(help),
+              false,
+              [key, assign](const std::string& text, const std::string& where) {
+                const auto value = parse_double(text);
+                if (!value) {
+                  throw ConfigError(fmt::format("{}: {} = '{}' is not a number", where, key, text));
+                }
+                assign(*value);
+              },
+              [] { return std::string(); },
+              nullptr,
+              true};
+  add(std::move(entry));
+}
+
 void Config::unknown_key(const std::string& key, const std::string& where) const {
+  if (ignore_unknown_) return;
   // Suggest a close key, or a close group of keys ("alpah" -> the "alpha." keys).
   std::string hint;
   std::size_t best = 3;  // suggest only close matches
@@ -171,7 +190,10 @@ void Config::apply_node(const YAML::Node& node, const std::string& prefix,
     const std::string key = prefix + item.first.as<std::string>();
     const YAML::Node& value = item.second;
     const std::string where = where_in(source, item.first);
-    if (Field* field = find(key)) {
+    Field* field = find(key);
+    if (field && field->shorthand && value.IsMap()) {  // the group's own keys
+      apply_node(value, key + ".", source);
+    } else if (field) {
       if (field->is_map) {
         if (!value.IsMap()) throw ConfigError(fmt::format("{}: {} must be a map", where, key));
         for (const auto& entry : value) {
@@ -292,6 +314,7 @@ struct YamlTree {
 std::string Config::to_yaml() const {
   YamlTree root;
   for (const auto& field : fields_) {
+    if (field.shorthand) continue;
     YamlTree* node = &root;
     for (const auto& part : split_list(field.key, '.')) node = &node->child(part);
     if (field.is_map) {
@@ -308,6 +331,7 @@ std::string Config::to_yaml() const {
 std::string Config::describe() const {
   std::string text;
   for (const auto& field : fields_) {
+    if (field.shorthand) continue;
     const std::string value = field.is_map ? fmt::format("{}", *field.map) : field.show();
     text += fmt::format("  {:<28} {:<14} {}\n", field.key, value, field.help);
   }

@@ -48,6 +48,15 @@ class Config {
   void bind(const std::string& key, std::vector<double>* field, std::string help);
   /// A map of strings (env keywords): `key: {a: 1}` in YAML, `key.a=1` with set().
   void bind(const std::string& key, Kwargs* field, std::string help);
+  /// A number that stands for a group of dotted keys: `key: 0.5` (or `key=0.5`)
+  /// calls `assign`, while `key: {start: 1, ...}` and `key.start=1` reach the
+  /// group's own keys. It is not written by to_yaml(): the group's keys are.
+  /// (A schedule's `learning_rate: 3e-4` means the constant 3e-4.)
+  void bind_shorthand(const std::string& key, std::function<void(double)> assign, std::string help);
+
+  /// Skips keys that are not bound instead of rejecting them: for reading one
+  /// key ahead of the rest (which algorithm's keys to bind).
+  void ignore_unknown_keys() { ignore_unknown_ = true; }
 
   /// Applies a YAML file's keys; throws ConfigError naming file, line and key.
   void load_file(const std::filesystem::path& path);
@@ -70,15 +79,18 @@ class Config {
     std::function<void(const std::string& text, const std::string& where)> assign;
     std::function<std::string()> show;
     Kwargs* map = nullptr;
+    bool shorthand = false;  ///< bind_shorthand: assignable, not written out
   };
 
   void add(Field field);
   Field* find(const std::string& key);
   void apply_node(const YAML::Node& node, const std::string& prefix, const std::string& source);
-  [[noreturn]] void unknown_key(const std::string& key, const std::string& where) const;
+  /// Throws naming the key and the closest valid one (unless ignore_unknown_keys()).
+  void unknown_key(const std::string& key, const std::string& where) const;
 
   std::string name_;
   std::vector<Field> fields_;
+  bool ignore_unknown_ = false;
 };
 
 }  // namespace rl

@@ -10,8 +10,9 @@
 
 namespace rl {
 
-double Schedule::value(std::int64_t steps, std::int64_t episodes) const {
-  const double t = static_cast<double>(unit == "step" ? steps : episodes);
+double Schedule::value(std::int64_t steps, std::int64_t episodes, double progress) const {
+  const double t =
+      unit == "progress" ? progress : static_cast<double>(unit == "step" ? steps : episodes);
   if (kind == "exponential") {
     const double v = start * std::pow(decay, t);
     return start >= end ? std::max(end, v) : std::min(end, v);
@@ -27,8 +28,8 @@ void Schedule::validate(const std::string& name) const {
   if (kind != "constant" && kind != "exponential" && kind != "linear") {
     fail("kind", fmt::format("= '{}' is not one of constant, exponential, linear", kind));
   }
-  if (unit != "step" && unit != "episode") {
-    fail("unit", fmt::format("= '{}' is not one of step, episode", unit));
+  if (unit != "step" && unit != "episode" && unit != "progress") {
+    fail("unit", fmt::format("= '{}' is not one of step, episode, progress", unit));
   }
   if (!std::isfinite(start)) fail("start", "must be finite");
   if (!std::isfinite(end)) fail("end", "must be finite");
@@ -55,7 +56,11 @@ Schedule Schedule::linear(double start, double end, double duration, std::string
 void bind_schedule(Config& config, const std::string& prefix, Schedule* schedule) {
   config.bind_choice(prefix + ".kind", &schedule->kind, {"constant", "exponential", "linear"},
                      "how the value moves");
-  config.bind_choice(prefix + ".unit", &schedule->unit, {"step", "episode"}, "what t counts");
+  config.bind_shorthand(
+      prefix, [schedule](double value) { *schedule = Schedule::constant(value); },
+      "a constant value (or the keys below)");
+  config.bind_choice(prefix + ".unit", &schedule->unit, {"step", "episode", "progress"},
+                     "what t counts (progress: 0 to 1 over the run)");
   config.bind(prefix + ".start", &schedule->start, "value at t = 0");
   config.bind(prefix + ".end", &schedule->end, "value it settles at");
   config.bind(prefix + ".decay", &schedule->decay, "exponential: factor per unit of t");

@@ -6,8 +6,14 @@
 //   exponential  max(end, start * decay^t)    (min(end, ...) when growing)
 //   linear       start + (end - start) * min(1, t / duration)
 //
-// t counts env steps or episodes (`unit`). The workshop decays epsilon by 0.995
-// per *step*, which reaches 0.01 after 919 steps: a few FrozenLake episodes.
+// t counts env steps, episodes, or the run's progress from 0 to 1 (`unit`:
+// step, episode, progress; a learning rate annealed over the whole run is
+// linear in progress with duration 1, whatever the run's length). The workshop
+// decays epsilon by 0.995 per *step*, which reaches 0.01 after 919 steps: a few
+// FrozenLake episodes.
+//
+// In a config a schedule is a group of keys (`epsilon.kind`, `epsilon.start`,
+// ...), or one number for a constant (`learning_rate: 3e-4`).
 
 #include <cstdint>
 #include <string>
@@ -18,14 +24,17 @@ class Config;
 
 struct Schedule {
   std::string kind = "constant";  ///< constant | exponential | linear
-  std::string unit = "episode";   ///< step | episode: what t counts
+  std::string unit = "episode";   ///< step | episode | progress: what t counts
   double start = 1.0;             ///< value at t = 0
   double end = 1.0;               ///< floor (or ceiling) the value settles at
   double decay = 1.0;             ///< exponential: factor per unit of t, e.g. 0.995
   double duration = 1.0;          ///< linear: units of t from start to end, e.g. 10000
 
-  /// The value after `steps` env steps and `episodes` episodes.
-  double value(std::int64_t steps, std::int64_t episodes) const;
+  /// The value after `steps` env steps and `episodes` episodes, `progress`
+  /// (0 to 1) of the way through the run.
+  double value(std::int64_t steps, std::int64_t episodes, double progress = 0.0) const;
+  /// Whether the value never moves.
+  bool is_constant() const { return kind == "constant" || start == end; }
   /// Throws std::invalid_argument naming `name` and the bad field.
   void validate(const std::string& name) const;
 
@@ -34,7 +43,8 @@ struct Schedule {
   static Schedule linear(double start, double end, double duration, std::string unit);
 };
 
-/// Binds the fields of `schedule` as `<prefix>.kind`, `<prefix>.start`, ...
+/// Binds the fields of `schedule` as `<prefix>.kind`, `<prefix>.start`, ...,
+/// and `<prefix>` itself as the shorthand for a constant.
 void bind_schedule(Config& config, const std::string& prefix, Schedule* schedule);
 
 }  // namespace rl

@@ -18,7 +18,7 @@ rl_add_test(rl_core_tests
           rl/spaces_test.cpp rl/wrappers_test.cpp rl/env_checker_test.cpp rl/custom_env_test.cpp
           rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
           rl/normalize_test.cpp
-          rl/gae_test.cpp rl/stats_test.cpp
+          rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp
   LIBS rl::envs
   LABELS unit)
 rl_add_test(rl_envs_tests
@@ -50,6 +50,11 @@ if(RL_BUILD_APPS)
     CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>"
     WINDY_MOUNTAIN_CAR_BIN="$<TARGET_FILE:windy_mountain_car>")
   add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car)
+  rl_add_test(rl_app_runs_tests
+    SOURCES apps/app_runs_test.cpp
+    LIBS rl_app_runs
+    LABELS app)
+  rl_target_torch_pch(rl_app_runs_tests)
 endif()
 
 # The installed package works for another CMake project: install into a scratch

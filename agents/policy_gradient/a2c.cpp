@@ -1,49 +1,35 @@
 #include "agents/policy_gradient/a2c.hpp"
 
-#include <fmt/format.h>
+#include <typeinfo>
 
-#include <stdexcept>
+#include "agents/policy_gradient/ppo.hpp"
 
 namespace rl {
 
-PpoConfig a2c_config() {
-  PpoConfig config;
-  config.n_steps = 5;
-  config.gae_lambda = 1.0;
-  config.learning_rate = 7e-4;
-  config.learning_rate_end = 7e-4;
-  config.optimizer = "rmsprop";
-  config.n_epochs = 1;
-  config.clip_range = 0.0;
-  config.ent_coef = 0.0;
-  config.vf_coef = 0.5;
-  config.max_grad_norm = 0.5;
-  config.normalize_advantage = false;
-  return config;
+A2cConfig::A2cConfig() {
+  n_steps = 5;
+  gae_lambda = 1.0;
+  learning_rate = Schedule::constant(7e-4);
+  optimizer = "rmsprop";
+  ent_coef = 0.0;
+  vf_coef = 0.5;
+  max_grad_norm = 0.5;
+  normalize_advantage = false;
 }
 
-namespace {
+A2c::A2c(int observation_size, const Space& action_space, A2cConfig config, std::uint64_t seed)
+    : RolloutAgent(observation_size, action_space, (config.validate(), config), seed, "a2c"),
+      config_(std::move(config)) {}
 
-PpoConfig checked_for_a2c(PpoConfig config) {
-  auto reject = [](const char* key, double value, double expected) {
-    throw std::invalid_argument(fmt::format(
-        "a2c: {} is a PPO setting; A2C takes one step per rollout, so it must be {} (got {})", key,
-        expected, value));
-  };
-  if (config.n_epochs != 1) reject("n_epochs", config.n_epochs, 1);
-  if (config.clip_range != 0) reject("clip_range", config.clip_range, 0);
-  if (config.clip_range_vf != 0) reject("clip_range_vf", config.clip_range_vf, 0);
-  if (config.target_kl != 0) reject("target_kl", config.target_kl, 0);
-  return config;
+ActorCritic A2c::make_network() const {
+  return ActorCritic(actor_critic_options(observation_size_, actions_, config_.hidden,
+                                          config_.activation, config_.log_std_init));
 }
 
-}  // namespace
-
-A2c::A2c(int observation_size, const Space& action_space, PpoConfig config, std::uint64_t seed)
-    : Ppo(observation_size, action_space, checked_for_a2c(std::move(config)), seed) {}
+bool A2c::loss_is_builtin() const { return typeid(*this) == typeid(A2c); }
 
 torch::Tensor A2c::compute_loss(const RolloutBatch& batch, UpdateStats& stats) {
-  const auto evaluation = network_->evaluate(batch.observations, batch.actions);
+  const auto evaluation = network()->evaluate(batch.observations, batch.actions);
   auto advantages = batch.advantages;
   if (config_.normalize_advantage && advantages.size(0) > 1) {
     advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8);
@@ -63,8 +49,13 @@ torch::Tensor A2c::compute_loss(const RolloutBatch& batch, UpdateStats& stats) {
 }
 
 PolicyGradientLoss A2c::closed_form_loss() const {
-  auto loss = Ppo::closed_form_loss();
+  PolicyGradientLoss loss;
   loss.surrogate = PolicyGradientLoss::Surrogate::kLogProb;
+  loss.clip_range = 0.0;
+  loss.clip_range_vf = 0.0;
+  loss.ent_coef = config_.ent_coef;
+  loss.vf_coef = config_.vf_coef;
+  loss.normalize_advantage = config_.normalize_advantage;
   return loss;
 }
 

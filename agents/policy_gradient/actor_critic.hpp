@@ -35,14 +35,17 @@ struct PolicyEvaluation {
   torch::Tensor value;     ///< [B]
 };
 
+/// The actor-critic MLPs. A custom network derives from this class and
+/// overrides value() and policy_output() (it may register modules of its own);
+/// sampling, the deterministic action and evaluate() are built on those two.
 class ActorCriticImpl : public torch::nn::Module {
  public:
   explicit ActorCriticImpl(ActorCriticOptions options);
 
   /// V(s): [B, obs] -> [B].
-  torch::Tensor value(const torch::Tensor& observations);
+  virtual torch::Tensor value(const torch::Tensor& observations);
   /// Discrete: logits [B, actions]; continuous: means [B, dims].
-  torch::Tensor policy_output(const torch::Tensor& observations);
+  virtual torch::Tensor policy_output(const torch::Tensor& observations);
   /// Samples actions (discrete: int64 [B]; continuous: float [B, dims], not
   /// clipped) with `generator`, and their log-probabilities [B].
   std::pair<torch::Tensor, torch::Tensor> sample(const torch::Tensor& observations,

@@ -18,7 +18,11 @@ void ReinforceConfig::validate() const {
   if (hidden.empty()) fail("hidden needs at least one layer");
   if (activation != "tanh" && activation != "relu") fail("activation must be tanh or relu");
   if (!(gamma >= 0 && gamma <= 1)) fail(fmt::format("gamma must be in [0, 1], got {}", gamma));
-  if (!(learning_rate > 0)) fail(fmt::format("learning_rate must be > 0, got {}", learning_rate));
+  learning_rate.validate("reinforce: learning_rate");
+  if (!(learning_rate.start > 0) || !(learning_rate.end >= 0)) {
+    fail(fmt::format("learning_rate must start > 0 and end >= 0, got {} to {}", learning_rate.start,
+                     learning_rate.end));
+  }
   if (baseline != "none" && baseline != "value") fail("baseline must be none or value");
   if (reduction != "sum" && reduction != "mean") fail("reduction must be sum or mean");
   if (!(max_grad_norm >= 0)) fail("max_grad_norm must be >= 0");
@@ -32,9 +36,7 @@ void ReinforceConfig::bind(Config& config, const std::string& p) {
               "orthogonal initialisation (false: LibTorch's default)");
   config.bind(p + "log_std_init", &log_std_init, "Gaussian policy: initial log std");
   config.bind(p + "gamma", &gamma, "discount factor");
-  config.bind(p + "learning_rate", &learning_rate, "Adam step size at the start");
-  config.bind(p + "learning_rate_end", &learning_rate_end,
-              "step size at max_episodes (linear); < 0 keeps it constant");
+  bind_schedule(config, p + "learning_rate", &learning_rate);
   config.bind(p + "reward_to_go", &reward_to_go,
               "weight step t by the return from t (false: the whole episode's return)");
   config.bind_choice(p + "baseline", &baseline, {"none", "value"},
@@ -50,19 +52,11 @@ void ReinforceConfig::bind(Config& config, const std::string& p) {
 
 Reinforce::Reinforce(int observation_size, const Space& action_space, ReinforceConfig config,
                      std::uint64_t seed)
-    : config_((config.validate(), std::move(config))),
-      observation_size_(observation_size),
-      actions_(action_space),
-      generator_(at::make_generator<at::CPUGeneratorImpl>(derive_seed(seed, "reinforce"))) {
-  {
-    torch::manual_seed(derive_seed(seed, "reinforce_network"));  // the initial weights
-    network_ = make_network();
-  }
-  flat_.emplace(*network_);
-  optimizer_ =
-      std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{flat_->values()},
-                                           torch::optim::AdamOptions(config_.learning_rate));
-}
+    : PolicyGradientAgent(
+          observation_size, action_space, seed, "reinforce",
+          {OptimizerKind::kAdam, (config.validate(), config).learning_rate.value(0, 0, 0),
+           /*eps=*/1e-8}),
+      config_(std::move(config)) {}
 
 ActorCritic Reinforce::make_network() const {
   ActorCriticOptions options;
@@ -83,6 +77,7 @@ void Reinforce::begin(VectorEnv<Act>& env, std::uint64_t seed) {
         fmt::format("Reinforce: env observations have {} values, the agent {}",
                     env.observation_size(), observation_size_));
   }
+  built();
   first_seed_ = seed;
 }
 
@@ -185,7 +180,7 @@ EpisodeBatch Reinforce::batch() const {
 }
 
 torch::Tensor Reinforce::compute_loss(const EpisodeBatch& batch, UpdateStats& stats) {
-  const auto evaluation = network_->evaluate(batch.observations, batch.actions);
+  const auto evaluation = network()->evaluate(batch.observations, batch.actions);
   auto weights = batch.returns;
   const bool critic = config_.baseline == "value";
   if (critic) weights = weights - evaluation.value.detach();
@@ -217,17 +212,13 @@ torch::Tensor Reinforce::compute_loss(const EpisodeBatch& batch, UpdateStats& st
 }
 
 void Reinforce::learn() {
-  double lr = config_.learning_rate;
-  if (config_.learning_rate_end >= 0) {
-    const double progress = std::min(1.0, static_cast<double>(episodes_) / config_.max_episodes);
-    lr += (config_.learning_rate_end - config_.learning_rate) * progress;
-  }
-  for (auto& group : optimizer_->param_groups()) {
-    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-  }
+  built();
+  const double progress = std::min(1.0, static_cast<double>(episodes_) / config_.max_episodes);
+  const double lr = config_.learning_rate.value(env_steps_, episodes_, progress);
+  set_learning_rate(lr);
   UpdateStats stats;
   const auto loss = compute_loss(batch(), stats);
-  optimizer_->zero_grad();
+  zero_grad();
   loss.backward();
   if (config_.max_grad_norm > 0) flat_->clip_gradient_norm(config_.max_grad_norm);
   optimizer_->step();
@@ -235,10 +226,6 @@ void Reinforce::learn() {
   stats.learning_rate = lr;
   stats.epochs = 1;
   stats_ = stats;
-}
-
-torch::Tensor Reinforce::act_deterministic(const torch::Tensor& observations) {
-  return network_->deterministic(observations);
 }
 
 template <class Act>

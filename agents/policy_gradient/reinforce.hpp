@@ -20,7 +20,8 @@
 // however long the episodes), with one batched forward pass per step over the
 // envs still running. A VectorEnv of one env is the workshop's algorithm.
 //
-// Hooks for subclasses: make_network(), compute_loss(), learn().
+// Hooks for subclasses: make_network(), compute_loss(), learn(), export_policy()
+// (PolicyGradientAgent's two-phase construction makes them all take effect).
 
 #include <torch/torch.h>
 
@@ -31,9 +32,8 @@
 #include <string>
 #include <vector>
 
-#include "agents/policy_gradient/actor_critic.hpp"
-#include "rl/flat_parameters.hpp"
-#include "rl/spaces.hpp"
+#include "agents/policy_gradient/policy_gradient_agent.hpp"
+#include "rl/schedule.hpp"
 #include "rl/vector_env.hpp"
 
 namespace rl {
@@ -46,8 +46,8 @@ struct ReinforceConfig {
   bool orthogonal_init = false;          ///< false: LibTorch's default, as the workshop
   double log_std_init = 0.0;             ///< Gaussian policies: initial log std
   double gamma = 0.99;
-  double learning_rate = 1e-3;    ///< Adam
-  double learning_rate_end = -1;  ///< annealed linearly to this by max_episodes; < 0: constant
+  /// Adam's step size; unit progress runs from 0 to 1 over max_episodes.
+  Schedule learning_rate = Schedule::constant(1e-3);
   bool reward_to_go = true;
   std::string baseline = "none";  ///< none | value
   bool normalize = true;          ///< standardise the weights over the batch
@@ -70,13 +70,10 @@ struct EpisodeBatch {
   int episodes = 0;
 };
 
-class Reinforce {
+class Reinforce : public PolicyGradientAgent {
  public:
   Reinforce(int observation_size, const Space& action_space, ReinforceConfig config,
             std::uint64_t seed);
-  virtual ~Reinforce() = default;
-  Reinforce(const Reinforce&) = delete;
-  Reinforce& operator=(const Reinforce&) = delete;
 
   /// The first collect() resets the envs with `seed`; later ones continue
   /// each env's own random stream.
@@ -87,43 +84,27 @@ class Reinforce {
   void collect(VectorEnv<Act>& env);
 
   // --- hooks -------------------------------------------------------------------
-  virtual ActorCritic make_network() const;
+  ActorCritic make_network() const override;
   /// The loss of one batch of whole episodes; fills `stats`.
   virtual torch::Tensor compute_loss(const EpisodeBatch& batch, UpdateStats& stats);
   /// One gradient step on the episodes of the last collect().
   virtual void learn();
 
-  /// Checkpoints between updates, as Ppo's: the learner, the counters, `env`.
+  /// Checkpoints between updates: the learner, the counters, `env`.
   template <class Act>
   void save_checkpoint(const std::filesystem::path& dir, const VectorEnv<Act>& env,
                        const std::function<void(const std::filesystem::path&)>& extra = {});
   template <class Act>
   void load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env);
 
-  torch::Tensor act_deterministic(const torch::Tensor& observations);
-  torch::Tensor parameters_snapshot() const { return flat_->snapshot(); }
-  void restore_parameters(const torch::Tensor& snapshot) { flat_->restore(snapshot); }
-
-  ActorCritic network() const { return network_; }
   const ReinforceConfig& config() const { return config_; }
-  const UpdateStats& last_stats() const { return stats_; }
-  const std::vector<EpisodeRecord>& finished_episodes() const { return finished_; }
-  std::int64_t env_steps() const { return env_steps_; }
   std::int64_t episodes() const { return episodes_; }
-  std::int64_t updates() const { return updates_; }
-  bool continuous() const { return actions_.continuous; }
 
  protected:
   /// The batch of the last collect(), with returns computed from its rewards.
   EpisodeBatch batch() const;
 
   ReinforceConfig config_;
-  int observation_size_;
-  PolicyActions actions_;
-  at::Generator generator_;
-  ActorCritic network_{nullptr};
-  std::optional<FlatParameters> flat_;
-  std::unique_ptr<torch::optim::Adam> optimizer_;
   std::optional<std::uint64_t> first_seed_;
 
   // The last collect(), one entry per env: its episode's steps.
@@ -134,11 +115,7 @@ class Reinforce {
     float tail_value = 0;  ///< V(s_T) of a truncated episode's final observation, else 0
   };
   std::vector<Trajectory> trajectories_;
-  std::vector<EpisodeRecord> finished_;
-  std::int64_t env_steps_ = 0;
   std::int64_t episodes_ = 0;
-  std::int64_t updates_ = 0;
-  UpdateStats stats_;
 };
 
 }  // namespace rl

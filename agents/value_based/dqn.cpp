@@ -5,7 +5,10 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <typeinfo>
 
+#include "agents/torch_generator.hpp"
+#include "agents/value_based/q_policy_export.hpp"
 #include "rl/config.hpp"
 #include "rl/files.hpp"
 #include "rl/serialize.hpp"
@@ -18,10 +21,11 @@ void DqnConfig::validate() const {
   for (int width : hidden) {
     if (width <= 0) fail(fmt::format("hidden widths must be positive, got {}", width));
   }
-  if (!(learning_rate > 0))
-    fail(fmt::format("learning_rate must be positive, got {}", learning_rate));
-  if (!(learning_rate_end >= 0))
-    fail(fmt::format("learning_rate_end must be >= 0, got {}", learning_rate_end));
+  learning_rate.validate("learning_rate");
+  if (!(learning_rate.start > 0) || !(learning_rate.end >= 0)) {
+    fail(fmt::format("learning_rate must start positive and end >= 0, got {} to {}",
+                     learning_rate.start, learning_rate.end));
+  }
   if (total_steps <= 0) fail(fmt::format("total_steps must be positive, got {}", total_steps));
   if (!(gamma >= 0 && gamma <= 1)) fail(fmt::format("gamma must be in [0, 1], got {}", gamma));
   if (buffer_size <= 0) fail(fmt::format("buffer_size must be positive, got {}", buffer_size));
@@ -49,8 +53,7 @@ void DqnConfig::validate() const {
 void DqnConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "hidden", &hidden, "Q-network ReLU layer widths, e.g. 64,64");
   config.bind(p + "dueling", &dueling, "dueling head");
-  config.bind(p + "learning_rate", &learning_rate, "Adam step size at the start");
-  config.bind(p + "learning_rate_end", &learning_rate_end, "step size at total_steps (linear)");
+  bind_schedule(config, p + "learning_rate", &learning_rate);
   config.bind(p + "total_steps", &total_steps, "env steps of training, over all envs");
   config.bind(p + "gamma", &gamma, "discount factor");
   config.bind(p + "buffer_size", &buffer_size, "replay capacity");
@@ -77,15 +80,17 @@ Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t 
       observation_size_(observation_size),
       num_actions_(num_actions),
       rng_(derive_seed(seed, "dqn")),
+      init_generator_(make_cpu_generator(derive_seed(seed, "dqn weights"))),
+      loss_(config_.loss == "huber" ? Loss::kHuber : Loss::kMse),
       replay_(config_.buffer_size, observation_size, derive_seed(seed, "replay"),
-              PrioritizedReplay{config_.prioritized, config_.prioritized_alpha}) {
-  {
-    // Network initialisation draws from torch's generator; seed it here so the
-    // weights depend on this agent's seed alone.
-    torch::manual_seed(derive_seed(seed, "dqn weights"));
+              PrioritizedReplay{config_.prioritized, config_.prioritized_alpha}) {}
+
+Dqn& Dqn::built() {
+  if (online_) return *this;
+  with_generator(init_generator_, [&] {
     online_ = make_network();
     target_ = make_network();
-  }
+  });
   online_flat_.emplace(*online_);
   target_flat_.emplace(*target_);
   if (online_flat_->size() != target_flat_->size()) {
@@ -93,9 +98,14 @@ Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t 
   }
   update_target_with(1.0);
   target_->eval();
-  optimizer_ =
-      std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{online_flat_->values()},
-                                           torch::optim::AdamOptions(config_.learning_rate));
+  optimizer_ = std::make_unique<torch::optim::Adam>(
+      std::vector<torch::Tensor>{online_flat_->values()},
+      torch::optim::AdamOptions(config_.learning_rate.value(0, 0, 0.0)));
+  return *this;
+}
+
+double Dqn::progress() const {
+  return std::min(1.0, static_cast<double>(env_steps_) / config_.total_steps);
 }
 
 QNetwork Dqn::make_network() const {
@@ -108,6 +118,7 @@ void Dqn::begin(VectorEnv<int>& env, std::uint64_t seed) {
       std::get<Discrete>(env.single_action_space()).n != num_actions_) {
     throw std::invalid_argument("Dqn: the env's spaces do not match the agent's");
   }
+  built();
   env.reset(seed);
   n_step_.emplace(env.num_envs(), config_.n_step, config_.gamma, observation_size_);
   last_actions_.assign(static_cast<std::size_t>(env.num_envs()), 0);
@@ -115,7 +126,7 @@ void Dqn::begin(VectorEnv<int>& env, std::uint64_t seed) {
 
 torch::Tensor Dqn::q_values(const torch::Tensor& observations) {
   torch::NoGradGuard no_grad;
-  return online_->forward(observations);
+  return built().online_->forward(observations);
 }
 
 std::vector<int> Dqn::greedy(const torch::Tensor& observations) {
@@ -205,27 +216,30 @@ torch::Tensor Dqn::compute_loss(const ReplayBatch& batch) {
       online_->forward(batch.observations).gather(1, batch.actions.unsqueeze(1)).squeeze(1);
   last_mean_q_ = q_taken.mean().item<double>();
   if (!config_.prioritized) {  // the fused mean: fewer operations on the hot path
-    return config_.loss == "huber" ? torch::smooth_l1_loss(q_taken, target)
-                                   : torch::mse_loss(q_taken, target);
+    return loss_ == Loss::kHuber ? torch::smooth_l1_loss(q_taken, target)
+                                 : torch::mse_loss(q_taken, target);
   }
   last_td_errors_ = (target - q_taken).detach();
   const auto none = torch::Reduction::None;
-  const auto elementwise = config_.loss == "huber" ? torch::smooth_l1_loss(q_taken, target, none)
-                                                   : torch::mse_loss(q_taken, target, none);
+  const auto elementwise = loss_ == Loss::kHuber ? torch::smooth_l1_loss(q_taken, target, none)
+                                                 : torch::mse_loss(q_taken, target, none);
   return (batch.weights * elementwise).mean();
 }
 
 double Dqn::update() {
-  const double progress = std::min(1.0, static_cast<double>(env_steps_) / config_.total_steps);
-  const double lr =
-      config_.learning_rate + (config_.learning_rate_end - config_.learning_rate) * progress;
+  built();
+  const double run_progress = progress();
+  const double lr = config_.learning_rate.value(env_steps_, 0, run_progress);
   for (auto& group : optimizer_->param_groups()) {
     static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
   }
-  const double beta = config_.prioritized_beta + (1.0 - config_.prioritized_beta) * progress;
+  const double beta = config_.prioritized_beta + (1.0 - config_.prioritized_beta) * run_progress;
   const ReplayBatch batch = replay_.sample(config_.batch_size, beta);
   const auto loss = compute_loss(batch);
-  optimizer_->zero_grad();
+  // Zeroed in place, not through the optimizer: the module's gradients are
+  // views of the flat gradient, and an optimizer that unsets gradients
+  // (LibTorch 2's zero_grad(set_to_none=true)) would cut them loose.
+  online_flat_->zero_grad();
   loss.backward();
   if (config_.max_grad_norm > 0)
     torch::nn::utils::clip_grad_norm_(online_->parameters(), config_.max_grad_norm);
@@ -244,7 +258,6 @@ void Dqn::save_checkpoint(const std::filesystem::path& dir, const VectorEnv<int>
       torch::serialize::OutputArchive networks;
       networks.write("online", online_flat_->values().detach());
       networks.write("target", target_flat_->values().detach());
-      networks.write("torch_generator", at::detail::getDefaultCPUGenerator().get_state());
       networks.save_to((temporary / "networks.pt").string());
     }
     torch::save(*optimizer_, (temporary / "optimizer.pt").string());
@@ -270,10 +283,9 @@ void Dqn::load_checkpoint(const std::filesystem::path& dir, VectorEnv<int>& env)
   begin(env, 0);  // shapes the n-step queues; the env state is overwritten below
   torch::serialize::InputArchive networks;
   networks.load_from((dir / "networks.pt").string());
-  torch::Tensor online, target, generator;
+  torch::Tensor online, target;
   networks.read("online", online);
   networks.read("target", target);
-  networks.read("torch_generator", generator);
   if (online.numel() != online_flat_->size()) {
     throw std::runtime_error(dir.string() + ": the checkpoint's network has " +
                              std::to_string(online.numel()) + " parameters, this config's " +
@@ -284,8 +296,6 @@ void Dqn::load_checkpoint(const std::filesystem::path& dir, VectorEnv<int>& env)
     online_flat_->values().copy_(online);
     target_flat_->values().copy_(target);
   }
-  at::Generator torch_generator = at::detail::getDefaultCPUGenerator();
-  torch_generator.set_state(generator);
   torch::load(*optimizer_, (dir / "optimizer.pt").string());
   replay_.load(dir / "replay.pt");
   std::istringstream state(read_text_file(dir / "state.txt"));
@@ -297,6 +307,16 @@ void Dqn::load_checkpoint(const std::filesystem::path& dir, VectorEnv<int>& env)
   if (tag != "dqn" || !state) throw std::runtime_error(dir.string() + "/state.txt is malformed");
   n_step_->load(state);
   env.load(state);
+}
+
+void Dqn::export_policy(const std::filesystem::path& path) {
+  const QNetwork network = online();
+  if (typeid(*network.ptr()) != typeid(QNetworkImpl)) {
+    throw std::logic_error(
+        "Dqn::export_policy: make_network() returned a network of another type, which the "
+        "built-in export cannot write out; override export_policy() for it");
+  }
+  save_q_policy(network, path);
 }
 
 void Dqn::update_target() { update_target_with(config_.tau); }

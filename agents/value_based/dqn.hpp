@@ -11,8 +11,11 @@
 //   while (agent.env_steps() < total) agent.step(env);   // act, store, learn
 //
 // Hooks for subclasses, each documented below: make_network(), explore(),
-// compute_loss(), update(). tests/agents/value_based/dqn_test.cpp overrides explore() with
-// Boltzmann exploration.
+// compute_loss(), update(), export_policy(). The networks are built on first
+// use (begin(), load_checkpoint() or any accessor), not in the constructor, so
+// that an override of make_network() is the one that runs (C++ calls a base
+// class's own version of a virtual function from its constructor).
+// tests/agents/value_based/dqn_test.cpp overrides each hook.
 
 #include <torch/torch.h>
 
@@ -38,10 +41,10 @@ class Config;
 
 /// Every DQN hyperparameter; steps count env steps summed over all envs.
 struct DqnConfig {
-  std::vector<int> hidden = {64, 64};         ///< widths of the Q-network's ReLU layers
-  bool dueling = false;                       ///< V + A - mean(A) head
-  double learning_rate = 1e-3;                ///< Adam step size at the start
-  double learning_rate_end = 1e-3;            ///< ...annealed linearly to this by total_steps
+  std::vector<int> hidden = {64, 64};  ///< widths of the Q-network's ReLU layers
+  bool dueling = false;                ///< V + A - mean(A) head
+  /// Adam's step size; unit progress runs from 0 to 1 over total_steps.
+  Schedule learning_rate = Schedule::constant(1e-3);
   std::int64_t total_steps = 50000;           ///< the run's length (for annealing)
   double gamma = 0.99;                        ///< discount
   std::int64_t buffer_size = 50000;           ///< replay capacity, transitions
@@ -83,7 +86,7 @@ class Dqn {
   std::vector<int> greedy(const torch::Tensor& observations);
 
   // --- hooks -------------------------------------------------------------------
-  /// Builds the online and the target network (called twice).
+  /// Builds the online and the target network (called twice, on first use).
   virtual QNetwork make_network() const;
   /// The behaviour policy for a batch of observations: epsilon-greedy, computing
   /// Q-values only when some env acts greedily.
@@ -93,16 +96,25 @@ class Dqn {
   virtual torch::Tensor compute_loss(const ReplayBatch& batch);
   /// One gradient step on a sampled minibatch; returns the loss.
   virtual double update();
+  /// Saves the greedy policy as TorchScript (agents/value_based/q_policy_export.hpp)
+  /// atomically to `path`. The built-in export writes out the built-in QNetwork;
+  /// a subclass whose network computes something else must override this (the
+  /// built-in one refuses such a network rather than export the wrong function).
+  virtual void export_policy(const std::filesystem::path& path);
 
   /// A copy of the online network's parameters (one flat tensor), and putting
   /// such a copy back: for keeping the best policy seen during training.
-  torch::Tensor parameters_snapshot() const { return online_flat_->snapshot(); }
-  void restore_parameters(const torch::Tensor& snapshot) { online_flat_->restore(snapshot); }
+  torch::Tensor parameters_snapshot() { return built().online_flat_->snapshot(); }
+  void restore_parameters(const torch::Tensor& snapshot) {
+    built().online_flat_->restore(snapshot);
+  }
 
-  QNetwork online() const { return online_; }
-  QNetwork target() const { return target_; }
+  QNetwork online() { return built().online_; }
+  QNetwork target() { return built().target_; }
   const DqnConfig& config() const { return config_; }
-  double epsilon() const { return config_.epsilon.value(env_steps_, 0); }
+  double epsilon() const { return config_.epsilon.value(env_steps_, 0, progress()); }
+  /// How far through total_steps the run is, 0 to 1.
+  double progress() const;
   std::int64_t env_steps() const { return env_steps_; }
   std::int64_t updates() const { return updates_; }
   double last_loss() const { return last_loss_; }
@@ -127,6 +139,8 @@ class Dqn {
   void load_checkpoint(const std::filesystem::path& dir, VectorEnv<int>& env);
 
  protected:
+  /// This agent with its networks and optimizer built (on the first call).
+  Dqn& built();
   void update_target();
   void update_target_with(double tau);
   void store(VectorEnv<int>& env);
@@ -135,6 +149,9 @@ class Dqn {
   int observation_size_;
   int num_actions_;
   Rng rng_;
+  at::Generator init_generator_;  ///< the networks' initial weights
+  enum class Loss { kHuber, kMse };
+  Loss loss_ = Loss::kHuber;
   QNetwork online_{nullptr};
   QNetwork target_{nullptr};
   std::optional<FlatParameters> online_flat_;  // the optimizer steps this one tensor

@@ -23,7 +23,7 @@ class QNetworkImpl : public torch::nn::Module {
   explicit QNetworkImpl(QNetworkOptions options);
 
   /// [B, observation_size] -> [B, num_actions]
-  torch::Tensor forward(torch::Tensor observations);
+  virtual torch::Tensor forward(torch::Tensor observations);
 
   const QNetworkOptions& options() const { return options_; }
   /// The layers in order, for export: hidden layers, then the head(s).

@@ -7,14 +7,24 @@
 #include <cstdio>
 #include <ctime>
 
-#include "apps/common/shipped_configs.hpp"
+#include "rl/files.hpp"
 
 namespace rl::app {
+namespace {
 
-void add_common_options(CLI::App& cli, CommonOptions& options, bool with_env) {
-  cli.add_option("--config", options.config,
-                 fmt::format("YAML config file, or a shipped config: {}",
-                             fmt::join(shipped_config_names(), ", ")));
+std::vector<std::string> names_of(const ShippedConfigs& shipped) {
+  std::vector<std::string> names;
+  for (const auto& c : shipped) names.push_back(c.name);
+  return names;
+}
+
+}  // namespace
+
+void add_common_options(CLI::App& cli, CommonOptions& options, bool with_env,
+                        const ShippedConfigs& shipped) {
+  cli.add_option(
+      "--config", options.config,
+      fmt::format("YAML config file, or a shipped config: {}", fmt::join(names_of(shipped), ", ")));
   cli.add_option("--set", options.sets, "override one config key: key=value (repeatable)");
   cli.add_option("--seed", options.seed, "the run's seed; every generator derives from it");
   cli.add_option("--out", options.out, "run folder (default runs/<app>/<time>)");
@@ -24,19 +34,13 @@ void add_common_options(CLI::App& cli, CommonOptions& options, bool with_env) {
   }
 }
 
-std::vector<std::string> shipped_config_names() {
-  std::vector<std::string> names;
-  for (const auto& c : shipped_configs()) names.push_back(c.name);
-  return names;
-}
-
 void load_config(Config& binder, const std::string& config_arg, const std::string& default_name,
-                 const std::vector<std::string>& sets) {
+                 const std::vector<std::string>& sets, const ShippedConfigs& shipped) {
   const std::string chosen = config_arg.empty() ? default_name : config_arg;
   bool found = false;
-  for (const auto& shipped : shipped_configs()) {
-    if (shipped.name == chosen) {
-      binder.load_string(shipped.yaml, "shipped config '" + chosen + "'");
+  for (const auto& config : shipped) {
+    if (config.name == chosen) {
+      binder.load_string(config.yaml, "shipped config '" + chosen + "'");
       found = true;
     }
   }
@@ -45,7 +49,7 @@ void load_config(Config& binder, const std::string& config_arg, const std::strin
       throw ConfigError(
           fmt::format("--config {}: no such file, and no shipped config of that name "
                       "(shipped: {})",
-                      chosen, fmt::join(shipped_config_names(), ", ")));
+                      chosen, fmt::join(names_of(shipped), ", ")));
     }
     binder.load_file(chosen);
   }
@@ -82,6 +86,68 @@ int guarded_main(const std::string& app, const std::function<int()>& body) {
     std::fprintf(stderr, "%s: error: %s\n", app.c_str(), what.substr(0, what.find('\n')).c_str());
     return 1;
   }
+}
+
+void add_run_options(CLI::App& cli, RunRequest& request, const ShippedConfigs& shipped) {
+  add_common_options(cli, request.options, /*with_env=*/true, shipped);
+  cli.add_option("--resume", request.resume_dir,
+                 "continue the killed run in this folder from its last checkpoint");
+  cli.add_option("--stop-after", request.stop_after,
+                 "stop after this many env steps as if killed (to try --resume)");
+}
+
+void load_run_config(Config& binder, const RunRequest& request, const std::string& default_name,
+                     const ShippedConfigs& shipped, std::string& env, Kwargs& kwargs) {
+  const auto& options = request.options;
+  if (!request.resume_dir.empty()) {  // the run's own config, as it was written
+    if (!options.config.empty() || !options.sets.empty() || !options.out.empty() ||
+        !options.env.empty() || !options.kw.empty() || !request.algo.empty()) {
+      throw std::invalid_argument(
+          "--resume takes the run's own config; drop --config, --set, --algo, --env, --kw and "
+          "--out");
+    }
+    binder.load_file(std::filesystem::path(request.resume_dir) / "config.yaml");
+    return;
+  }
+  load_config(binder, options.config, default_name, options.sets, shipped);
+  if (!options.env.empty()) env = options.env;
+  for (const auto& [key, value] : parse_kwargs(options.kw)) kwargs[key] = value;
+}
+
+std::filesystem::path open_run_dir(const RunRequest& request, const std::string& app,
+                                   const Config& binder) {
+  const bool resuming = !request.resume_dir.empty();
+  const auto dir = prepare_run_dir(resuming ? request.resume_dir : request.options.out, app);
+  if (!resuming) write_file_atomically(dir / "config.yaml", binder.to_yaml());
+  return dir;
+}
+
+RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,
+                   const std::filesystem::path& run_dir) {
+  RunSetup setup;
+  setup.app = app;
+  setup.title = std::move(title);
+  setup.run_dir = run_dir;
+  setup.seed = request.options.seed;
+  setup.resuming = !request.resume_dir.empty();
+  setup.stop_after = request.stop_after;
+  setup.quiet = request.quiet;
+  return setup;
+}
+
+int run_main(int argc, char** argv, const std::string& description, const ShippedConfigs& shipped,
+             const AppRun& run, const std::function<void(CLI::App&, RunRequest&)>& extend) {
+  CLI::App cli{description};
+  RunRequest request;
+  add_run_options(cli, request, shipped);
+  if (extend) extend(cli, request);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return cli.exit(error);
+  }
+  run(request);
+  return 0;
 }
 
 }  // namespace rl::app

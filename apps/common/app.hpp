@@ -2,16 +2,23 @@
 // What every app shares: the command-line contract (--config, --set, --seed, --out,
 // --env, --kw), loading configs by file or by shipped name, the run folder, and a
 // main() wrapper that turns any error into a one-line reason and exit status 1.
+//
+// A training app's run is also a library function (RunRequest -> summary), so
+// that the hyperparameter study runs trials in-process (apps/common/app_runs.hpp);
+// the executable parses its command line into a RunRequest and calls it.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "apps/common/shipped_configs.hpp"
 #include "rl/config.hpp"
 #include "rl/parse.hpp"
+#include "rl/training_run.hpp"
 
 namespace rl::app {
 
@@ -25,15 +32,13 @@ struct CommonOptions {
 };
 
 /// Adds the contract's options to `cli`; `with_env` adds --env and --kw.
-void add_common_options(CLI::App& cli, CommonOptions& options, bool with_env);
-
-/// Names of the configs this app ships.
-std::vector<std::string> shipped_config_names();
+void add_common_options(CLI::App& cli, CommonOptions& options, bool with_env,
+                        const ShippedConfigs& shipped);
 
 /// Applies `config_arg` (a path to a YAML file, or a shipped name; empty means
 /// `default_name`) and then every --set to `binder`.
 void load_config(Config& binder, const std::string& config_arg, const std::string& default_name,
-                 const std::vector<std::string>& sets);
+                 const std::vector<std::string>& sets, const ShippedConfigs& shipped);
 
 /// --kw assignments as keywords; throws naming a malformed one.
 Kwargs parse_kwargs(const std::vector<std::string>& assignments);
@@ -43,5 +48,46 @@ std::filesystem::path prepare_run_dir(const std::string& out, const std::string&
 
 /// Runs `body`; an exception becomes "<app>: <reason>" on stderr and exit status 1.
 int guarded_main(const std::string& app, const std::function<int()>& body);
+
+/// One run of a training app, as its command line or an in-process caller asks.
+struct RunRequest {
+  CommonOptions options;
+  std::string resume_dir;       ///< continue the killed run in this folder
+  std::int64_t stop_after = 0;  ///< stop as if killed after this many env steps
+  bool quiet = false;           ///< no progress line and no printed report
+  /// Apps with several algorithms (lunar_lander): the one to run; without
+  /// --config, its shipped config is the default.
+  std::string algo;
+  std::string eval_policy;  ///< evaluate this TorchScript policy instead of training
+  RunCallbacks callbacks;   ///< greedy-check reports (a pruner) and extra summary fields
+};
+
+/// An app's run as a library function: trains, writes the run folder and
+/// returns summary.json's content. Throws std::invalid_argument (or
+/// ConfigError) on a bad request.
+using AppRun = std::function<nlohmann::json(const RunRequest&)>;
+
+/// Adds --resume and --stop-after, and the common options, to `cli`.
+void add_run_options(CLI::App& cli, RunRequest& request, const ShippedConfigs& shipped);
+
+/// The config of a request: a resumed run's own config.yaml (and nothing else
+/// may be given with --resume), or --config (default `default_name`) and every
+/// --set. `env` and `kwargs` take --env and --kw.
+void load_run_config(Config& binder, const RunRequest& request, const std::string& default_name,
+                     const ShippedConfigs& shipped, std::string& env, Kwargs& kwargs);
+
+/// The request's run folder, created, with config.yaml written unless resuming.
+std::filesystem::path open_run_dir(const RunRequest& request, const std::string& app,
+                                   const Config& binder);
+
+/// The RunSetup of a request: where, which seed, resume and stop-after, quiet.
+RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,
+                   const std::filesystem::path& run_dir);
+
+/// Parses `argv` into a request and runs `run`: exit status 0, or the CLI's
+/// own for --help. `extend` adds an app's own options to the request's fields
+/// (--algo, --eval-only / --policy).
+int run_main(int argc, char** argv, const std::string& description, const ShippedConfigs& shipped,
+             const AppRun& run, const std::function<void(CLI::App&, RunRequest&)>& extend = {});
 
 }  // namespace rl::app

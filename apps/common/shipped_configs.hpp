@@ -11,7 +11,8 @@ struct ShippedConfig {
   std::string yaml;
 };
 
-/// Defined by the generated file of each app.
-const std::vector<ShippedConfig>& shipped_configs();
+using ShippedConfigs = std::vector<ShippedConfig>;
+
+// Each app's generated file defines rl::app::<app>::shipped_configs().
 
 }  // namespace rl::app

@@ -28,8 +28,8 @@
 #include "apps/windy_mountain_car/policy_score.hpp"
 #include "apps/windy_mountain_car/ppo_learner.hpp"
 #include "envs/classic_control/mountain_car.hpp"
-#include "envs/registry.hpp"
 #include "envs/classic_control/windy_mountain_car.hpp"
+#include "envs/registry.hpp"
 #include "rl/csv_log.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/files.hpp"
@@ -39,6 +39,9 @@
 #include "rl/tensorboard.hpp"
 
 namespace rl::app {
+namespace windy_mountain_car {
+const ShippedConfigs& shipped_configs();  // generated from configs/
+}
 namespace {
 
 struct WindyRunConfig {
@@ -430,7 +433,7 @@ int run(int argc, char** argv) {
       "windy_mountain_car: tile-coded Sarsa(lambda) or PPO on WindyMountainCar-v0 or "
       "MountainCar-v0, against random and heuristic drivers"};
   CommonOptions options;
-  add_common_options(cli, options, /*with_env=*/true);
+  add_common_options(cli, options, /*with_env=*/true, windy_mountain_car::shipped_configs());
   bool sweep = false;
   cli.add_flag("--sweep", sweep, "train and score at every wind strength of sweep_strengths");
   try {
@@ -443,7 +446,8 @@ int run(int argc, char** argv) {
   config.bind(binder);
   const bool plain_car = options.env == "MountainCar-v0";
   load_config(binder, options.config,
-              plain_car ? "mountain_car" : (sweep ? "force_wind" : "workshop_wind"), options.sets);
+              plain_car ? "mountain_car" : (sweep ? "force_wind" : "workshop_wind"), options.sets,
+              windy_mountain_car::shipped_configs());
   if (!options.env.empty() && options.env != config.env) {
     // The config's keywords belong to its own env; --kw still applies.
     if (!config.env_kwargs.empty()) {

@@ -306,7 +306,7 @@ TEST(LunarLanderApp, AlgoChoosesReinforceOrA2c) {
   // REINFORCE's budget is episodes: 6 of them, 3 per update.
   const auto reinforce_dir = scratch("reinforce");
   const auto reinforce =
-      run(kLunarLander + " --algo reinforce --set reinforce.max_episodes=6 --set num_envs=3" +
+      run(kLunarLander + " --algo reinforce --set max_episodes=6 --set num_envs=3" +
           " --set eval_episodes=2 --out " + reinforce_dir.string());
   ASSERT_EQ(reinforce.status, 0) << reinforce.output;
   const auto summary = read_json(reinforce_dir / "summary.json");
@@ -340,7 +340,7 @@ TEST(LunarLanderApp, ResumeAfterAKillEndsWithTheSameNumbers) {
        " --set normalize_observation=true --set check.min_gap=1000 --set eval_episodes=5"
        " --seed 2"},
       {"reinforce",
-       " --algo reinforce --set reinforce.max_episodes=16 --set num_envs=2"
+       " --algo reinforce --set max_episodes=16 --set num_envs=2"
        " --set checkpoint_every=400 --set eval_episodes=3 --seed 3"}};
   for (const auto& [name, settings] : runs) {
     const auto whole = scratch("resume_whole_" + name);

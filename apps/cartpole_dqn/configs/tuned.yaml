@@ -8,8 +8,11 @@
 env: CartPole-v1
 num_envs: 4
 hidden: [128, 128]
-learning_rate: 0.0025
-learning_rate_end: 0.001
+learning_rate:  # linear over the run
+  kind: linear
+  unit: progress
+  start: 0.0025
+  end: 0.001
 total_steps: 50000
 gamma: 0.99
 buffer_size: 50000

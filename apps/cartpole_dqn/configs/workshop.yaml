@@ -9,7 +9,6 @@ env: CartPole-v1
 num_envs: 1
 hidden: [128, 128]
 learning_rate: 0.001
-learning_rate_end: 0.001
 total_steps: 50000
 gamma: 0.99
 buffer_size: 10000

@@ -11,11 +11,12 @@ n_steps: 5
 total_steps: 1000000
 gamma: 0.995
 gae_lambda: 1.0
-learning_rate: 0.00083
-learning_rate_end: 0.0
+learning_rate:  # linear over the run
+  kind: linear
+  unit: progress
+  start: 0.00083
+  end: 0.0
 optimizer: rmsprop
-n_epochs: 1
-clip_range: 0
 ent_coef: 0.00001
 vf_coef: 0.5
 max_grad_norm: 0.5

@@ -11,10 +11,7 @@ total_steps: 500000
 gamma: 0.99
 gae_lambda: 1.0
 learning_rate: 0.0007
-learning_rate_end: 0.0007
 optimizer: rmsprop
-n_epochs: 1
-clip_range: 0
 ent_coef: 0.0
 vf_coef: 0.5
 max_grad_norm: 0.5

@@ -15,7 +15,6 @@ total_steps: 1500000
 gamma: 0.999
 gae_lambda: 0.98
 learning_rate: 0.0003
-learning_rate_end: 0.0003
 n_epochs: 4
 batch_size: 64
 clip_range: 0.2

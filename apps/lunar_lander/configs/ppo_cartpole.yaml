@@ -16,8 +16,11 @@ n_steps: 32
 total_steps: 100000
 gamma: 0.98
 gae_lambda: 0.8
-learning_rate: 0.0015
-learning_rate_end: 0.0
+learning_rate:  # linear over the run
+  kind: linear
+  unit: progress
+  start: 0.0015
+  end: 0.0
 n_epochs: 20
 batch_size: 256
 clip_range: 0.2

@@ -8,19 +8,21 @@
 env: LunarLander-v3
 algo: reinforce
 num_envs: 4
-reinforce:
-  hidden: [128, 128]
-  activation: relu
-  orthogonal_init: true
-  gamma: 0.99
-  learning_rate: 0.002
-  learning_rate_end: 0.0
-  reward_to_go: true
-  baseline: value
-  normalize: true
-  reduction: mean
-  max_grad_norm: 0.5
-  max_episodes: 6000
+hidden: [128, 128]
+activation: relu
+orthogonal_init: true
+gamma: 0.99
+learning_rate:  # linear over the run
+  kind: linear
+  unit: progress
+  start: 0.002
+  end: 0.0
+reward_to_go: true
+baseline: value
+normalize: true
+reduction: mean
+max_grad_norm: 0.5
+max_episodes: 6000
 stop_window: 100
 stop_mean_return: 200
 eval_episodes: 100

@@ -7,17 +7,16 @@
 env: LunarLander-v3
 algo: reinforce
 num_envs: 1
-reinforce:
-  hidden: [128, 128]
-  activation: relu
-  orthogonal_init: false
-  gamma: 0.99
-  learning_rate: 0.001
-  reward_to_go: true
-  baseline: none
-  normalize: true
-  reduction: sum
-  max_episodes: 1000
+hidden: [128, 128]
+activation: relu
+orthogonal_init: false
+gamma: 0.99
+learning_rate: 0.001
+reward_to_go: true
+baseline: none
+normalize: true
+reduction: sum
+max_episodes: 1000
 stop_window: 50
 stop_mean_return: 200
 eval_episodes: 100

@@ -27,8 +27,11 @@ ppo:
   total_steps: 1000000
   gamma: 0.99
   gae_lambda: 0.98
-  learning_rate: 0.0003
-  learning_rate_end: 0.0
+  learning_rate:  # linear over the run
+    kind: linear
+    unit: progress
+    start: 0.0003
+    end: 0.0
   n_epochs: 10
   batch_size: 256
   clip_range: 0.2

@@ -27,7 +27,7 @@ class GradientProbe : public Agent {
   }
   torch::Tensor in_closed_form(const RolloutBatch& batch, UpdateStats& stats) {
     this->flat_->gradients().fill_(123.0f);  // every entry must be overwritten
-    FastActorCritic fast(this->network_);
+    FastActorCritic fast(this->network());
     fast.gradient(batch, this->closed_form_loss(), stats);
     return this->flat_->gradients().clone();
   }
@@ -109,7 +109,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(ClosedFormA2cGradient, EqualsAutograd) {
   for (bool continuous : {false, true}) {
-    PpoConfig config = a2c_config();
+    A2cConfig config;
     config.hidden = {16, 8};
     config.ent_coef = 0.02;
     const Space actions =
@@ -124,31 +124,46 @@ TEST(ClosedFormA2cGradient, EqualsAutograd) {
   }
 }
 
-// A subclass whose loss is not the built-in one keeps its own loss: the check
-// on the first minibatch sends the run through autograd.
-class PpoWithValuePenalty : public Ppo {
+// A KL penalty toward the collecting policy (PPO's adaptive-KL variant, with a
+// fixed coefficient): zero on the first minibatch, where the policy has not
+// moved yet, so a check of the first minibatch could not tell it from the
+// built-in loss. It must be trained through autograd on every minibatch.
+class PpoWithKlPenalty : public Ppo {
  public:
   using Ppo::Ppo;
+  int loss_calls = 0;
   torch::Tensor compute_loss(const RolloutBatch& batch, UpdateStats& stats) override {
-    const auto value = network_->value(batch.observations);
-    return Ppo::compute_loss(batch, stats) + 0.1 * value.pow(2).mean();
+    ++loss_calls;
+    const auto now = network()->evaluate(batch.observations, batch.actions);
+    const auto kl = (batch.log_probs - now.log_prob).mean();
+    return Ppo::compute_loss(batch, stats) + 3.0 * kl;
   }
 };
 
-TEST(Ppo, AnOverriddenLossIsTrainedThroughAutograd) {
+TEST(Ppo, AnOverriddenLossIsTrainedThroughAutogradFromTheFirstMinibatch) {
   PpoConfig config;
   config.n_steps = 16;
-  config.batch_size = 32;
+  config.batch_size = 8;
+  config.n_epochs = 3;
   auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
   Ppo plain(4, env.single_action_space(), config, 1);
-  PpoWithValuePenalty custom(4, env.single_action_space(), config, 1);
-  for (Ppo* agent : {&plain, static_cast<Ppo*>(&custom)}) {
-    agent->begin(env, 1);
-    agent->collect(env);
-    agent->learn();
-  }
+  PpoWithKlPenalty custom(4, env.single_action_space(), config, 1);
   EXPECT_TRUE(plain.uses_closed_form_gradient());
+  EXPECT_FALSE(custom.uses_closed_form_gradient()) << "before its first minibatch";
+  auto env_copy = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  plain.begin(env, 1);
+  custom.begin(env_copy, 1);
+  for (int rollout = 0; rollout < 2; ++rollout) {
+    plain.collect(env);
+    plain.learn();
+    custom.collect(env_copy);
+    custom.learn();
+  }
+  // 32 transitions in minibatches of 8, 3 epochs, 2 rollouts: every one through the override.
+  EXPECT_EQ(custom.loss_calls, 2 * 3 * 4);
   EXPECT_FALSE(custom.uses_closed_form_gradient());
+  // The penalty moves the policy less: after the same rollouts the two differ.
+  EXPECT_FALSE(torch::equal(plain.parameters_snapshot(), custom.parameters_snapshot()));
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ TEST(Ppo, ClippedSurrogateOnAHandMadeBatch) {
 }
 
 TEST(A2c, LossIsTheAdvantageWeightedLogLikelihoodPlusTheValueError) {
-  PpoConfig config = a2c_config();
+  A2cConfig config;
   config.vf_coef = 0.5;
   config.ent_coef = 0.1;
   A2c agent(4, Discrete(2), config, 3);
@@ -77,14 +77,92 @@ TEST(A2c, LossIsTheAdvantageWeightedLogLikelihoodPlusTheValueError) {
   EXPECT_NEAR(agent.compute_loss(batch, stats).item<double>(), expected, 1e-5);
 }
 
-TEST(A2c, RejectsPpoOnlySettings) {
-  for (auto change : std::vector<void (*)(PpoConfig&)>{
-           [](PpoConfig& c) { c.n_epochs = 4; }, [](PpoConfig& c) { c.clip_range = 0.2; },
-           [](PpoConfig& c) { c.clip_range_vf = 0.2; }, [](PpoConfig& c) { c.target_kl = 0.01; }}) {
-    PpoConfig config = a2c_config();
-    change(config);
-    EXPECT_THROW(A2c(4, Discrete(2), config, 0), std::invalid_argument);
+// make_network() overridden with another MLP: that one is built, sampled,
+// trained (through autograd: the subclass may have changed anything),
+// checkpointed and exported.
+class NarrowPpo : public Ppo {
+ public:
+  using Ppo::Ppo;
+  ActorCritic make_network() const override {
+    auto options = actor_critic_options(observation_size(), actions(), {8}, "relu", 0.0);
+    return ActorCritic(options);
   }
+};
+
+TEST(Ppo, AnOverriddenNetworkIsTheOneTrainedCheckpointedAndExported) {
+  PpoConfig config;
+  config.n_steps = 16;
+  config.batch_size = 32;
+  auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  NarrowPpo agent(4, env.single_action_space(), config, 4);
+  ASSERT_EQ(agent.network()->actor_layers().size(), 2u);
+  EXPECT_EQ(agent.network()->actor_layers()[0]->weight.size(0), 8);
+  EXPECT_FALSE(agent.uses_closed_form_gradient());
+  agent.begin(env, 4);
+  const auto before = agent.parameters_snapshot();
+  agent.collect(env);
+  agent.learn();
+  EXPECT_FALSE(torch::equal(before, agent.parameters_snapshot()));
+  const auto dir = testing::scratch_path("ppo_test", "narrow_checkpoint");
+  agent.save_checkpoint(dir, env);
+  NarrowPpo copy(4, env.single_action_space(), config, 77);
+  auto env_copy = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  copy.load_checkpoint(dir, env_copy);
+  EXPECT_TRUE(torch::equal(copy.parameters_snapshot(), agent.parameters_snapshot()));
+  const auto path = testing::scratch_path("ppo_test", "narrow.pt");
+  agent.export_policy(path);
+  auto loaded = torch::jit::load(path.string());
+  const auto obs = torch::randn({6, 4});
+  EXPECT_TRUE(torch::equal(loaded.forward({obs}).toTensor(), agent.act_deterministic(obs)));
+}
+
+// A network class of its own, which prefers action 1 by a wide margin and counts
+// its calls: collection samples through it, not through the closed form of the
+// built-in MLP, and the built-in export refuses it.
+class BiasedActorCriticImpl : public ActorCriticImpl {
+ public:
+  using ActorCriticImpl::ActorCriticImpl;
+  torch::Tensor policy_output(const torch::Tensor& observations) override {
+    ++calls;
+    return ActorCriticImpl::policy_output(observations) + torch::tensor({0.0f, 50.0f});
+  }
+  int calls = 0;
+};
+
+class BiasedPpo : public Ppo {
+ public:
+  using Ppo::Ppo;
+  ActorCritic make_network() const override {
+    return ActorCritic(std::shared_ptr<ActorCriticImpl>(std::make_shared<BiasedActorCriticImpl>(
+        actor_critic_options(observation_size(), actions(), {16}, "tanh", 0.0))));
+  }
+};
+
+TEST(Ppo, CollectionSamplesThroughADerivedNetwork) {
+  PpoConfig config;
+  config.n_steps = 64;
+  auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  BiasedPpo agent(4, env.single_action_space(), config, 2);
+  agent.begin(env, 2);
+  EXPECT_FALSE(agent.samples_in_closed_form());
+  agent.collect(env);
+  auto& network = dynamic_cast<BiasedActorCriticImpl&>(*agent.network());
+  EXPECT_GE(network.calls, config.n_steps) << "one call per collected step at least";
+  // Always pushing right, the pole falls within about ten steps (a random
+  // policy's episodes last 22 on average, some far longer).
+  ASSERT_FALSE(agent.finished_episodes().empty());
+  for (const auto& episode : agent.finished_episodes()) EXPECT_LE(episode.length, 15);
+  EXPECT_THROW(agent.export_policy(testing::scratch_path("ppo_test", "biased.pt")),
+               std::logic_error);
+}
+
+TEST(Ppo, WeightsComeFromTheAgentsOwnGenerator) {
+  const auto alone = Ppo(4, Discrete(2), PpoConfig{}, 1).parameters_snapshot();
+  Ppo other(4, Discrete(2), PpoConfig{}, 2);
+  other.parameters_snapshot();
+  Ppo after(4, Discrete(2), PpoConfig{}, 1);
+  EXPECT_TRUE(torch::equal(after.parameters_snapshot(), alone));
+  EXPECT_FALSE(torch::equal(other.parameters_snapshot(), alone));
 }
 
 TEST(Ppo, RejectsAVectorEnvThatResetsOnTheNextStep) {
@@ -214,8 +292,7 @@ TEST(PpoLearning, SolvesCartPoleWithAFixedSeed) {
   config.total_steps = 100000;
   config.gamma = 0.98;
   config.gae_lambda = 0.8;
-  config.learning_rate = 1e-3;
-  config.learning_rate_end = 0.0;
+  config.learning_rate = Schedule::linear(1e-3, 0.0, 1.0, "progress");
   config.n_epochs = 20;
   config.batch_size = 256;
   EXPECT_GE(train_and_evaluate<int>("CartPole-v1", {}, config, 8, 1, 10), 475.0);
@@ -226,7 +303,7 @@ TEST(A2cLearning, SolvesCartPoleWithAFixedSeed) {
   // again, so, like the apps' greedy checks, the deterministic policy is tried
   // whenever the last 10 training episodes average 475, until one passes.
   auto env = make_vector_env<int>("CartPole-v1", {}, 8, AutoReset::kSameStep);
-  A2c agent(4, env.single_action_space(), a2c_config(), 3);
+  A2c agent(4, env.single_action_space(), A2cConfig{}, 3);
   agent.begin(env, 3);
   std::vector<double> returns;
   double best = 0;
@@ -251,7 +328,7 @@ TEST(PpoLearning, ContinuousLunarLanderImprovesOnARandomStart) {
   config.total_steps = 163840;
   config.gamma = 0.99;
   config.gae_lambda = 0.95;
-  config.learning_rate = 1e-3;
+  config.learning_rate = Schedule::linear(1e-3, 0.0, 1.0, "progress");
   config.n_epochs = 4;
   config.batch_size = 64;
   config.ent_coef = 0.0;

@@ -34,6 +34,32 @@ std::vector<float> values(const torch::Tensor& t) {
   return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
 }
 
+// make_network() overridden: the override's network plays and learns.
+class TinyReinforce : public Reinforce {
+ public:
+  using Reinforce::Reinforce;
+  ActorCritic make_network() const override {
+    ActorCriticOptions options;
+    options.observation_size = observation_size();
+    options.num_actions = actions().dims;
+    options.hidden = {4};
+    return ActorCritic(options);
+  }
+};
+
+TEST(Reinforce, AnOverriddenNetworkIsTheOneThatPlaysAndLearns) {
+  auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  TinyReinforce agent(4, env.single_action_space(), ReinforceConfig{}, 3);
+  EXPECT_EQ(agent.network()->actor_layers()[0]->weight.size(0), 4);
+  agent.begin(env, 3);
+  const auto before = agent.parameters_snapshot();
+  EXPECT_EQ(before.numel(), (4 * 4 + 4 + 4 * 2 + 2) + (4 * 4 + 4 + 4 * 1 + 1))
+      << "actor 4-4-2 and critic 4-4-1";
+  agent.collect(env);
+  agent.learn();
+  EXPECT_FALSE(torch::equal(before, agent.parameters_snapshot()));
+}
+
 TEST(Reinforce, ReturnsFromEachStepOrOfTheWholeEpisode) {
   ReinforceConfig config;
   config.gamma = 0.5;
@@ -115,7 +141,7 @@ TEST(ReinforceLearning, BalancesCartPoleWithAFixedSeed) {
   config.baseline = "value";
   config.reduction = "mean";
   config.orthogonal_init = true;
-  config.learning_rate = 2e-3;
+  config.learning_rate = Schedule::constant(2e-3);
   auto env = make_vector_env<int>("CartPole-v1", {}, 4, AutoReset::kSameStep);
   Reinforce agent(4, env.single_action_space(), config, 2);
   agent.begin(env, 2);

@@ -97,8 +97,7 @@ TEST(TorchScriptPolicy, BadFilesAreClearErrors) {
 DqnConfig short_config() {
   DqnConfig config;
   config.total_steps = 20000;
-  config.learning_rate = 2.5e-3;
-  config.learning_rate_end = 0.0;
+  config.learning_rate = Schedule::linear(2.5e-3, 0.0, 1.0, "progress");
   config.batch_size = 64;
   config.n_step = 3;
   config.target_update_interval = 500;
@@ -160,6 +159,125 @@ TEST(Dqn, SubclassReplacesExploration) {
   const double training = train(agent, 3, 20000);
   EXPECT_EQ(agent.calls, 20000 / 4);
   EXPECT_GT(std::max(training, evaluate_greedy(agent, 10)), 100.0);
+}
+
+// make_network() without hidden layers, Q(s) = W s: TD targets by hand.
+class LinearDqn : public Dqn {
+ public:
+  using Dqn::Dqn;
+  QNetwork make_network() const override {
+    return QNetwork(QNetworkOptions{observation_size(), num_actions(), {}, false});
+  }
+};
+
+TEST(Dqn, TdTargetsOnHandComputedNumbers) {
+  DqnConfig config;
+  config.prioritized = true;  // leaves the TD errors in last_td_errors()
+  config.double_dqn = true;
+  LinearDqn agent(2, 2, config, 0);
+  EXPECT_TRUE(agent.online()->hidden_layers().empty()) << "the override built the network";
+  {
+    torch::NoGradGuard no_grad;
+    agent.online()->head()->weight.copy_(torch::tensor({{1.0f, 0.0f}, {0.0f, 1.0f}}));
+    agent.online()->head()->bias.zero_();
+    agent.target()->head()->weight.copy_(torch::tensor({{2.0f, 0.0f}, {0.0f, 3.0f}}));
+    agent.target()->head()->bias.zero_();
+  }
+  ReplayBatch batch;
+  batch.observations = torch::tensor({{1.0f, 0.0f}, {0.0f, 1.0f}, {0.0f, 2.0f}});
+  batch.actions = torch::tensor({0, 1, 1}, torch::kLong);
+  batch.rewards = torch::tensor({1.0f, -1.0f, 0.5f});
+  // Row 1 terminated; row 2 was cut by the time limit: its next observation is
+  // the final one, bootstrapped like any other.
+  batch.next_observations = torch::tensor({{1.0f, 0.9f}, {5.0f, 5.0f}, {0.0f, 1.0f}});
+  batch.terminated = torch::tensor({0.0f, 1.0f, 0.0f});
+  batch.discounts = torch::full({3}, 0.9f);
+  batch.weights = torch::ones({3});
+  agent.compute_loss(batch);
+  // Row 0: the online network picks action 0 at s' (1 > 0.9), the target values
+  // it at 2 (not its own max, 2.7): 1 + 0.9 * 2 = 2.8, minus Q(s, 0) = 1.
+  // Row 1: no bootstrap: -1 - 1. Row 2: 0.5 + 0.9 * 3 = 3.2, minus Q = 2.
+  const auto td = agent.last_td_errors();
+  EXPECT_NEAR(td[0].item<float>(), 1.8f, 1e-6);
+  EXPECT_NEAR(td[1].item<float>(), -2.0f, 1e-6);
+  EXPECT_NEAR(td[2].item<float>(), 1.2f, 1e-6);
+
+  config.double_dqn = false;  // the target network's own max: 1 + 0.9 * 2.7
+  LinearDqn plain(2, 2, config, 0);
+  plain.restore_parameters(agent.parameters_snapshot());
+  {
+    torch::NoGradGuard no_grad;
+    plain.target()->head()->weight.copy_(agent.target()->head()->weight);
+    plain.target()->head()->bias.zero_();
+  }
+  plain.compute_loss(batch);
+  EXPECT_NEAR(plain.last_td_errors()[0].item<float>(), 1.0f + 0.9f * 2.7f - 1.0f, 1e-6);
+}
+
+TEST(Dqn, AnOverriddenNetworkIsTrainedCheckpointedAndExported) {
+  DqnConfig config = short_config();
+  LinearDqn agent(4, 2, config, 5);
+  auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  agent.begin(env, 5);
+  const auto before = agent.parameters_snapshot();
+  EXPECT_EQ(before.numel(), 4 * 2 + 2) << "one linear layer";
+  for (int i = 0; i < 1000; ++i) agent.step(env);
+  EXPECT_GT(agent.updates(), 0);
+  EXPECT_FALSE(torch::equal(before, agent.parameters_snapshot())) << "training moved it";
+  const auto dir = scratch("linear_checkpoint");
+  agent.save_checkpoint(dir, env);
+  LinearDqn copy(4, 2, config, 99);
+  auto env_copy = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  copy.load_checkpoint(dir, env_copy);
+  EXPECT_TRUE(torch::equal(copy.parameters_snapshot(), agent.parameters_snapshot()));
+  const auto path = scratch("linear.pt");
+  agent.export_policy(path);
+  auto loaded = torch::jit::load(path.string());
+  const auto obs = fixed_batch();
+  EXPECT_TRUE(torch::allclose(loaded.get_method("q_values")({obs}).toTensor(), agent.q_values(obs),
+                              1e-6, 1e-6));
+}
+
+// A network class of its own: acting goes through it, and the built-in export
+// refuses it rather than write out a different function.
+class ShiftedQNetworkImpl : public QNetworkImpl {
+ public:
+  using QNetworkImpl::QNetworkImpl;
+  torch::Tensor forward(torch::Tensor observations) override {
+    return QNetworkImpl::forward(observations) + torch::tensor({0.0f, 1000.0f});
+  }
+};
+
+class ShiftedDqn : public Dqn {
+ public:
+  using Dqn::Dqn;
+  QNetwork make_network() const override {
+    return QNetwork(std::shared_ptr<QNetworkImpl>(std::make_shared<ShiftedQNetworkImpl>(
+        QNetworkOptions{observation_size(), num_actions(), {8}, false})));
+  }
+};
+
+TEST(Dqn, ADerivedNetworkActsAndIsNotExportedAsTheBuiltInOne) {
+  ShiftedDqn agent(4, 2, short_config(), 1);
+  const auto actions = agent.greedy(fixed_batch());
+  for (int a : actions) EXPECT_EQ(a, 1) << "the shift makes action 1 the greedy one";
+  EXPECT_THROW(agent.export_policy(scratch("shifted.pt")), std::logic_error);
+}
+
+TEST(Dqn, WeightsComeFromTheAgentsOwnGenerator) {
+  // Built alone, or after another agent, or in the other order: the same weights.
+  const auto alone = Dqn(4, 2, short_config(), 1).parameters_snapshot();
+  const auto other_alone = Dqn(4, 2, short_config(), 2).parameters_snapshot();
+  Dqn first(4, 2, short_config(), 2), second(4, 2, short_config(), 1);
+  EXPECT_TRUE(torch::equal(first.parameters_snapshot(), other_alone));
+  EXPECT_TRUE(torch::equal(second.parameters_snapshot(), alone));
+  EXPECT_FALSE(torch::equal(alone, other_alone));
+  // And torch's global generator is left as it was.
+  torch::manual_seed(42);
+  const auto expected = torch::rand({3});
+  torch::manual_seed(42);
+  Dqn(4, 2, short_config(), 3).parameters_snapshot();
+  EXPECT_TRUE(torch::equal(torch::rand({3}), expected));
 }
 
 TEST(Dqn, ConfigValidationNamesTheField) {

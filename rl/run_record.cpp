@@ -1,10 +1,10 @@
-#include "apps/common/run_record.hpp"
+#include "rl/run_record.hpp"
 
 #include <stdexcept>
 
 #include "rl/files.hpp"
 
-namespace rl::app {
+namespace rl {
 
 void RunRecord::save(const std::filesystem::path& dir) const {
   write_json_file(dir / "run.json", {{"seed", seed},
@@ -34,4 +34,4 @@ RunRecord RunRecord::load(const std::filesystem::path& dir) {
   }
 }
 
-}  // namespace rl::app
+}  // namespace rl

@@ -1,5 +1,5 @@
 #pragma once
-// What a training app keeps of a run beside the agent's own checkpoint: the
+// What a training run keeps beside the agent's own checkpoint: the
 // seed, every episode's return and end step, the greedy checks, the progress
 // rows and the training time so far, and whatever else the app needs
 // (`extra`). Written into the checkpoint folder as run.json, so that --resume
@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-namespace rl::app {
+namespace rl {
 
 struct RunRecord {
   std::uint64_t seed = 0;
@@ -26,4 +26,4 @@ struct RunRecord {
   static RunRecord load(const std::filesystem::path& dir);
 };
 
-}  // namespace rl::app
+}  // namespace rl

@@ -1,0 +1,222 @@
+#include "agents/training/trainees.hpp"
+
+#include <fmt/format.h>
+#include <torch/script.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "rl/torchscript_policy.hpp"
+
+namespace rl {
+namespace {
+
+template <class Act>
+VectorEnv<Act> vector_of(const EnvMaker<Act>& make_env, int num_envs, AutoReset mode,
+                         const std::shared_ptr<NormalizerStats>& stats = nullptr) {
+  if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
+  std::vector<std::unique_ptr<Env<Eigen::VectorXf, Act>>> envs;
+  for (int i = 0; i < num_envs; ++i) {
+    auto env = make_env();
+    if (stats) env = std::make_unique<NormalizeObservation<Act>>(std::move(env), stats);
+    envs.push_back(std::move(env));
+  }
+  return VectorEnv<Act>(std::move(envs), mode);
+}
+
+/// The check envs, made again when a check asks for another number of episodes.
+template <class Act>
+VectorEnv<Act>& check_envs(std::optional<VectorEnv<Act>>& envs, const EnvMaker<Act>& make_env,
+                           int episodes) {
+  if (!envs || envs->num_envs() != episodes) {
+    envs.emplace(vector_of(make_env, episodes, AutoReset::kNextStep));
+  }
+  return *envs;
+}
+
+template <class Matrix>
+torch::Tensor tensor_of(const Matrix& observations) {
+  return torch::from_blob(const_cast<float*>(observations.data()),
+                          {observations.rows(), observations.cols()});
+}
+
+}  // namespace
+
+void BestParameters::save(const std::filesystem::path& dir) const {
+  if (best_.defined()) torch::save(best_, (dir / "best.pt").string());
+}
+
+void BestParameters::load(const std::filesystem::path& dir) {
+  if (std::filesystem::exists(dir / "best.pt")) torch::load(best_, (dir / "best.pt").string());
+}
+
+// --- DQN -----------------------------------------------------------------------
+
+DqnTrainee::DqnTrainee(Dqn& agent, EnvMaker<int> make_env, int num_envs)
+    : agent_(agent),
+      make_env_(std::move(make_env)),
+      envs_(vector_of(make_env_, num_envs, AutoReset::kSameStep)) {}
+
+std::vector<Metric> DqnTrainee::metrics() const {
+  return {{"epsilon", "charts/epsilon", agent_.epsilon()},
+          {"loss", "losses/td_loss", agent_.last_loss()},
+          {"mean_q", "losses/q_values", agent_.last_mean_q()}};
+}
+
+Evaluation DqnTrainee::greedy_check(int episodes, std::uint64_t seed) {
+  return evaluate_batched<int>(
+      check_envs(check_envs_, make_env_, episodes), seed,
+      [&](const VectorEnv<int>::Observations& obs) { return agent_.greedy(tensor_of(obs)); });
+}
+
+Evaluation DqnTrainee::evaluate_policy_file(const std::filesystem::path& path, int episodes,
+                                            std::uint64_t seed) {
+  const auto env = make_env_();
+  const int obs_size = agent_.observation_size();
+  TorchScriptPolicy policy(path, obs_size, agent_.num_actions());
+  return evaluate<Eigen::VectorXf, int>(*env, episodes, seed, [&](const Eigen::VectorXf& obs) {
+    return policy.act(torch::from_blob(const_cast<float*>(obs.data()), {1, obs_size}))[0];
+  });
+}
+
+void DqnTrainee::diagnose(Diagnostics& d, const RunFacts&) const {
+  if (!std::isfinite(agent_.last_loss()) || !std::isfinite(agent_.last_mean_q())) {
+    d.warn("nan",
+           "the loss or the Q-values became NaN or infinite: lower learning_rate, or "
+           "clip gradients harder (max_grad_norm).");
+  }
+  // Rewards of at most 1 per step (CartPole's) bound the discounted return by
+  // the episode length; above twice that, the Q-values are diverging.
+  const double max_return = make_env_()->max_episode_steps().value_or(500);
+  if (std::abs(agent_.last_mean_q()) > 2.0 * max_return) {
+    d.warn("q_divergence", fmt::format("mean Q of the last minibatch is {:.1f}, above the largest "
+                                       "possible discounted return ({:.1f}): the Q-values are "
+                                       "diverging. Lower learning_rate or update the target less "
+                                       "often.",
+                                       agent_.last_mean_q(), max_return));
+  }
+}
+
+// --- A2C, PPO, REINFORCE -----------------------------------------------------
+
+template <class Act, class Agent>
+PolicyGradientTrainee<Act, Agent>::PolicyGradientTrainee(Agent& agent, EnvMaker<Act> make_env,
+                                                         int num_envs, bool normalize_observation)
+    : agent_(agent),
+      make_env_(std::move(make_env)),
+      observation_stats_(normalize_observation
+                             ? std::make_shared<NormalizerStats>(agent.observation_size())
+                             : nullptr),
+      envs_(vector_of(make_env_, num_envs, AutoReset::kSameStep, observation_stats_)) {}
+
+namespace {
+std::int64_t budget_of(const RolloutAgent& agent) { return agent.rollout_config().total_steps; }
+std::int64_t budget_of(const Reinforce& agent) { return agent.config().max_episodes; }
+std::int64_t used_of(const RolloutAgent& agent) { return agent.env_steps(); }
+std::int64_t used_of(const Reinforce& agent) { return agent.episodes(); }
+}  // namespace
+
+template <class Act, class Agent>
+std::int64_t PolicyGradientTrainee<Act, Agent>::budget() const {
+  return budget_of(agent_);
+}
+
+template <class Act, class Agent>
+std::int64_t PolicyGradientTrainee<Act, Agent>::budget_used() const {
+  return used_of(agent_);
+}
+
+template <class Act, class Agent>
+std::string PolicyGradientTrainee<Act, Agent>::budget_unit() const {
+  return std::is_same_v<Agent, Reinforce> ? "episodes" : "steps";
+}
+
+template <class Act, class Agent>
+std::vector<Metric> PolicyGradientTrainee<Act, Agent>::metrics() const {
+  const UpdateStats& s = agent_.last_stats();
+  return {{"policy_loss", "losses/policy_loss", s.policy_loss},
+          {"value_loss", "losses/value_loss", s.value_loss},
+          {"entropy", "losses/entropy", s.entropy},
+          {"approx_kl", "losses/approx_kl", s.approx_kl},
+          {"clip_fraction", "losses/clipfrac", s.clip_fraction},
+          {"explained_variance", "losses/explained_variance", s.explained_variance},
+          {"learning_rate", "charts/learning_rate", s.learning_rate}};
+}
+
+template <class Act, class Agent>
+torch::Tensor PolicyGradientTrainee<Act, Agent>::policy_input(
+    const typename VectorEnv<Act>::Observations& observations) const {
+  auto input = tensor_of(observations);
+  if (!observation_stats_) return input;
+  const auto& s = observation_stats_->stats;
+  const auto size = static_cast<std::int64_t>(s.mean().size());
+  const auto mean = torch::from_blob(const_cast<double*>(s.mean().data()), {size}, torch::kFloat64);
+  const auto var =
+      torch::from_blob(const_cast<double*>(s.variance().data()), {size}, torch::kFloat64);
+  return ((input - mean.to(torch::kFloat32)) / torch::sqrt(var.to(torch::kFloat32) + 1e-8f))
+      .contiguous();
+}
+
+template <class Act, class Agent>
+Evaluation PolicyGradientTrainee<Act, Agent>::greedy_check(int episodes, std::uint64_t seed) {
+  const auto& actions = agent_.actions();
+  return evaluate_batched<Act>(check_envs(check_envs_, make_env_, episodes), seed,
+                               [&](const typename VectorEnv<Act>::Observations& obs) {
+                                 return to_env_actions<Act>(
+                                     agent_.act_deterministic(policy_input(obs)), actions.low,
+                                     actions.high);
+                               });
+}
+
+template <class Act, class Agent>
+void PolicyGradientTrainee<Act, Agent>::export_policy(const std::filesystem::path& path) {
+  PolicyExportOptions options{agent_.actions().low, agent_.actions().high, {}, {}};
+  if (observation_stats_) {
+    options.observation_mean = observation_stats_->stats.mean().template cast<float>();
+    options.observation_variance = observation_stats_->stats.variance().template cast<float>();
+  }
+  agent_.export_policy(path, options);
+}
+
+template <class Act, class Agent>
+Evaluation PolicyGradientTrainee<Act, Agent>::evaluate_policy_file(
+    const std::filesystem::path& path, int episodes, std::uint64_t seed) {
+  const auto env = make_env_();
+  auto policy = torch::jit::load(path.string());
+  const auto& actions = agent_.actions();
+  const int obs_size = agent_.observation_size();
+  return evaluate<Eigen::VectorXf, Act>(*env, episodes, seed, [&](const Eigen::VectorXf& obs) {
+    torch::NoGradGuard no_grad;
+    const auto input = torch::from_blob(const_cast<float*>(obs.data()), {1, obs_size});
+    return to_env_actions<Act>(policy.forward({input}).toTensor(), actions.low, actions.high)[0];
+  });
+}
+
+template <class Act, class Agent>
+nlohmann::json PolicyGradientTrainee<Act, Agent>::state() const {
+  nlohmann::json state = nlohmann::json::object();
+  if (observation_stats_) {
+    std::ostringstream stats;
+    observation_stats_->stats.save(stats);
+    state["observation_stats"] = stats.str();
+  }
+  return state;
+}
+
+template <class Act, class Agent>
+void PolicyGradientTrainee<Act, Agent>::load_state(const nlohmann::json& state) {
+  if (!observation_stats_) return;
+  if (!state.contains("observation_stats")) {
+    throw std::runtime_error("the checkpoint has no observation statistics");
+  }
+  std::istringstream stats(state.at("observation_stats").get<std::string>());
+  observation_stats_->stats.load(stats);
+  if (!stats) throw std::runtime_error("the checkpoint's observation statistics are malformed");
+}
+
+template class PolicyGradientTrainee<int, RolloutAgent>;
+template class PolicyGradientTrainee<Eigen::VectorXf, RolloutAgent>;
+template class PolicyGradientTrainee<int, Reinforce>;
+template class PolicyGradientTrainee<Eigen::VectorXf, Reinforce>;
+
+}  // namespace rl

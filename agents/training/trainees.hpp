@@ -1,0 +1,139 @@
+#pragma once
+// The library's agents as rl::Trainee (rl/trainee.hpp), so that rl::TrainingRun
+// trains any of them: DQN, A2C and PPO (RolloutAgent), REINFORCE. Each adapter
+// owns the agent's training envs, the envs of its greedy checks and of the
+// final evaluation, made from one env factory, and the best parameters seen.
+
+#include <torch/torch.h>
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "agents/policy_gradient/reinforce.hpp"
+#include "agents/policy_gradient/rollout_agent.hpp"
+#include "agents/value_based/dqn.hpp"
+#include "rl/normalize.hpp"
+#include "rl/trainee.hpp"
+#include "rl/vector_env.hpp"
+
+namespace rl {
+
+/// Makes one fresh env (the registry's make_env, with the run's keywords).
+template <class Act>
+using EnvMaker = std::function<std::unique_ptr<Env<Eigen::VectorXf, Act>>()>;
+
+/// Keeps the best parameters a greedy check has seen, for any agent with
+/// parameters_snapshot() / restore_parameters().
+class BestParameters {
+ public:
+  void keep(torch::Tensor snapshot) { best_ = std::move(snapshot); }
+  template <class Agent>
+  void restore_into(Agent& agent) const {
+    if (best_.defined()) agent.restore_parameters(best_);
+  }
+  void save(const std::filesystem::path& dir) const;
+  void load(const std::filesystem::path& dir);
+
+ private:
+  torch::Tensor best_;
+};
+
+class DqnTrainee : public Trainee {
+ public:
+  DqnTrainee(Dqn& agent, EnvMaker<int> make_env, int num_envs);
+
+  void begin(std::uint64_t seed) override { agent_.begin(envs_, seed); }
+  void advance() override { agent_.step(envs_); }
+  const std::vector<EpisodeRecord>& finished_episodes() const override {
+    return envs_.finished_episodes();
+  }
+  std::int64_t env_steps() const override { return agent_.env_steps(); }
+  std::int64_t updates() const override { return agent_.updates(); }
+  std::int64_t budget() const override { return agent_.config().total_steps; }
+  std::int64_t budget_used() const override { return agent_.env_steps(); }
+  std::string budget_unit() const override { return "steps"; }
+  std::vector<Metric> metrics() const override;
+  Evaluation greedy_check(int episodes, std::uint64_t seed) override;
+  void keep_best() override { best_.keep(agent_.parameters_snapshot()); }
+  void restore_best() override { best_.restore_into(agent_); }
+  void save_best(const std::filesystem::path& dir) const override { best_.save(dir); }
+  void load_best(const std::filesystem::path& dir) override { best_.load(dir); }
+  void export_policy(const std::filesystem::path& path) override { agent_.export_policy(path); }
+  Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
+                                  std::uint64_t seed) override;
+  void save_checkpoint(const std::filesystem::path& dir,
+                       const std::function<void(const std::filesystem::path&)>& extra) override {
+    agent_.save_checkpoint(dir, envs_, extra);
+  }
+  void load_checkpoint(const std::filesystem::path& dir) override {
+    agent_.load_checkpoint(dir, envs_);
+  }
+  /// NaN, and Q-values beyond the largest possible return.
+  void diagnose(Diagnostics& diagnostics, const RunFacts& facts) const override;
+
+ private:
+  Dqn& agent_;
+  EnvMaker<int> make_env_;
+  VectorEnv<int> envs_;
+  std::optional<VectorEnv<int>> check_envs_;
+  BestParameters best_;
+};
+
+/// A2C, PPO (Agent = RolloutAgent) or REINFORCE (Agent = Reinforce), on
+/// Discrete (Act = int) or Box (Act = Eigen::VectorXf) actions. With
+/// `normalize_observation` the training envs normalise observations with
+/// running statistics shared by all of them; checks see raw observations
+/// normalised with the statistics so far, and the exported policy carries them.
+template <class Act, class Agent>
+class PolicyGradientTrainee : public Trainee {
+ public:
+  PolicyGradientTrainee(Agent& agent, EnvMaker<Act> make_env, int num_envs,
+                        bool normalize_observation);
+
+  void begin(std::uint64_t seed) override { agent_.begin(envs_, seed); }
+  void advance() override {
+    agent_.collect(envs_);
+    agent_.learn();
+  }
+  const std::vector<EpisodeRecord>& finished_episodes() const override {
+    return agent_.finished_episodes();
+  }
+  std::int64_t env_steps() const override { return agent_.env_steps(); }
+  std::int64_t updates() const override { return agent_.updates(); }
+  std::int64_t budget() const override;
+  std::int64_t budget_used() const override;
+  std::string budget_unit() const override;
+  std::vector<Metric> metrics() const override;
+  Evaluation greedy_check(int episodes, std::uint64_t seed) override;
+  void keep_best() override { best_.keep(agent_.parameters_snapshot()); }
+  void restore_best() override { best_.restore_into(agent_); }
+  void save_best(const std::filesystem::path& dir) const override { best_.save(dir); }
+  void load_best(const std::filesystem::path& dir) override { best_.load(dir); }
+  void export_policy(const std::filesystem::path& path) override;
+  Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
+                                  std::uint64_t seed) override;
+  void save_checkpoint(const std::filesystem::path& dir,
+                       const std::function<void(const std::filesystem::path&)>& extra) override {
+    agent_.save_checkpoint(dir, envs_, extra);
+  }
+  void load_checkpoint(const std::filesystem::path& dir) override {
+    agent_.load_checkpoint(dir, envs_);
+  }
+  nlohmann::json state() const override;
+  void load_state(const nlohmann::json& state) override;
+
+ private:
+  /// Raw observations as the policy was trained on them.
+  torch::Tensor policy_input(const typename VectorEnv<Act>::Observations& observations) const;
+
+  Agent& agent_;
+  EnvMaker<Act> make_env_;
+  std::shared_ptr<NormalizerStats> observation_stats_;  ///< null unless normalising
+  VectorEnv<Act> envs_;
+  std::optional<VectorEnv<Act>> check_envs_;
+  BestParameters best_;
+};
+
+}  // namespace rl

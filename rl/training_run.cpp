@@ -1,0 +1,254 @@
+#include "rl/training_run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "rl/config.hpp"
+#include "rl/files.hpp"
+#include "rl/plot.hpp"
+#include "rl/progress.hpp"
+#include "rl/random.hpp"
+#include "rl/run_record.hpp"
+#include "rl/stats.hpp"
+#include "rl/tensorboard.hpp"
+
+namespace rl {
+
+void TrainingRunConfig::bind(Config& config) {
+  config.bind("eval_episodes", &eval_episodes, "evaluation episodes of the saved policy");
+  config.bind("checkpoint_every", &checkpoint_every,
+              "env steps between checkpoints (0 = none); --resume continues from the last");
+  config.bind("log_every", &log_every, "env steps between progress rows (0 = every update)");
+  config.bind("stop_window", &stop_window,
+              "stop when the mean of this many training returns reaches stop_mean_return "
+              "(0 = off)");
+  config.bind("stop_mean_return", &stop_mean_return, "see stop_window");
+  check.bind(config);
+}
+
+void TrainingRunConfig::validate() const {
+  if (eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
+  if (checkpoint_every < 0) throw std::invalid_argument("checkpoint_every must be >= 0");
+  if (log_every < 0) throw std::invalid_argument("log_every must be >= 0");
+  if (stop_window < 0) throw std::invalid_argument("stop_window must be >= 0");
+  check.validate();
+}
+
+TrainingRun::TrainingRun(RunSetup setup, TrainingRunConfig config, RunCallbacks callbacks)
+    : setup_(std::move(setup)), config_(std::move(config)), callbacks_(std::move(callbacks)) {
+  config_.validate();
+}
+
+nlohmann::json TrainingRun::train(Trainee& trainee) {
+  const auto& dir = setup_.run_dir;
+  const auto checkpoint_dir = dir / "checkpoint";
+  std::vector<std::string> columns{"env_steps", "episodes", "mean_return_100"};
+  for (const auto& metric : trainee.metrics()) columns.push_back(metric.column);
+  columns.insert(columns.end(), {"updates", "seconds"});
+  progress_.emplace(dir / "progress.csv", columns);
+  CsvLog& progress = *progress_;
+  TensorBoardWriter tensorboard(dir / "tensorboard");
+  GreedyChecks checks(config_.check);
+  std::uint64_t seed = setup_.seed;
+  double seconds_before = 0;
+  std::int64_t next_log = config_.log_every;
+
+  if (setup_.resuming) {
+    trainee.load_checkpoint(checkpoint_dir);
+    const auto record = RunRecord::load(checkpoint_dir);
+    seed = record.seed;
+    returns_ = record.episode_returns;
+    end_steps_ = record.episode_end_steps;
+    checks.load_json(record.checks);
+    for (const auto& row : record.progress) progress.add_row(row);
+    seconds_before = record.train_seconds;
+    next_log = record.extra.value("next_log", next_log);
+    trainee.load_state(record.extra.value("trainee", nlohmann::json::object()));
+    trainee.load_best(checkpoint_dir);
+  } else {
+    trainee.begin(derive_seed(seed, "env"));
+  }
+  setup_.seed = seed;
+
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return seconds_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  auto run_check = [&] {
+    const auto check = trainee.greedy_check(config_.check.episodes, checks.next_seed(seed));
+    if (checks.record(check, trainee.env_steps())) trainee.keep_best();
+    if (callbacks_.on_check &&
+        !callbacks_.on_check(mean_std(check.returns).mean, trainee.env_steps())) {
+      pruned_ = true;
+    }
+  };
+  auto reached_stop_mean = [&] {
+    return config_.stop_window > 0 && static_cast<int>(returns_.size()) >= config_.stop_window &&
+           trailing_mean(returns_, config_.stop_window) >= config_.stop_mean_return;
+  };
+  // The run's part of a checkpoint, beside the trainee's.
+  auto save_run_state = [&](const std::filesystem::path& folder) {
+    RunRecord{seed,
+              returns_,
+              end_steps_,
+              checks.to_json(),
+              progress.rows(),
+              elapsed(),
+              {{"next_log", next_log}, {"trainee", trainee.state()}}}
+        .save(folder);
+    trainee.save_best(folder);
+  };
+  std::int64_t next_checkpoint =
+      config_.checkpoint_every > 0
+          ? (trainee.env_steps() / config_.checkpoint_every + 1) * config_.checkpoint_every
+          : -1;
+
+  std::optional<ProgressLine> line;
+  if (!setup_.quiet) line.emplace(setup_.app, trainee.budget(), trainee.budget_unit());
+  while (trainee.budget_used() < trainee.budget() && !checks.solved() && !reached_stop_mean() &&
+         !pruned_) {
+    if (setup_.stop_after > 0 && trainee.env_steps() >= setup_.stop_after) {
+      if (!setup_.quiet) {
+        fmt::print("{}: stopped after {} env steps as asked; continue with --resume {}\n",
+                   setup_.app, trainee.env_steps(), dir.string());
+      }
+      return {{"stopped", true}, {"env_steps", trainee.env_steps()}};  // like a kill
+    }
+    trainee.advance();
+    const std::int64_t steps = trainee.env_steps();
+    for (const auto& episode : trainee.finished_episodes()) {
+      returns_.push_back(episode.episode_return);
+      end_steps_.push_back(static_cast<double>(steps));
+      tensorboard.add_scalar("charts/episodic_return", episode.episode_return, steps);
+    }
+    const double recent = trailing_mean(returns_, 100);
+    if (config_.log_every == 0 || steps >= next_log) {
+      if (config_.log_every > 0) next_log += config_.log_every;
+      const double seconds = elapsed();
+      std::vector<double> row{double(steps), double(returns_.size()), recent};
+      for (const auto& metric : trainee.metrics()) {
+        row.push_back(metric.value);
+        if (!metric.tag.empty()) tensorboard.add_scalar(metric.tag, metric.value, steps);
+      }
+      row.insert(row.end(), {double(trainee.updates()), seconds});
+      progress.add_row(row);
+      if (seconds > 0) tensorboard.add_scalar("charts/SPS", steps / seconds, steps);
+    }
+    if (line) line->update(trainee.budget_used(), steps, recent);
+    const int window = config_.check.trigger_window;
+    if (static_cast<int>(returns_.size()) >= window &&
+        checks.due(trailing_mean(returns_, window), steps)) {
+      run_check();
+    }
+    if (next_checkpoint > 0 && steps >= next_checkpoint) {
+      next_checkpoint += config_.checkpoint_every;
+      progress.flush();
+      tensorboard.flush();
+      trainee.save_checkpoint(checkpoint_dir, save_run_state);
+    }
+  }
+  if (checks.enabled() && !checks.solved() && !pruned_) {
+    run_check();  // the final policy against the best checked one
+    trainee.restore_best();
+  }
+  train_seconds_ = elapsed();
+  stopped_early_ = trainee.budget_used() < trainee.budget();
+  stopped_at_mean_ = reached_stop_mean();
+  checks_ = checks.to_json();
+  if (line) line->finish(trainee.budget_used(), trainee.env_steps(), trailing_mean(returns_, 100));
+  progress.flush();
+  tensorboard.flush();
+  trainee.export_policy(dir / "policy.pt");
+  return evaluate_and_report(trainee, dir / "policy.pt", /*trained=*/true);
+}
+
+nlohmann::json TrainingRun::evaluate_only(Trainee& trainee, const std::filesystem::path& policy) {
+  return evaluate_and_report(trainee, policy, /*trained=*/false);
+}
+
+nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
+                                                const std::filesystem::path& policy, bool trained) {
+  const auto evaluation = trainee.evaluate_policy_file(policy, config_.eval_episodes,
+                                                       derive_seed(setup_.seed, "evaluation"));
+  const MeanStd eval_return = mean_std(evaluation.returns);
+  const double terminated_share =
+      static_cast<double>(
+          std::count(evaluation.terminated.begin(), evaluation.terminated.end(), std::uint8_t{1})) /
+      std::max<std::size_t>(evaluation.terminated.size(), 1);
+
+  Diagnostics diagnostics;
+  if (trained) {
+    const RunFacts facts{eval_return.mean, trailing_mean(returns_, 20), trainee.env_steps()};
+    trainee.diagnose(diagnostics, facts);
+    // "Far below": under half of a positive training mean, or half as much
+    // again below a negative one.
+    const double recent = facts.train_recent_mean;
+    if (!returns_.empty() && eval_return.mean < recent - 0.5 * std::abs(recent)) {
+      diagnostics.warn(
+          "evaluation_below_training",
+          fmt::format("the {} evaluation averages {:.1f}, far below the {:.1f} of the last "
+                      "training episodes: the final policy is worse than what training "
+                      "achieved. Anneal the learning rate (learning_rate.kind: linear) or keep "
+                      "the best policy with greedy checks (check.episodes).",
+                      setup_.evaluation_kind, eval_return.mean, recent));
+    }
+    const auto moving = moving_mean(returns_, static_cast<std::size_t>(setup_.plot_window));
+    save_line_plot(setup_.run_dir / "returns.png",
+                   {fmt::format("{}, seed {}", setup_.title, setup_.seed),
+                    "env steps",
+                    "episode return",
+                    {{"episode return", end_steps_, returns_, "b"},
+                     {fmt::format("moving average ({} episodes)", setup_.plot_window), end_steps_,
+                      moving, "r2"}}});
+  }
+  nlohmann::json summary{
+      {"app", setup_.app},
+      {"seed", setup_.seed},
+      {"eval_only", !trained},
+      {"eval_mean_return", eval_return.mean},
+      {"eval_std_return", eval_return.std},
+      {"eval_episodes", config_.eval_episodes},
+      {"eval_terminated_share", terminated_share},
+      {"env_steps", trained ? trainee.env_steps() : 0},
+      {"updates", trained ? trainee.updates() : 0},
+      {"train_seconds", train_seconds_},
+      {"steps_per_s", train_seconds_ > 0 ? trainee.env_steps() / train_seconds_ : 0.0},
+      {"threads", setup_.threads},
+      {"episodes", returns_.size()},
+      {"train_mean_return_100", trailing_mean(returns_, 100)},
+      {"stopped_early", trained && stopped_early_},
+      {"stopped_at_train_mean", stopped_at_mean_},
+      {"pruned", pruned_},
+      {"resumed", setup_.resuming},
+      {"checks", checks_},
+      {"warnings", diagnostics.to_json()},
+  };
+  if (callbacks_.on_finish) {
+    if (trained) {
+      const RunHistory history{returns_, end_steps_, *progress_};
+      callbacks_.on_finish(summary, &history);
+    } else {
+      callbacks_.on_finish(summary, nullptr);
+    }
+  }
+  write_json_file(setup_.run_dir / "summary.json", summary);
+  if (!setup_.quiet) {
+    fmt::print("{}, seed {}\n", setup_.title, setup_.seed);
+    fmt::print("  {} evaluation {:.1f} +- {:.1f} over {} episodes\n", setup_.evaluation_kind,
+               eval_return.mean, eval_return.std, config_.eval_episodes);
+    if (trained) {
+      fmt::print("  trained {} env steps ({} updates) in {:.2f} s on {} thread(s)\n",
+                 trainee.env_steps(), trainee.updates(), train_seconds_, setup_.threads);
+    }
+    fmt::print("  results in {}\n", setup_.run_dir.string());
+    diagnostics.print(setup_.app);
+  }
+  return summary;
+}
+
+}  // namespace rl

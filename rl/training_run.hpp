@@ -1,0 +1,108 @@
+#pragma once
+// The training harness every app drives, and the hyperparameter study runs
+// in-process: the run folder's logs (progress.csv, TensorBoard events, the
+// console progress line), checkpoints and --resume / --stop-after, greedy
+// checks that stop a solved run and keep the best policy, the workshop's stop
+// on a training mean, the policy export and its evaluation from the saved
+// file, diagnostics, the returns plot and summary.json.
+//
+//   TrainingRun run(setup, config);
+//   const nlohmann::json summary = run.train(trainee);   // rl/trainee.hpp
+//
+// An app makes the envs and the agent, wraps them as a Trainee, and adds its
+// own fields and plots with the callbacks. Torch-free: the agent's tensors stay
+// behind the Trainee.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rl/csv_log.hpp"
+#include "rl/greedy_checks.hpp"
+#include "rl/trainee.hpp"
+
+namespace rl {
+
+class Config;
+
+/// The harness's own settings, bound at the top level of an app's config.
+struct TrainingRunConfig {
+  int eval_episodes = 100;            ///< evaluation episodes of the saved policy
+  std::int64_t checkpoint_every = 0;  ///< env steps between checkpoints (0 = none)
+  std::int64_t log_every = 0;         ///< env steps between progress rows (0 = every update)
+  /// Stop once the mean training return of the last stop_window episodes
+  /// reaches stop_mean_return (the workshop's "solved" rule); 0 = off.
+  int stop_window = 0;
+  double stop_mean_return = 200;
+  /// Greedy checks (off unless check.episodes > 0): stop at the first check
+  /// that passes, otherwise ship the best-checked policy.
+  GreedyCheckConfig check;
+
+  void bind(Config& config);
+  void validate() const;
+};
+
+/// Who runs, where, and how it reports.
+struct RunSetup {
+  std::string app;    ///< "cartpole_dqn": the progress line and messages
+  std::string title;  ///< "CartPole-v1 DQN": plots and the printed report
+  std::filesystem::path run_dir;
+  std::uint64_t seed = 0;       ///< a resumed run takes its checkpoint's
+  bool resuming = false;        ///< continue from run_dir/checkpoint
+  std::int64_t stop_after = 0;  ///< stop as if killed after this many env steps (0 = never)
+  int plot_window = 100;        ///< episodes in the returns plot's moving average
+  int threads = 1;              ///< reported only: the app sets them
+  std::string evaluation_kind = "deterministic";  ///< "greedy" for value-based agents
+  bool quiet = false;  ///< no progress line and no printed report (in-process trials)
+};
+
+/// What the run has seen, for the callbacks.
+struct RunHistory {
+  const std::vector<double>& episode_returns;
+  const std::vector<double>& episode_end_steps;
+  const CsvLog& progress;
+};
+
+struct RunCallbacks {
+  /// After every greedy check, with its mean return and the env step: an
+  /// intermediate value for a pruner. Return false to stop training there
+  /// ("pruned" in the summary); the policy is still exported and evaluated.
+  std::function<bool(double check_mean, std::int64_t env_steps)> on_check;
+  /// Adds the app's own fields to summary.json and writes the app's own
+  /// plots; `history` is null when a policy was only evaluated.
+  std::function<void(nlohmann::json& summary, const RunHistory* history)> on_finish;
+};
+
+class TrainingRun {
+ public:
+  TrainingRun(RunSetup setup, TrainingRunConfig config, RunCallbacks callbacks = {});
+
+  /// Trains `trainee` to the end of its budget (or a passing check, or the
+  /// stop mean, or a pruning callback), exports and evaluates the policy, and
+  /// writes the run folder; returns summary.json's content. With stop_after it
+  /// stops like a kill instead and returns {"stopped": true}, writing nothing
+  /// more than the last checkpoint.
+  nlohmann::json train(Trainee& trainee);
+  /// Evaluates a policy file without training; writes and returns the summary.
+  nlohmann::json evaluate_only(Trainee& trainee, const std::filesystem::path& policy);
+
+ private:
+  nlohmann::json evaluate_and_report(Trainee& trainee, const std::filesystem::path& policy,
+                                     bool trained);
+
+  RunSetup setup_;
+  TrainingRunConfig config_;
+  RunCallbacks callbacks_;
+  // What train() collected, for the report.
+  std::vector<double> returns_, end_steps_;
+  std::optional<CsvLog> progress_;
+  nlohmann::json checks_ = nlohmann::json::object();
+  double train_seconds_ = 0;
+  bool stopped_early_ = false, stopped_at_mean_ = false, pruned_ = false;
+};
+
+}  // namespace rl

@@ -1,0 +1,59 @@
+// The apps' runs as library functions, as the hyperparameter study calls them:
+// in-process, by name, quiet, with a pruning callback.
+#include "apps/common/app_runs.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tests/support/scratch.hpp"
+
+namespace rl::app {
+namespace {
+
+RunRequest short_cartpole_dqn(const std::string& name) {
+  RunRequest request;
+  request.options.sets = {"total_steps=3000", "learning_starts=500", "eval_episodes=2",
+                          "check.episodes=0"};
+  request.options.out = testing::scratch_path("app_runs_test", name).string();
+  std::filesystem::remove_all(request.options.out);
+  request.quiet = true;
+  return request;
+}
+
+TEST(AppRuns, CartPoleDqnRunsInProcessAndReturnsItsSummary) {
+  const auto request = short_cartpole_dqn("dqn");
+  const auto summary = find_app_run("cartpole_dqn")(request);
+  EXPECT_EQ(summary["app"], "cartpole_dqn");
+  EXPECT_EQ(summary["env_steps"], 3000);
+  EXPECT_TRUE(summary["eval_mean_return"].is_number());
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(request.options.out) / "policy.pt"));
+  // The same request again: the same numbers (nothing global carried over).
+  auto again = short_cartpole_dqn("dqn_again");
+  EXPECT_EQ(find_app_run("cartpole_dqn")(again)["eval_mean_return"], summary["eval_mean_return"]);
+}
+
+TEST(AppRuns, ACheckCallbackPrunesATrial) {
+  auto request = short_cartpole_dqn("pruned");
+  // Checks after every episode of 10 or more, each reported; stop at the second.
+  request.options.sets.insert(request.options.sets.end(),
+                              {"total_steps=20000", "check.episodes=2", "check.solved_return=500",
+                               "check.trigger_margin=490", "check.min_gap=0"});
+  int reports = 0;
+  request.callbacks.on_check = [&](double, std::int64_t) { return ++reports < 2; };
+  const auto summary = find_app_run("cartpole_dqn")(request);
+  EXPECT_TRUE(summary["pruned"].get<bool>());
+  EXPECT_EQ(reports, 2);
+  EXPECT_LT(summary["env_steps"].get<int>(), 20000);
+}
+
+TEST(AppRuns, UnknownNamesListTheKnownOnes) {
+  try {
+    find_app_run("no_such_app");
+    FAIL();
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("cartpole_dqn"), std::string::npos) << error.what();
+  }
+  EXPECT_GE(app_run_names().size(), 2u);
+}
+
+}  // namespace
+}  // namespace rl::app

@@ -1,0 +1,209 @@
+// The training harness on a scripted trainee (no torch, no env): the loop's
+// budget, logs, greedy checks that stop a solved run and restore the best
+// policy, the stop on a training mean, pruning through the callback, and a
+// run stopped as if killed that resumes to the same summary.
+#include "rl/training_run.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "rl/files.hpp"
+#include "tests/support/scratch.hpp"
+
+namespace rl {
+namespace {
+
+// Each advance() is 10 env steps and ends one episode whose return is the
+// policy's "skill"; skill grows by one per advance, so greedy checks see the
+// skill too, and keeping the best means keeping a skill value.
+class ScriptedTrainee : public Trainee {
+ public:
+  explicit ScriptedTrainee(std::int64_t budget, double peak = 1e9) : budget_(budget), peak_(peak) {}
+
+  void begin(std::uint64_t) override {}
+  void advance() override {
+    steps_ += 10;
+    ++updates_;
+    skill_ = std::min(skill_ + 1.0, peak_) - (steps_ > 400 ? 5.0 : 0.0);  // forgets past 400
+    finished_ = {EpisodeRecord{skill_, 10, true}};
+  }
+  const std::vector<EpisodeRecord>& finished_episodes() const override { return finished_; }
+  std::int64_t env_steps() const override { return steps_; }
+  std::int64_t updates() const override { return updates_; }
+  std::int64_t budget() const override { return budget_; }
+  std::int64_t budget_used() const override { return steps_; }
+  std::string budget_unit() const override { return "steps"; }
+  std::vector<Metric> metrics() const override { return {{"skill", "charts/skill", skill_}}; }
+  Evaluation greedy_check(int episodes, std::uint64_t) override {
+    ++checks;
+    Evaluation e;
+    e.returns.assign(static_cast<std::size_t>(episodes), skill_);
+    e.lengths.assign(static_cast<std::size_t>(episodes), 10);
+    e.terminated.assign(static_cast<std::size_t>(episodes), 1);
+    return e;
+  }
+  void keep_best() override { best_ = skill_; }
+  void restore_best() override {
+    if (best_) skill_ = *best_;
+  }
+  void save_best(const std::filesystem::path& dir) const override {
+    if (best_) write_file_atomically(dir / "best.txt", std::to_string(*best_));
+  }
+  void load_best(const std::filesystem::path& dir) override {
+    if (std::filesystem::exists(dir / "best.txt"))
+      best_ = std::stod(read_text_file(dir / "best.txt"));
+  }
+  void export_policy(const std::filesystem::path& path) override {
+    write_file_atomically(path, std::to_string(skill_));
+  }
+  Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
+                                  std::uint64_t) override {
+    Evaluation e;
+    e.returns.assign(static_cast<std::size_t>(episodes), std::stod(read_text_file(path)));
+    e.lengths.assign(static_cast<std::size_t>(episodes), 10);
+    e.terminated.assign(static_cast<std::size_t>(episodes), 0);
+    return e;
+  }
+  void save_checkpoint(const std::filesystem::path& dir,
+                       const std::function<void(const std::filesystem::path&)>& extra) override {
+    write_folder_atomically(dir, [&](const std::filesystem::path& tmp) {
+      write_file_atomically(tmp / "state.txt", fmt::format("{} {} {}", steps_, updates_, skill_));
+      extra(tmp);
+    });
+  }
+  void load_checkpoint(const std::filesystem::path& dir) override {
+    std::istringstream in(read_text_file(dir / "state.txt"));
+    in >> steps_ >> updates_ >> skill_;
+  }
+
+  int checks = 0;
+  double skill() const { return skill_; }
+
+ private:
+  std::int64_t budget_;
+  double peak_;
+  std::int64_t steps_ = 0, updates_ = 0;
+  double skill_ = 0;
+  std::optional<double> best_;
+  std::vector<EpisodeRecord> finished_;
+};
+
+RunSetup setup_in(const std::string& name) {
+  RunSetup setup;
+  setup.app = "test";
+  setup.title = "scripted";
+  setup.run_dir = testing::scratch_path("training_run_test", name);
+  std::filesystem::create_directories(setup.run_dir);
+  setup.quiet = true;
+  return setup;
+}
+
+TEST(TrainingRun, TrainsToTheBudgetAndWritesTheRunFolder) {
+  ScriptedTrainee trainee(200);
+  TrainingRunConfig config;
+  config.eval_episodes = 3;
+  const auto setup = setup_in("budget");
+  const auto summary = TrainingRun(setup, config).train(trainee);
+  EXPECT_EQ(summary["env_steps"], 200);
+  EXPECT_EQ(summary["episodes"], 20);
+  EXPECT_DOUBLE_EQ(summary["eval_mean_return"].get<double>(), 20.0) << "the exported policy";
+  EXPECT_FALSE(summary["stopped_early"].get<bool>());
+  for (const char* file : {"progress.csv", "summary.json", "policy.pt", "returns.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(setup.run_dir / file)) << file;
+  }
+  // One progress row per update (log_every 0), with the trainee's metric.
+  std::ifstream csv(setup.run_dir / "progress.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("skill"), std::string::npos) << header;
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 20);
+}
+
+TEST(TrainingRun, APassingCheckStopsTheRun) {
+  ScriptedTrainee trainee(1000);
+  TrainingRunConfig config;
+  config.check.episodes = 2;
+  config.check.solved_return = 15;
+  config.check.min_gap = 0;
+  const auto summary = TrainingRun(setup_in("solved"), config).train(trainee);
+  EXPECT_EQ(summary["env_steps"], 150) << "the first check at skill 15 passes";
+  EXPECT_TRUE(summary["stopped_early"].get<bool>());
+  EXPECT_EQ(trainee.checks, 1);
+}
+
+TEST(TrainingRun, AnUnsolvedRunShipsTheBestCheckedPolicy) {
+  // Skill peaks at 30 and falls past 400 steps: the checks (from 25 on, every
+  // 50 steps) keep 30, and the final check, far lower, loses to it.
+  ScriptedTrainee trainee(500, /*peak=*/30);
+  TrainingRunConfig config;
+  config.check.episodes = 1;
+  config.check.solved_return = 100;
+  config.check.trigger_margin = 75;
+  config.check.min_gap = 50;
+  const auto summary = TrainingRun(setup_in("best"), config).train(trainee);
+  EXPECT_DOUBLE_EQ(trainee.skill(), 30.0);
+  EXPECT_DOUBLE_EQ(summary["eval_mean_return"].get<double>(), 30.0);
+}
+
+TEST(TrainingRun, StopsOnTheTrainingMean) {
+  ScriptedTrainee trainee(1000);
+  TrainingRunConfig config;
+  config.stop_window = 5;
+  config.stop_mean_return = 10;  // mean of 8..12 first reaches 10
+  const auto summary = TrainingRun(setup_in("stop_mean"), config).train(trainee);
+  EXPECT_EQ(summary["env_steps"], 120);
+  EXPECT_TRUE(summary["stopped_at_train_mean"].get<bool>());
+}
+
+TEST(TrainingRun, TheCheckCallbackCanPruneTheRun) {
+  ScriptedTrainee trainee(1000);
+  TrainingRunConfig config;
+  config.check.episodes = 1;
+  config.check.solved_return = 1000;
+  config.check.trigger_margin = 1000;  // every update triggers a check
+  config.check.min_gap = 0;
+  std::vector<double> reported;
+  RunCallbacks callbacks;
+  callbacks.on_check = [&](double mean, std::int64_t) {
+    reported.push_back(mean);
+    return reported.size() < 3;  // a pruner that gives up after three reports
+  };
+  const auto summary = TrainingRun(setup_in("pruned"), config, callbacks).train(trainee);
+  EXPECT_TRUE(summary["pruned"].get<bool>());
+  EXPECT_EQ(summary["env_steps"], 30);
+  EXPECT_EQ(reported, (std::vector<double>{1, 2, 3}));
+}
+
+TEST(TrainingRun, AStoppedRunResumesToTheSameSummary) {
+  TrainingRunConfig config;
+  config.checkpoint_every = 50;
+  config.check.episodes = 1;
+  config.check.solved_return = 1000;
+  config.check.trigger_margin = 990;
+  config.check.min_gap = 30;
+  ScriptedTrainee whole_trainee(300);
+  const auto whole = TrainingRun(setup_in("whole"), config).train(whole_trainee);
+
+  auto setup = setup_in("killed");
+  setup.stop_after = 170;
+  ScriptedTrainee first(300);
+  EXPECT_TRUE(TrainingRun(setup, config).train(first)["stopped"].get<bool>());
+  EXPECT_FALSE(std::filesystem::exists(setup.run_dir / "summary.json"));
+  setup.stop_after = 0;
+  setup.resuming = true;
+  ScriptedTrainee second(300);
+  const auto resumed = TrainingRun(setup, config).train(second);
+  EXPECT_EQ(resumed["env_steps"], whole["env_steps"]);
+  EXPECT_EQ(resumed["episodes"], whole["episodes"]);
+  EXPECT_EQ(resumed["checks"], whole["checks"]);
+  EXPECT_EQ(resumed["eval_mean_return"], whole["eval_mean_return"]);
+  EXPECT_TRUE(resumed["resumed"].get<bool>());
+}
+
+}  // namespace
+}  // namespace rl
