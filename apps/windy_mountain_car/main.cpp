@@ -31,6 +31,7 @@
 #include "envs/classic_control/windy_mountain_car.hpp"
 #include "envs/registry.hpp"
 #include "rl/csv_log.hpp"
+#include "rl/diagnostics.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/files.hpp"
 #include "rl/plot.hpp"
@@ -304,6 +305,22 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
                                               "velocity",
                                               {{"trajectory", path_x, path_v, "b2"}}});
 
+  Diagnostics diagnostics;
+  if (scores.learned.success_rate == 0) {
+    diagnostics.warn("never_reached_goal",
+                     fmt::format("the learned policy never reached the goal in {} greedy "
+                                 "episodes: train longer (episodes, or ppo.total_steps with "
+                                 "algo=ppo), or check that the reward is not too sparse to learn "
+                                 "from (reward=progress).",
+                                 config.eval_episodes));
+  } else if (!at_least_as_good(scores.learned, scores.random) ||
+             !at_least_as_good(scores.learned, scores.heuristic)) {
+    diagnostics.warn("below_baseline",
+                     fmt::format("the learned policy reaches the goal in {:.1f} % of episodes, "
+                                 "below a baseline by more than two standard errors ({}): train "
+                                 "longer, or try the other learner (algo).",
+                                 100 * scores.learned.success_rate, words));
+  }
   nlohmann::json summary{
       {"app", "windy_mountain_car"},
       {"env", config.env},
@@ -330,6 +347,7 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
       {"best_check_episode", trained.best_check_episode},
       {"train_seconds", trained.seconds},
       {"train_mean_return_100", trailing_mean(trained.returns, 100)},
+      {"warnings", diagnostics.to_json()},
   };
   write_json_file(run_dir / "summary.json", summary);
   std::printf("%s, seed %llu\n", setting(config, config.env_kwargs).c_str(),
@@ -341,6 +359,7 @@ int run_single(WindyRunConfig& config, const CommonOptions& options,
               config.learner().c_str(), trained.returns.size(),
               static_cast<long long>(trained.env_steps), trained.seconds);
   std::printf("  results in %s\n", run_dir.c_str());
+  diagnostics.print("windy_mountain_car");
   return 0;
 }
 
@@ -409,9 +428,19 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
                   {{"learned (" + config.learner() + ")", strengths, steps[0], "b2"},
                    {"random", strengths, steps[1], "r2"},
                    {"heuristic (push with the motion)", strengths, steps[2], "g2"}}});
+  Diagnostics diagnostics;
+  if (!learned_matches_everywhere) {
+    diagnostics.warn("below_baseline",
+                     fmt::format("at some wind strength the learned policy is below a baseline by "
+                                 "more than two standard errors (the largest gap in success: "
+                                 "{:.1f} points; see sweep.csv): train longer, or try the other "
+                                 "learner (algo).",
+                                 100 * std::max(0.0, -worst_success_gap)));
+  }
   write_json_file(run_dir / "summary.json",
                   {{"app", "windy_mountain_car"},
                    {"mode", "sweep"},
+                   {"warnings", diagnostics.to_json()},
                    {"env", config.env},
                    {"env_kwargs", config.env_kwargs},
                    {"algo", config.algo},
@@ -425,6 +454,7 @@ int run_sweep(WindyRunConfig& config, const CommonOptions& options,
               learned_matches_everywhere ? "at least as good as both baselines"
                                          : "NOT at least as good as the baselines");
   std::printf("  results in %s\n", run_dir.c_str());
+  diagnostics.print("windy_mountain_car");
   return 0;
 }
 
