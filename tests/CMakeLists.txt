@@ -1,16 +1,43 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# rl_add_test(NAME SOURCES... LIBS... [LABELS ...]): one GoogleTest program, its
-# tests discovered into CTest with the given labels ("unit", "reference",
-# "learning", "app") so a run can pick tiers with ctest -L.
+# Test tiers: a GoogleTest suite's name ends with its tier, which becomes the
+# CTest label of its tests (ctest -L unit):
+#   Foo_Unit       one component on hand-made inputs (TEST(ReplayBuffer_Unit, ...))
+#   Foo_Reference  an env or algorithm against Gymnasium's semantics or published
+#                  numbers or the workshop's rules; determinism, golden trajectories
+#   Foo_Learning   an agent trained to a return threshold
+#   Foo_App        runs an app executable
+# A file may hold several tiers, a suite one (a fixture class carries the suite's
+# name: class Config_Unit). The underscore keeps QLearning out of the learning
+# tier; the compiler reports the Suite_Name clashes GoogleTest's FAQ warns of.
+# Each program's tests are discovered once per tier (TEST_FILTER "*_Unit.*"...),
+# and after each link check_test_tiers.cmake fails the build on any test whose
+# suite has no tier. install is find_package_consumer below, labelled by hand.
+set(RL_TEST_TIERS Unit Reference Learning App)
+
+# rl_add_test(NAME SOURCES... LIBS...): one GoogleTest program, its tests
+# discovered into CTest labelled by tier (no LABELS: the suite names say it).
 function(rl_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(DEFINED ARG_LABELS OR "LABELS" IN_LIST ARG_KEYWORDS_MISSING_VALUES)
+    message(FATAL_ERROR "rl_add_test(${name}): no LABELS; a test's tier ends its suite "
+                        "name (see the top of ${CMAKE_CURRENT_LIST_FILE})")
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   rl_target_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  list(JOIN RL_TEST_TIERS " " tiers)
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} "-DTEST_EXECUTABLE=$<TARGET_FILE:${name}>" "-DTIERS=${tiers}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_tiers.cmake
+    VERBATIM)
+  foreach(tier IN LISTS RL_TEST_TIERS)
+    string(TOLOWER ${tier} label)
+    gtest_discover_tests(${name} TEST_FILTER "*_${tier}.*"
+                         PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endforeach()
 endfunction()
 
 rl_add_test(rl_core_tests
@@ -19,23 +46,19 @@ rl_add_test(rl_core_tests
           rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
           rl/normalize_test.cpp
           rl/gae_test.cpp rl/stats_test.cpp
-  LIBS rl::envs
-  LABELS unit)
+  LIBS rl::envs)
 rl_add_test(rl_envs_tests
   SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp
           envs/box2d/lunar_lander_test.cpp envs/classic_control/mountain_car_test.cpp
-  LIBS rl::envs
-  LABELS reference)
+  LIBS rl::envs)
 rl_add_test(rl_agents_tests
   SOURCES agents/tabular/planning_test.cpp agents/tabular/tabular_agents_test.cpp agents/tabular/q_table_file_test.cpp
-  LIBS rl::agents rl::envs
-  LABELS learning)
+  LIBS rl::agents rl::envs)
 rl_add_test(rl_torch_tests
   SOURCES rl/replay_buffer_test.cpp rl/rollout_buffer_test.cpp rl/flat_parameters_test.cpp
           agents/value_based/dqn_test.cpp
           agents/policy_gradient/fast_actor_critic_test.cpp agents/policy_gradient/fast_tanh_test.cpp agents/policy_gradient/ppo_test.cpp agents/policy_gradient/reinforce_test.cpp agents/linear/tile_sarsa_test.cpp
-  LIBS rl::agents rl::envs
-  LABELS learning)
+  LIBS rl::agents rl::envs)
 rl_target_torch_pch(rl_torch_tests)
 # Debian's interpreter, which python3-torch installs into (not a virtualenv's).
 find_program(RL_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
@@ -43,8 +66,7 @@ target_compile_definitions(rl_torch_tests PRIVATE RL_SYSTEM_PYTHON="${RL_SYSTEM_
 if(RL_BUILD_APPS)
   rl_add_test(rl_apps_tests
     SOURCES apps/apps_test.cpp
-    LIBS rl::envs
-    LABELS app)
+    LIBS rl::envs)
   target_compile_definitions(rl_apps_tests PRIVATE
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
     CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>"

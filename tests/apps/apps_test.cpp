@@ -50,7 +50,7 @@ const std::string kCartPoleDqn = CARTPOLE_DQN_BIN;
 const std::string kLunarLander = LUNAR_LANDER_BIN;
 const std::string kWindyMountainCar = WINDY_MOUNTAIN_CAR_BIN;
 
-TEST(RlEnv, ListInfoAndErrors) {
+TEST(RlEnv_App, ListInfoAndErrors) {
   const auto list = run(kRlEnv + " list");
   EXPECT_EQ(list.status, 0);
   EXPECT_NE(list.output.find("FrozenLake8x8-v1"), std::string::npos);
@@ -67,7 +67,7 @@ TEST(RlEnv, ListInfoAndErrors) {
   EXPECT_NE(bad_kw.output.find("key=value"), std::string::npos) << bad_kw.output;
 }
 
-TEST(RlEnv, ModelEqualsTheLibrarysTable) {
+TEST(RlEnv_App, ModelEqualsTheLibrarysTable) {
   const auto model = run(kRlEnv + " model FrozenLake-v1 --kw is_slippery=true");
   ASSERT_EQ(model.status, 0) << model.output;
   const auto table = json::parse(model.output);
@@ -87,7 +87,7 @@ TEST(RlEnv, ModelEqualsTheLibrarysTable) {
   }
 }
 
-TEST(RlEnv, ReplayStopsAtTermination) {
+TEST(RlEnv_App, ReplayStopsAtTermination) {
   const auto replay =
       run(kRlEnv + " replay FrozenLake-v1 --kw is_slippery=false --actions 2,2,1,1,1,2,0,0");
   ASSERT_EQ(replay.status, 0) << replay.output;
@@ -112,7 +112,7 @@ TEST(RlEnv, ReplayStopsAtTermination) {
   EXPECT_FALSE(std::getline(tl, third));
 }
 
-TEST(RlEnv, CheckAndBench) {
+TEST(RlEnv_App, CheckAndBench) {
   const auto check = run(kRlEnv + " check FrozenLake8x8-v1");
   EXPECT_EQ(check.status, 0) << check.output;
   EXPECT_NE(check.output.find("all checks passed"), std::string::npos);
@@ -121,7 +121,7 @@ TEST(RlEnv, CheckAndBench) {
   EXPECT_GT(json::parse(bench.output)["steps_per_s"].get<double>(), 0.0);
 }
 
-TEST(FrozenLakeApp, WritesTheContractFilesAndEvaluatesItsSavedTable) {
+TEST(FrozenLake_App, WritesTheContractFilesAndEvaluatesItsSavedTable) {
   const auto dir = scratch("train");
   const auto train =
       run(kFrozenLake +
@@ -153,7 +153,7 @@ TEST(FrozenLakeApp, WritesTheContractFilesAndEvaluatesItsSavedTable) {
   EXPECT_EQ(read_json(again / "summary.json")["success_rate"], 1.0);
 }
 
-TEST(FrozenLakeApp, WorkshopConfigExplainsItsFailure) {
+TEST(FrozenLake_App, WorkshopConfigExplainsItsFailure) {
   const auto dir = scratch("workshop");
   const auto result =
       run(kFrozenLake + " --config workshop --set eval_episodes=100 --out " + dir.string());
@@ -167,7 +167,7 @@ TEST(FrozenLakeApp, WorkshopConfigExplainsItsFailure) {
   EXPECT_NE(result.output.find("tie_break=random"), std::string::npos) << result.output;
 }
 
-TEST(FrozenLakeApp, BadInputIsAOneLineError) {
+TEST(FrozenLake_App, BadInputIsAOneLineError) {
   const auto dir = scratch("bad");
   auto result = run(kFrozenLake + " --set alpah=0.5 --out " + dir.string());
   EXPECT_EQ(result.status, 1);
@@ -187,7 +187,7 @@ TEST(FrozenLakeApp, BadInputIsAOneLineError) {
   EXPECT_EQ(result.status, 1);
 }
 
-TEST(CartPoleDqnApp, TrainsExportsAndEvaluatesItsPolicyAgain) {
+TEST(CartPoleDqn_App, TrainsExportsAndEvaluatesItsPolicyAgain) {
   const auto dir = scratch("dqn");
   const auto train = run(
       kCartPoleDqn +
@@ -216,7 +216,7 @@ std::string progress_without_times(const fs::path& file) {
   return text;
 }
 
-TEST(CartPoleDqnApp, ResumeAfterAKillEndsWithTheSameNumbers) {
+TEST(CartPoleDqn_App, ResumeAfterAKillEndsWithTheSameNumbers) {
   const std::string settings =
       " --seed 5 --set total_steps=8000 --set checkpoint_every=3000 --set eval_episodes=10"
       " --set check.episodes=4 --set check.solved_return=200 --set check.min_gap=500"
@@ -245,7 +245,7 @@ TEST(CartPoleDqnApp, ResumeAfterAKillEndsWithTheSameNumbers) {
   EXPECT_NE(nothing.output.find("config.yaml"), std::string::npos) << nothing.output;
 }
 
-TEST(CartPoleDqnApp, SameSeedSameNumbersPinnedOrNot) {
+TEST(CartPoleDqn_App, SameSeedSameNumbersPinnedOrNot) {
   if (run("taskset -c 0 true").status != 0) GTEST_SKIP() << "taskset is not available";
   const std::string settings = " --seed 3 --set total_steps=4000 --set eval_episodes=5";
   const auto pinned = scratch("pinned");
@@ -257,7 +257,7 @@ TEST(CartPoleDqnApp, SameSeedSameNumbersPinnedOrNot) {
       << "one thread must mean one thread, BLAS included";
 }
 
-TEST(CartPoleDqnApp, BadPolicyFileIsAOneLineError) {
+TEST(CartPoleDqn_App, BadPolicyFileIsAOneLineError) {
   const auto dir = scratch("dqn_bad");
   std::ofstream(dir.string() + ".pt") << "garbage";
   const auto result =
@@ -273,7 +273,7 @@ TEST(CartPoleDqnApp, BadPolicyFileIsAOneLineError) {
 
 namespace {
 
-TEST(LunarLanderApp, PpoOnCartPoleWritesTheContractFiles) {
+TEST(LunarLander_App, PpoOnCartPoleWritesTheContractFiles) {
   const auto dir = scratch("ppo_cartpole");
   const auto train = run(kLunarLander +
                          " --config ppo_cartpole --set total_steps=2048 --set eval_episodes=3"
@@ -290,7 +290,7 @@ TEST(LunarLanderApp, PpoOnCartPoleWritesTheContractFiles) {
   EXPECT_EQ(summary["eval_episodes"], 3);
 }
 
-TEST(LunarLanderApp, ContinuousActionsRunThroughTheSavedPolicy) {
+TEST(LunarLander_App, ContinuousActionsRunThroughTheSavedPolicy) {
   const auto dir = scratch("ppo_continuous");
   const auto train = run(kLunarLander +
                          " --kw continuous=true --set total_steps=1024 --set n_steps=64"
@@ -302,7 +302,7 @@ TEST(LunarLanderApp, ContinuousActionsRunThroughTheSavedPolicy) {
   EXPECT_TRUE(summary["eval_mean_return"].is_number());
 }
 
-TEST(LunarLanderApp, AlgoChoosesReinforceOrA2c) {
+TEST(LunarLander_App, AlgoChoosesReinforceOrA2c) {
   // REINFORCE's budget is episodes: 6 of them, 3 per update.
   const auto reinforce_dir = scratch("reinforce");
   const auto reinforce =
@@ -333,7 +333,7 @@ TEST(LunarLanderApp, AlgoChoosesReinforceOrA2c) {
 // the numbers of an uninterrupted one: PPO with greedy checks and normalised
 // observations on CartPole, and REINFORCE on LunarLander (whose Box2D state
 // is rebuilt by replaying the episode).
-TEST(LunarLanderApp, ResumeAfterAKillEndsWithTheSameNumbers) {
+TEST(LunarLander_App, ResumeAfterAKillEndsWithTheSameNumbers) {
   const std::vector<std::pair<std::string, std::string>> runs{
       {"ppo",
        " --config ppo_cartpole --set total_steps=12288 --set checkpoint_every=2048"
@@ -371,7 +371,7 @@ TEST(LunarLanderApp, ResumeAfterAKillEndsWithTheSameNumbers) {
       << mixed.output;
 }
 
-TEST(LunarLanderApp, BadSettingsAreOneLineErrors) {
+TEST(LunarLander_App, BadSettingsAreOneLineErrors) {
   const auto bad = run(kLunarLander + " --set algo=dqn --out " + scratch("bad").string());
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.output.find("algo"), std::string::npos) << bad.output;
@@ -380,7 +380,7 @@ TEST(LunarLanderApp, BadSettingsAreOneLineErrors) {
   EXPECT_NE(gravity.output.find("gravity"), std::string::npos) << gravity.output;
 }
 
-TEST(WindyMountainCarApp, ScoresTheLearnedPolicyAgainstBothBaselines) {
+TEST(WindyMountainCar_App, ScoresTheLearnedPolicyAgainstBothBaselines) {
   const auto dir = scratch("windy");
   const auto train = run(kWindyMountainCar +
                          " --set episodes=60 --set eval_episodes=50 --kw wind_strength=0.05"
@@ -407,7 +407,7 @@ TEST(WindyMountainCarApp, ScoresTheLearnedPolicyAgainstBothBaselines) {
   EXPECT_NE(train.output.find("random reaches the goal"), std::string::npos) << train.output;
 }
 
-TEST(WindyMountainCarApp, SweepPlotsSuccessAgainstWindStrength) {
+TEST(WindyMountainCar_App, SweepPlotsSuccessAgainstWindStrength) {
   const auto dir = scratch("windy_sweep");
   const auto sweep = run(kWindyMountainCar +
                          " --sweep --set ppo.total_steps=2048 --set eval_episodes=20"
@@ -424,7 +424,7 @@ TEST(WindyMountainCarApp, SweepPlotsSuccessAgainstWindStrength) {
   EXPECT_TRUE(summary["sweep"][0]["heuristic_success_rate"].is_number());
 }
 
-TEST(WindyMountainCarApp, PpoDrivesThroughStrongGusts) {
+TEST(WindyMountainCar_App, PpoDrivesThroughStrongGusts) {
   // Gusts of 1.5 engine pushes: a random driver reaches the goal about half the
   // time, the heuristic 94-96 %; PPO matches it after 100k steps (94.5-96 % on
   // seeds 0-2 over 200 episodes; 1.3 s).
@@ -442,7 +442,7 @@ TEST(WindyMountainCarApp, PpoDrivesThroughStrongGusts) {
             summary["random_success_rate"].get<double>() + 0.3);
 }
 
-TEST(WindyMountainCarApp, BadSettingsAreOneLineErrors) {
+TEST(WindyMountainCar_App, BadSettingsAreOneLineErrors) {
   const auto wind = run(kWindyMountainCar + " --kw wind=breeze --out " + scratch("wbad").string());
   EXPECT_NE(wind.status, 0);
   EXPECT_NE(wind.output.find("wind"), std::string::npos) << wind.output;

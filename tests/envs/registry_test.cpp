@@ -17,13 +17,13 @@ std::string error_of(const std::string& id, const Kwargs& kwargs) {
   return "";
 }
 
-TEST(Registry, ListsGymnasiumIds) {
+TEST(Registry_Unit, ListsGymnasiumIds) {
   const auto ids = registered_ids();
   EXPECT_NE(std::find(ids.begin(), ids.end(), "FrozenLake-v1"), ids.end());
   EXPECT_NE(std::find(ids.begin(), ids.end(), "FrozenLake8x8-v1"), ids.end());
 }
 
-TEST(Registry, RegisteredEpisodeLimits) {
+TEST(Registry_Reference, RegisteredEpisodeLimits) {
   EXPECT_EQ(make("FrozenLake-v1")->max_episode_steps(), 100);
   EXPECT_EQ(make("FrozenLake-v1", {{"map_name", "8x8"}})->max_episode_steps(), 100)
       << "FrozenLake-v1 keeps its 100-step limit whatever the map";
@@ -32,7 +32,7 @@ TEST(Registry, RegisteredEpisodeLimits) {
   EXPECT_EQ(std::get<Discrete>(make("FrozenLake8x8-v1")->observation_space()).n, 64);
 }
 
-TEST(Registry, PresetKeywordsCanBeOverridden) {
+TEST(Registry_Unit, PresetKeywordsCanBeOverridden) {
   auto env = make("FrozenLake8x8-v1", {{"map_name", "4x4"}});
   EXPECT_EQ(std::get<Discrete>(env->observation_space()).n, 16);
   auto custom = make("FrozenLake-v1", {{"desc", "SFH,FFG"}});
@@ -40,7 +40,7 @@ TEST(Registry, PresetKeywordsCanBeOverridden) {
   EXPECT_EQ(dynamic_cast<const FrozenLake&>(custom->unwrapped()).tile(5), 'G');
 }
 
-TEST(Registry, RandomMapsAreSeededByMapSeed) {
+TEST(Registry_Unit, RandomMapsAreSeededByMapSeed) {
   auto a = make("FrozenLake-v1", {{"map_name", "random"}, {"size", "6"}, {"map_seed", "4"}});
   auto b = make("FrozenLake-v1", {{"map_name", "random"}, {"size", "6"}, {"map_seed", "4"}});
   const auto& map_a = dynamic_cast<const FrozenLake&>(a->unwrapped()).params().desc;
@@ -48,7 +48,7 @@ TEST(Registry, RandomMapsAreSeededByMapSeed) {
   EXPECT_EQ(map_a.size(), 6u);
 }
 
-TEST(Registry, ErrorsSayWhatIsValid) {
+TEST(Registry_Unit, ErrorsSayWhatIsValid) {
   auto message = error_of("FrozenLake-v2", {});
   EXPECT_NE(message.find("FrozenLake-v1"), std::string::npos) << message;
   message = error_of("FrozenLake-v1", {{"slippery", "true"}});
@@ -66,7 +66,7 @@ TEST(Registry, ErrorsSayWhatIsValid) {
   EXPECT_NE(message.find("reward_schedule"), std::string::npos) << message;
 }
 
-TEST(Registry, TypedMakeChecksTypes) {
+TEST(Registry_Unit, TypedMakeChecksTypes) {
   EXPECT_NO_THROW((make_env<int, int>("FrozenLake-v1")));
   EXPECT_THROW((make_env<Eigen::VectorXf, int>("FrozenLake-v1")), std::invalid_argument);
 }

@@ -13,7 +13,7 @@ struct Sample {
   Kwargs env_kwargs;
 };
 
-class ConfigTest : public ::testing::Test {
+class Config_Unit : public ::testing::Test {
  protected:
   void SetUp() override {
     config.bind("agent.alpha", &sample.alpha, "learning rate");
@@ -37,7 +37,7 @@ class ConfigTest : public ::testing::Test {
   Config config{"sample"};
 };
 
-TEST_F(ConfigTest, ReadsNestedAndDottedKeys) {
+TEST_F(Config_Unit, ReadsNestedAndDottedKeys) {
   config.load_string("agent:\n  alpha: 0.5\nepisodes: 20\nverbose: yes\n", "a.yaml");
   EXPECT_DOUBLE_EQ(sample.alpha, 0.5);
   EXPECT_EQ(sample.episodes, 20);
@@ -46,7 +46,7 @@ TEST_F(ConfigTest, ReadsNestedAndDottedKeys) {
   EXPECT_DOUBLE_EQ(sample.alpha, 0.25);
 }
 
-TEST_F(ConfigTest, OverridesApplyAfterTheFile) {
+TEST_F(Config_Unit, OverridesApplyAfterTheFile) {
   config.load_string("episodes: 20\n", "a.yaml");
   config.set("episodes=30");
   config.set("env_kwargs.is_slippery=false");
@@ -54,7 +54,7 @@ TEST_F(ConfigTest, OverridesApplyAfterTheFile) {
   EXPECT_EQ(sample.env_kwargs.at("is_slippery"), "false");
 }
 
-TEST_F(ConfigTest, UnknownKeyNamesFileLineKeyAndSuggestion) {
+TEST_F(Config_Unit, UnknownKeyNamesFileLineKeyAndSuggestion) {
   const auto message =
       error_of([&] { config.load_string("episodes: 3\nagent:\n  alpah: 1\n", "run.yaml"); });
   EXPECT_NE(message.find("run.yaml:3"), std::string::npos) << message;
@@ -62,7 +62,7 @@ TEST_F(ConfigTest, UnknownKeyNamesFileLineKeyAndSuggestion) {
   EXPECT_NE(message.find("did you mean 'agent.alpha'"), std::string::npos) << message;
 }
 
-TEST_F(ConfigTest, BadValuesNameTheKey) {
+TEST_F(Config_Unit, BadValuesNameTheKey) {
   auto message = error_of([&] { config.load_string("episodes: ten\n", "run.yaml"); });
   EXPECT_NE(message.find("episodes"), std::string::npos) << message;
   EXPECT_NE(message.find("run.yaml:1"), std::string::npos) << message;
@@ -76,7 +76,7 @@ TEST_F(ConfigTest, BadValuesNameTheKey) {
   EXPECT_EQ(sample.episodes, 10) << "a failed load must not half-apply a bad value";
 }
 
-TEST_F(ConfigTest, MalformedYamlIsAnErrorWithALine) {
+TEST_F(Config_Unit, MalformedYamlIsAnErrorWithALine) {
   const auto message =
       error_of([&] { config.load_string("episodes: [1, 2\nverbose: true\n", "bad.yaml"); });
   EXPECT_NE(message.find("bad.yaml"), std::string::npos) << message;
@@ -84,7 +84,7 @@ TEST_F(ConfigTest, MalformedYamlIsAnErrorWithALine) {
   EXPECT_FALSE(error_of([&] { config.load_file("/nonexistent/run.yaml"); }).empty());
 }
 
-TEST_F(ConfigTest, YamlOutputReadsBackToTheSameValues) {
+TEST_F(Config_Unit, YamlOutputReadsBackToTheSameValues) {
   config.set("agent.alpha=0.75");
   config.set("episodes=99");
   config.set("env_kwargs.map_name=8x8");

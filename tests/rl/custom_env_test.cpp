@@ -31,7 +31,7 @@ class Corridor : public rl::DiscreteEnv {
   int position_ = 0;
 };
 
-TEST(CustomEnv, ReadmeExampleWorksAndPassesTheChecker) {
+TEST(CustomEnv_Unit, ReadmeExampleWorksAndPassesTheChecker) {
   rl::TimeLimit<int, int> env(std::make_unique<Corridor>(4), 50);
   EXPECT_EQ(env.reset(), 0);
   EXPECT_EQ(env.step(1).observation, 1);

@@ -15,13 +15,13 @@ CheckResult::Status status_of(const std::vector<CheckResult>& results, const std
   return CheckResult::Status::kFail;
 }
 
-TEST(EnvChecker, FrozenLakePasses) {
+TEST(EnvChecker_Unit, FrozenLakePasses) {
   const auto results = check_env([] { return make("FrozenLake-v1"); }, 0);
   EXPECT_TRUE(all_passed(results));
   EXPECT_EQ(status_of(results, "different seeds differ"), CheckResult::Status::kPass);
 }
 
-TEST(EnvChecker, DeterministicLakeOnlyWarnsThatSeedsChangeNothing) {
+TEST(EnvChecker_Unit, DeterministicLakeOnlyWarnsThatSeedsChangeNothing) {
   const auto results = check_env(
       [] {
         return make("FrozenLake-v1", {{"is_slippery", "false"}});
@@ -48,7 +48,7 @@ class BrokenEnv : public DiscreteEnv {
   Rng rng_{entropy_seed()};
 };
 
-TEST(EnvChecker, BrokenEnvFails) {
+TEST(EnvChecker_Unit, BrokenEnvFails) {
   const auto results = check_env([] { return std::make_unique<BrokenEnv>(); }, 0);
   EXPECT_FALSE(all_passed(results));
   EXPECT_EQ(status_of(results, "observations and rewards are valid"), CheckResult::Status::kFail);

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) { return testing::scratch_path("files_test", name); }
 
-TEST(AtomicWrite, ReplacesContentAndLeavesNoTemporary) {
+TEST(AtomicWrite_Unit, ReplacesContentAndLeavesNoTemporary) {
   const auto path = scratch("nested/out.txt");
   write_file_atomically(path, "first");
   write_file_atomically(path, "second");
@@ -25,7 +25,7 @@ TEST(AtomicWrite, ReplacesContentAndLeavesNoTemporary) {
   }
 }
 
-TEST(AtomicWrite, FailureNamesTheFileAndKeepsTheOldOne) {
+TEST(AtomicWrite_Unit, FailureNamesTheFileAndKeepsTheOldOne) {
   const auto path = scratch("keep.txt");
   write_file_atomically(path, "precious");
   const auto blocked = scratch("keep.txt") / "child.txt";  // a file cannot be a folder
@@ -39,7 +39,7 @@ TEST(AtomicWrite, FailureNamesTheFileAndKeepsTheOldOne) {
   }
 }
 
-TEST(CsvLog, WritesHeaderAndRows) {
+TEST(CsvLog_Unit, WritesHeaderAndRows) {
   const auto path = scratch("progress.csv");
   CsvLog log(path, {"episode", "return"});
   log.add_row({1, 0.5});
@@ -51,14 +51,14 @@ TEST(CsvLog, WritesHeaderAndRows) {
   EXPECT_THROW(log.column("loss"), std::invalid_argument);
 }
 
-TEST(Json, WrittenFileParsesBack) {
+TEST(Json_Unit, WrittenFileParsesBack) {
   const auto path = scratch("summary.json");
   write_json_file(path, {{"eval_mean_return", 1.5}, {"seed", 3}});
   const auto parsed = nlohmann::json::parse(read_text_file(path));
   EXPECT_EQ(parsed["seed"], 3);
 }
 
-TEST(Stats, MeanStdAndTrailingMean) {
+TEST(Stats_Unit, MeanStdAndTrailingMean) {
   const auto ms = mean_std({1, 2, 3, 4});
   EXPECT_DOUBLE_EQ(ms.mean, 2.5);
   EXPECT_DOUBLE_EQ(ms.std, std::sqrt(1.25));

@@ -5,7 +5,7 @@
 namespace rl {
 namespace {
 
-TEST(FlatParameters, ParametersAreViewsAndSnapshotsRestoreThem) {
+TEST(FlatParameters_Unit, ParametersAreViewsAndSnapshotsRestoreThem) {
   torch::manual_seed(1);
   torch::nn::Linear layer(3, 2);
   FlatParameters flat(*layer);

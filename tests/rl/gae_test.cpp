@@ -9,7 +9,7 @@ namespace {
 
 // One env, four steps: steps 0-1 end an episode by truncation at step 1, steps
 // 2-3 continue a new one that is terminated at step 3. gamma 0.9, lambda 0.5.
-TEST(Gae, HandComputedExampleWithATruncationAndATermination) {
+TEST(Gae_Unit, HandComputedExampleWithATruncationAndATermination) {
   const std::vector<float> rewards{1, 2, 3, 4};
   const std::vector<float> values{10, 20, 30, 40};
   // Step 1's next value is V(final observation) = 50, not the next episode's 30.
@@ -32,7 +32,7 @@ TEST(Gae, HandComputedExampleWithATruncationAndATermination) {
   for (int t = 0; t < 4; ++t) EXPECT_FLOAT_EQ(returns[t], advantages[t] + values[t]);
 }
 
-TEST(Gae, EnvsAreIndependentAndLambdaOneGivesDiscountedReturns) {
+TEST(Gae_Unit, EnvsAreIndependentAndLambdaOneGivesDiscountedReturns) {
   // Two envs step-major; env 1 never ends, so with lambda 1 its advantage plus
   // value is the discounted return bootstrapped from the last next value.
   const std::vector<float> rewards{1, 1, 1, 1, 1, 1};
@@ -50,7 +50,7 @@ TEST(Gae, EnvsAreIndependentAndLambdaOneGivesDiscountedReturns) {
   EXPECT_FLOAT_EQ(returns[0 + 1], 1 + 0.5f * (1 + 0.5f * (1 + 0.5f * 5)));
 }
 
-TEST(Gae, RejectsBadParameters) {
+TEST(Gae_Unit, RejectsBadParameters) {
   float x = 0;
   std::uint8_t f = 0;
   std::vector<float> out(1);

@@ -14,7 +14,7 @@ namespace {
 // a deterministic policy whose episodes we can replay one by one.
 int lean_policy(const float* obs) { return obs[2] + obs[3] > 0 ? 1 : 0; }
 
-TEST(EvaluateBatched, EachEnvPlaysOneWholeEpisodeFromItsSeed) {
+TEST(EvaluateBatched_Unit, EachEnvPlaysOneWholeEpisodeFromItsSeed) {
   for (const AutoReset mode : {AutoReset::kNextStep, AutoReset::kSameStep}) {
     auto vec = make_vector_env<int>("CartPole-v1", {}, 3, mode);
     const auto batched =
@@ -38,7 +38,7 @@ Evaluation returns_of(std::vector<double> returns) {
   return e;
 }
 
-TEST(GreedyChecks, DueOnlyAfterAGoodTrainingEpisodeAndAGap) {
+TEST(GreedyChecks_Unit, DueOnlyAfterAGoodTrainingEpisodeAndAGap) {
   GreedyChecks checks({/*episodes=*/5, /*solved_return=*/475, /*min_gap=*/1000});
   EXPECT_FALSE(checks.due(474, 100));
   EXPECT_TRUE(checks.due(475, 100));
@@ -48,7 +48,7 @@ TEST(GreedyChecks, DueOnlyAfterAGoodTrainingEpisodeAndAGap) {
   EXPECT_FALSE(GreedyChecks({0, 475, 0}).due(500, 100)) << "episodes = 0 turns checks off";
 }
 
-TEST(GreedyChecks, ATriggerMarginStartsChecksBelowTheBarButPassesOnlyAtIt) {
+TEST(GreedyChecks_Unit, ATriggerMarginStartsChecksBelowTheBarButPassesOnlyAtIt) {
   GreedyCheckConfig config{5, 475, 0};
   config.trigger_margin = 275;
   GreedyChecks checks(config);
@@ -60,7 +60,7 @@ TEST(GreedyChecks, ATriggerMarginStartsChecksBelowTheBarButPassesOnlyAtIt) {
   EXPECT_THROW(config.validate(), std::invalid_argument);
 }
 
-TEST(GreedyChecks, KeepsTheBestAndPassesOnlyWhenEveryEpisodeReachesTheBar) {
+TEST(GreedyChecks_Unit, KeepsTheBestAndPassesOnlyWhenEveryEpisodeReachesTheBar) {
   GreedyChecks checks({3, 475, 0});
   EXPECT_TRUE(checks.record(returns_of({400, 450, 500}), 10));
   EXPECT_FALSE(checks.record(returns_of({100, 100, 100}), 20)) << "worse than the best";
@@ -80,7 +80,7 @@ TEST(GreedyChecks, KeepsTheBestAndPassesOnlyWhenEveryEpisodeReachesTheBar) {
   EXPECT_THROW(checks.record(returns_of({}), 50), std::invalid_argument);
 }
 
-TEST(GreedyChecks, MeanCriterionPassesOnTheAverage) {
+TEST(GreedyChecks_Unit, MeanCriterionPassesOnTheAverage) {
   GreedyCheckConfig config{3, 200, 0};
   config.criterion = "mean";
   GreedyChecks checks(config);

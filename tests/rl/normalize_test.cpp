@@ -12,7 +12,7 @@
 namespace rl {
 namespace {
 
-TEST(RunningMeanStd, MatchesTheBatchStatisticsAndMergesInAnyOrder) {
+TEST(RunningMeanStd_Unit, MatchesTheBatchStatisticsAndMergesInAnyOrder) {
   RunningMeanStd one_by_one(2), merged(2);
   Rng rng(3);
   std::vector<std::array<float, 2>> samples;
@@ -47,7 +47,7 @@ TEST(RunningMeanStd, MatchesTheBatchStatisticsAndMergesInAnyOrder) {
   EXPECT_TRUE(again.fail());
 }
 
-TEST(NormalizeObservation, ObservationsComeOutStandardisedAndStatsAreShared) {
+TEST(NormalizeObservation_Unit, ObservationsComeOutStandardisedAndStatsAreShared) {
   auto stats = std::make_shared<NormalizerStats>(4);
   NormalizeObservation<int> a(make_env<Eigen::VectorXf, int>("CartPole-v1"), stats);
   NormalizeObservation<int> b(make_env<Eigen::VectorXf, int>("CartPole-v1"), stats);
@@ -82,7 +82,7 @@ TEST(NormalizeObservation, ObservationsComeOutStandardisedAndStatsAreShared) {
                std::invalid_argument);
 }
 
-TEST(NormalizeReward, DividesByTheStdOfTheDiscountedReturn) {
+TEST(NormalizeReward_Unit, DividesByTheStdOfTheDiscountedReturn) {
   // CartPole pays 1 per step: the discounted return runs 1, 1 + g, 1 + g + g^2, ...
   const double gamma = 0.5;
   auto scaler = std::make_shared<RewardScaler>(1, gamma);
@@ -100,7 +100,7 @@ TEST(NormalizeReward, DividesByTheStdOfTheDiscountedReturn) {
   }
 }
 
-TEST(RewardScaler, RestartsTheReturnAfterAnEpisodeAndRoundTrips) {
+TEST(RewardScaler_Unit, RestartsTheReturnAfterAnEpisodeAndRoundTrips) {
   RewardScaler scaler(2, 1.0);
   scaler.scale(0, 1.0, false);
   scaler.scale(0, 1.0, true);  // env 0's return was 2, then restarts

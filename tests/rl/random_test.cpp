@@ -7,13 +7,13 @@
 namespace rl {
 namespace {
 
-TEST(DeriveSeed, IsAFunctionOfSeedAndStream) {
+TEST(DeriveSeed_Unit, IsAFunctionOfSeedAndStream) {
   EXPECT_EQ(derive_seed(42, "env"), derive_seed(42, "env"));
   EXPECT_NE(derive_seed(42, "env"), derive_seed(42, "agent"));
   EXPECT_NE(derive_seed(42, "env"), derive_seed(43, "env"));
 }
 
-TEST(UniformInt, CoversRangeWithoutBias) {
+TEST(UniformInt_Unit, CoversRangeWithoutBias) {
   Rng rng(3);
   std::vector<int> counts(3, 0);
   for (int i = 0; i < 30000; ++i) {
@@ -26,7 +26,7 @@ TEST(UniformInt, CoversRangeWithoutBias) {
   EXPECT_THROW(uniform_int(rng, 0), std::invalid_argument);
 }
 
-TEST(Uniform01, StaysInHalfOpenInterval) {
+TEST(Uniform01_Unit, StaysInHalfOpenInterval) {
   Rng rng(4);
   double sum = 0;
   for (int i = 0; i < 100000; ++i) {
@@ -38,7 +38,7 @@ TEST(Uniform01, StaysInHalfOpenInterval) {
   EXPECT_NEAR(sum / 100000, 0.5, 0.005);
 }
 
-TEST(StandardNormal, HasUnitVariance) {
+TEST(StandardNormal_Unit, HasUnitVariance) {
   Rng rng(5);
   double sum = 0, squares = 0;
   const int n = 100000;

@@ -16,7 +16,7 @@ void add_numbered(ReplayBuffer& buffer, int k, bool terminated = false, bool tru
   buffer.add(obs, k % 3, float(k), next, terminated, truncated, 0.99f);
 }
 
-TEST(ReplayBuffer, OverwritesItsOldestRecord) {
+TEST(ReplayBuffer_Unit, OverwritesItsOldestRecord) {
   ReplayBuffer buffer(3, 2, 0);
   for (int k = 0; k < 5; ++k) add_numbered(buffer, k);
   EXPECT_EQ(buffer.size(), 3);
@@ -27,7 +27,7 @@ TEST(ReplayBuffer, OverwritesItsOldestRecord) {
   EXPECT_EQ(buffer.reward_at(2), 2.0f);
 }
 
-TEST(ReplayBuffer, SamplesOnlyStoredTransitionsWithMatchingFields) {
+TEST(ReplayBuffer_Unit, SamplesOnlyStoredTransitionsWithMatchingFields) {
   ReplayBuffer buffer(100, 2, 1);
   for (int k = 0; k < 10; ++k) add_numbered(buffer, k, /*terminated=*/k == 4, /*truncated=*/k == 7);
   const auto batch = buffer.sample(500);
@@ -49,7 +49,7 @@ TEST(ReplayBuffer, SamplesOnlyStoredTransitionsWithMatchingFields) {
   EXPECT_TRUE(buffer.truncated_at(7));
 }
 
-TEST(ReplayBuffer, SaveAndLoadRestoreContentsAndSampling) {
+TEST(ReplayBuffer_Unit, SaveAndLoadRestoreContentsAndSampling) {
   const auto path =
       std::filesystem::temp_directory_path() / ("rl_replay_" + std::to_string(::getpid()) + ".pt");
   ReplayBuffer a(8, 2, 5);
@@ -64,14 +64,14 @@ TEST(ReplayBuffer, SaveAndLoadRestoreContentsAndSampling) {
   EXPECT_THROW(wrong.load(path), std::runtime_error);
 }
 
-TEST(ReplayBuffer, RejectsBadUse) {
+TEST(ReplayBuffer_Unit, RejectsBadUse) {
   EXPECT_THROW(ReplayBuffer(0, 2, 0), std::invalid_argument);
   ReplayBuffer empty(4, 2, 0);
   EXPECT_THROW(empty.sample(1), std::logic_error);
 }
 
 // gamma 0.5, n 2: transition t leaves with r_t + 0.5 r_{t+1} and discount 0.25.
-TEST(NStep, DiscountedSumsAndEpisodeEnds) {
+TEST(NStep_Unit, DiscountedSumsAndEpisodeEnds) {
   NStepAccumulator acc(1, 2, 0.5, 1);
   std::vector<NStepTransition> out;
   std::vector<float> firsts, nexts;
@@ -110,7 +110,7 @@ TEST(NStep, DiscountedSumsAndEpisodeEnds) {
 namespace rl {
 namespace {
 
-TEST(PrioritizedReplay, SamplesInProportionToPriorityAndWeighsBack) {
+TEST(PrioritizedReplay_Unit, SamplesInProportionToPriorityAndWeighsBack) {
   ReplayBuffer buffer(4, 2, 3, PrioritizedReplay{true, /*alpha=*/1.0, /*epsilon=*/1e-9});
   for (int k = 0; k < 4; ++k) add_numbered(buffer, k);
   // Priorities 1, 1, 2, 4 (|TD error| + epsilon, alpha 1): probabilities 1/8, 1/8, 2/8, 4/8.
@@ -130,7 +130,7 @@ TEST(PrioritizedReplay, SamplesInProportionToPriorityAndWeighsBack) {
   }
 }
 
-TEST(PrioritizedReplay, NewTransitionsGetTheHighestPriority) {
+TEST(PrioritizedReplay_Unit, NewTransitionsGetTheHighestPriority) {
   ReplayBuffer buffer(8, 2, 4, PrioritizedReplay{true, 1.0, 1e-9});
   add_numbered(buffer, 0);
   buffer.update_priorities({0}, torch::tensor({5.0}));

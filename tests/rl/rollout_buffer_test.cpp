@@ -6,7 +6,7 @@
 namespace rl {
 namespace {
 
-TEST(RolloutBuffer, RecordsStepMajorAndComputesGaeOverIt) {
+TEST(RolloutBuffer_Unit, RecordsStepMajorAndComputesGaeOverIt) {
   // 2 steps of 2 envs; env 0 terminates at step 0, env 1 is cut by the time
   // limit at step 1 with a final value of 10. gamma 0.5, lambda 1.
   RolloutBuffer buffer(2, 2, 3, 0);
@@ -40,7 +40,7 @@ TEST(RolloutBuffer, RecordsStepMajorAndComputesGaeOverIt) {
   EXPECT_FLOAT_EQ(picked.advantages[0].item<float>(), 4.0f);
 }
 
-TEST(RolloutBuffer, ContinuousActionsAreRowsOfFloats) {
+TEST(RolloutBuffer_Unit, ContinuousActionsAreRowsOfFloats) {
   RolloutBuffer buffer(3, 2, 4, 2);
   EXPECT_EQ(buffer.all().actions.sizes(), (torch::IntArrayRef{6, 2}));
   EXPECT_EQ(buffer.all().actions.scalar_type(), torch::kFloat32);

@@ -7,7 +7,7 @@
 namespace rl {
 namespace {
 
-TEST(Schedule, ExponentialMatchesTheWorkshopsIterativeDecay) {
+TEST(Schedule_Unit, ExponentialMatchesTheWorkshopsIterativeDecay) {
   // The workshop: epsilon = max(0.01, epsilon * 0.995) after every step.
   const auto schedule = Schedule::exponential(1.0, 0.01, 0.995, "step");
   double iterative = 1.0;
@@ -20,12 +20,12 @@ TEST(Schedule, ExponentialMatchesTheWorkshopsIterativeDecay) {
   EXPECT_EQ(floor_step, 919);  // ceil(log(0.01) / log(0.995))
 }
 
-TEST(Schedule, UnitSelectsTheCounter) {
+TEST(Schedule_Unit, UnitSelectsTheCounter) {
   const auto per_episode = Schedule::exponential(1.0, 0.0, 0.5, "episode");
   EXPECT_DOUBLE_EQ(per_episode.value(/*steps=*/1000, /*episodes=*/2), 0.25);
 }
 
-TEST(Schedule, LinearReachesEndAndStays) {
+TEST(Schedule_Unit, LinearReachesEndAndStays) {
   const auto schedule = Schedule::linear(1.0, 0.1, 100, "episode");
   EXPECT_DOUBLE_EQ(schedule.value(0, 0), 1.0);
   EXPECT_DOUBLE_EQ(schedule.value(0, 50), 0.55);
@@ -33,7 +33,7 @@ TEST(Schedule, LinearReachesEndAndStays) {
   EXPECT_DOUBLE_EQ(schedule.value(0, 1000), 0.1);
 }
 
-TEST(Schedule, ValidateNamesTheBadField) {
+TEST(Schedule_Unit, ValidateNamesTheBadField) {
   Schedule schedule = Schedule::exponential(1.0, 0.1, -0.5, "step");
   try {
     schedule.validate("epsilon");
@@ -45,7 +45,7 @@ TEST(Schedule, ValidateNamesTheBadField) {
   EXPECT_THROW(schedule.validate("alpha"), std::invalid_argument);
 }
 
-TEST(Schedule, BindsToConfigKeys) {
+TEST(Schedule_Unit, BindsToConfigKeys) {
   Schedule schedule;
   Config config("test");
   bind_schedule(config, "epsilon", &schedule);

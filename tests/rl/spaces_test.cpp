@@ -9,7 +9,7 @@
 namespace rl {
 namespace {
 
-TEST(Discrete, ContainsExactlyItsRange) {
+TEST(Discrete_Unit, ContainsExactlyItsRange) {
   const Discrete space(4, /*start=*/2);
   EXPECT_FALSE(space.contains(1));
   EXPECT_TRUE(space.contains(2));
@@ -17,7 +17,7 @@ TEST(Discrete, ContainsExactlyItsRange) {
   EXPECT_FALSE(space.contains(6));
 }
 
-TEST(Discrete, SamplesEveryValueAboutEquallyOften) {
+TEST(Discrete_Unit, SamplesEveryValueAboutEquallyOften) {
   const Discrete space(4);
   Rng rng(1);
   std::vector<int> counts(4, 0);
@@ -29,12 +29,12 @@ TEST(Discrete, SamplesEveryValueAboutEquallyOften) {
   for (int c : counts) EXPECT_NEAR(c, 10000, 400);
 }
 
-TEST(Discrete, RejectsNonPositiveSize) {
+TEST(Discrete_Unit, RejectsNonPositiveSize) {
   EXPECT_THROW(Discrete(0), std::invalid_argument);
   EXPECT_THROW(Discrete(-3), std::invalid_argument);
 }
 
-TEST(Box, ContainsChecksSizeBoundsAndNan) {
+TEST(Box_Unit, ContainsChecksSizeBoundsAndNan) {
   const Box box(Eigen::Vector2f(-1, 0), Eigen::Vector2f(1, 2));
   EXPECT_TRUE(box.contains(Eigen::Vector2f(0, 2)));
   EXPECT_FALSE(box.contains(Eigen::Vector2f(0, 2.01f)));
@@ -42,7 +42,7 @@ TEST(Box, ContainsChecksSizeBoundsAndNan) {
   EXPECT_FALSE(box.contains(Eigen::Vector2f(std::nanf(""), 1)));
 }
 
-TEST(Box, SamplesStayInsideBoundedAndHalfBoundedDimensions) {
+TEST(Box_Unit, SamplesStayInsideBoundedAndHalfBoundedDimensions) {
   const float inf = std::numeric_limits<float>::infinity();
   const Box box(Eigen::Vector3f(-1, 0, -inf), Eigen::Vector3f(1, inf, inf));
   Rng rng(2);
@@ -56,12 +56,12 @@ TEST(Box, SamplesStayInsideBoundedAndHalfBoundedDimensions) {
   EXPECT_NEAR(mean_bounded, 0.0, 0.05);
 }
 
-TEST(Box, RejectsInvertedOrMismatchedBounds) {
+TEST(Box_Unit, RejectsInvertedOrMismatchedBounds) {
   EXPECT_THROW(Box(Eigen::Vector2f(1, 0), Eigen::Vector2f(0, 1)), std::invalid_argument);
   EXPECT_THROW(Box(Eigen::Vector2f(0, 0), Eigen::Vector3f(1, 1, 1)), std::invalid_argument);
 }
 
-TEST(Spaces, DescribeAndJson) {
+TEST(Spaces_Unit, DescribeAndJson) {
   EXPECT_EQ(describe(Space(Discrete(16))), "Discrete(16)");
   const auto json = to_json(Space(Box(2, -1.0f, std::numeric_limits<float>::infinity())));
   EXPECT_EQ(json["type"], "Box");

@@ -5,7 +5,7 @@
 namespace rl {
 namespace {
 
-TEST(Stats, MovingMeanAveragesTheLastWindowAtEachIndex) {
+TEST(Stats_Unit, MovingMeanAveragesTheLastWindowAtEachIndex) {
   const std::vector<double> values{1, 2, 3, 4, 10};
   const std::vector<double> expected{1, 1.5, 2, 3, 17.0 / 3};
   const auto moving = moving_mean(values, 3);

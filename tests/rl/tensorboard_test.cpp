@@ -9,12 +9,12 @@
 namespace rl {
 namespace {
 
-TEST(Crc32c, KnownVectors) {
+TEST(Crc32c_Unit, KnownVectors) {
   EXPECT_EQ(crc32c("123456789"), 0xE3069283u);
   EXPECT_EQ(crc32c(""), 0u);
 }
 
-TEST(TensorBoard, ScalarsReadBackWithTheirTagsAndSteps) {
+TEST(TensorBoard_Unit, ScalarsReadBackWithTheirTagsAndSteps) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("rl_tb_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);

@@ -16,7 +16,7 @@ VectorEnv<int> two_carts(AutoReset mode) {
   return vec;
 }
 
-TEST(VectorEnv, ObservationsAreOneContiguousBuffer) {
+TEST(VectorEnv_Unit, ObservationsAreOneContiguousBuffer) {
   auto vec = make_vector_env<int>("CartPole-v1", {}, 3, AutoReset::kSameStep);
   const auto& obs = vec.reset(4);
   EXPECT_EQ(obs.rows(), 3);
@@ -28,7 +28,7 @@ TEST(VectorEnv, ObservationsAreOneContiguousBuffer) {
   for (int j = 0; j < 4; ++j) EXPECT_EQ(obs(2, j), first[j]);
 }
 
-TEST(VectorEnv, NextStepAutoresetReturnsTheFinalObservationThenResets) {
+TEST(VectorEnv_Unit, NextStepAutoresetReturnsTheFinalObservationThenResets) {
   auto vec = two_carts(AutoReset::kNextStep);
   vec.step({1, 1});
   EXPECT_TRUE(vec.terminated(0));
@@ -43,7 +43,7 @@ TEST(VectorEnv, NextStepAutoresetReturnsTheFinalObservationThenResets) {
   EXPECT_EQ(vec.total_steps(), steps_before + 1) << "the reset step is not an env step";
 }
 
-TEST(VectorEnv, SameStepAutoresetKeepsTheFinalObservation) {
+TEST(VectorEnv_Unit, SameStepAutoresetKeepsTheFinalObservation) {
   auto vec = two_carts(AutoReset::kSameStep);
   vec.step({1, 1});
   EXPECT_TRUE(vec.terminated(0));
@@ -53,7 +53,7 @@ TEST(VectorEnv, SameStepAutoresetKeepsTheFinalObservation) {
   EXPECT_EQ(vec.rewards()[0], 1.0f);
 }
 
-TEST(VectorEnv, TruncationIsReportedApartFromTermination) {
+TEST(VectorEnv_Unit, TruncationIsReportedApartFromTermination) {
   auto vec =
       make_vector_env<int>("CartPole-v1", {{"max_episode_steps", "3"}}, 2, AutoReset::kSameStep);
   vec.reset(0);
@@ -64,7 +64,7 @@ TEST(VectorEnv, TruncationIsReportedApartFromTermination) {
   EXPECT_EQ(vec.finished_episodes()[0].episode_return, 3.0);
 }
 
-TEST(VectorEnv, WrongActionCountIsAnError) {
+TEST(VectorEnv_Unit, WrongActionCountIsAnError) {
   auto vec = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
   vec.reset(0);
   EXPECT_THROW(vec.step({0}), std::invalid_argument);

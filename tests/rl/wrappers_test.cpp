@@ -14,7 +14,7 @@ std::unique_ptr<DiscreteEnv> deterministic_lake() {
   return std::make_unique<FrozenLake>(params);
 }
 
-TEST(TimeLimit, TruncatesWithoutTerminating) {
+TEST(TimeLimit_Unit, TruncatesWithoutTerminating) {
   TimeLimit<int, int> env(deterministic_lake(), 3);
   env.reset(0);
   // Walking Left from the start bumps into the wall forever.
@@ -29,7 +29,7 @@ TEST(TimeLimit, TruncatesWithoutTerminating) {
   EXPECT_FALSE(env.step(FrozenLake::kLeft).done());
 }
 
-TEST(TimeLimit, TerminationBeforeTheLimitIsNotTruncation) {
+TEST(TimeLimit_Unit, TerminationBeforeTheLimitIsNotTruncation) {
   TimeLimit<int, int> env(deterministic_lake(), 100);
   env.reset(0);
   const auto step = env.step(FrozenLake::kDown);  // 0 -> 4
@@ -39,7 +39,7 @@ TEST(TimeLimit, TerminationBeforeTheLimitIsNotTruncation) {
   EXPECT_FALSE(into_hole.truncated);
 }
 
-TEST(TimeLimit, RejectsNonPositiveLimitAndForwardsState) {
+TEST(TimeLimit_Unit, RejectsNonPositiveLimitAndForwardsState) {
   EXPECT_THROW((TimeLimit<int, int>(deterministic_lake(), 0)), std::invalid_argument);
   TimeLimit<int, int> env(deterministic_lake(), 10);
   EXPECT_EQ(env.max_episode_steps(), 10);
@@ -50,7 +50,7 @@ TEST(TimeLimit, RejectsNonPositiveLimitAndForwardsState) {
   EXPECT_NE(dynamic_cast<const FrozenLake*>(&env.unwrapped()), nullptr);
 }
 
-TEST(EpisodeStatistics, RecordsReturnsAndLengths) {
+TEST(EpisodeStatistics_Unit, RecordsReturnsAndLengths) {
   EpisodeStatistics<int, int> env(std::make_unique<TimeLimit<int, int>>(deterministic_lake(), 100),
                                   2);
   for (int episode = 0; episode < 3; ++episode) {
@@ -65,7 +65,7 @@ TEST(EpisodeStatistics, RecordsReturnsAndLengths) {
   EXPECT_EQ(env.recent().size(), 2u) << "the window keeps only the last two";
 }
 
-TEST(Wrapper, RejectsNull) {
+TEST(Wrapper_Unit, RejectsNull) {
   EXPECT_THROW((TimeLimit<int, int>(nullptr, 5)), std::invalid_argument);
 }
 

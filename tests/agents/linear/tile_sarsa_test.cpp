@@ -14,7 +14,7 @@
 namespace rl {
 namespace {
 
-TEST(TileCoder, OneCellPerTilingAndNeighboursShareSome) {
+TEST(TileCoder_Unit, OneCellPerTilingAndNeighboursShareSome) {
   TileCoder coder(Eigen::Vector2d(-1.2, -0.07), Eigen::Vector2d(0.6, 0.07), 8, 8);
   EXPECT_EQ(coder.features(), 8 * 9 * 9);
   std::int64_t a[8], b[8], far[8];
@@ -43,7 +43,7 @@ TEST(TileCoder, OneCellPerTilingAndNeighboursShareSome) {
                std::invalid_argument);
 }
 
-TEST(TileSarsa, OneTerminalStepMovesTheActiveWeightsByAlphaDelta) {
+TEST(TileSarsa_Unit, OneTerminalStepMovesTheActiveWeightsByAlphaDelta) {
   // A one-step episode from just below the goal: reward -1,
   // terminal, so delta = -1 - 0 and each of the 8 active weights of the taken
   // action moves by (0.5 / 8) * -1; Q of that action becomes -0.5.
@@ -72,7 +72,7 @@ TEST(TileSarsa, OneTerminalStepMovesTheActiveWeightsByAlphaDelta) {
   EXPECT_EQ((q.array() == 0).count(), 2) << "the other actions are untouched";
 }
 
-TEST(TileSarsa, ATimeOutIsAFailureOnlyWithATimeoutPenalty) {
+TEST(TileSarsa_Unit, ATimeOutIsAFailureOnlyWithATimeoutPenalty) {
   // One step that the time limit cuts: without a penalty it bootstraps from
   // the next state (all zeros here), so Q moves by alpha * -1; with a penalty
   // of 9 it is terminal and costs 10.
@@ -96,7 +96,7 @@ TEST(TileSarsa, ATimeOutIsAFailureOnlyWithATimeoutPenalty) {
   }
 }
 
-TEST(TileSarsa, SavesAndLoadsItsWeightsAndRejectsAnotherTiling) {
+TEST(TileSarsa_Unit, SavesAndLoadsItsWeightsAndRejectsAnotherTiling) {
   auto env = make_env<Eigen::VectorXf, int>("MountainCar-v0");
   TileSarsaConfig config;
   TileSarsa agent(make_tile_coder(config, env->observation_space()), 3, config, 1);
@@ -113,7 +113,7 @@ TEST(TileSarsa, SavesAndLoadsItsWeightsAndRejectsAnotherTiling) {
   EXPECT_THROW(different.load(path), std::runtime_error);
 }
 
-TEST(TileSarsaLearning, SolvesMountainCarWithAFixedSeed) {
+TEST(TileSarsa_Learning, SolvesMountainCarWithAFixedSeed) {
   // The textbook settings, 600 episodes (about 0.1 s): the greedy policy
   // averages better than Gymnasium's -110 over 100 fresh episodes, with
   // replacing traces and with true online Sarsa(lambda)'s dutch traces.

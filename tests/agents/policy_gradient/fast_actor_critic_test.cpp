@@ -71,9 +71,9 @@ struct Case {
   bool normalize_advantage;
 };
 
-class ClosedFormPpoGradient : public ::testing::TestWithParam<Case> {};
+class ClosedFormPpoGradient_Unit : public ::testing::TestWithParam<Case> {};
 
-TEST_P(ClosedFormPpoGradient, EqualsAutograd) {
+TEST_P(ClosedFormPpoGradient_Unit, EqualsAutograd) {
   const Case& c = GetParam();
   PpoConfig config;
   config.hidden = {16, 8};
@@ -100,14 +100,14 @@ TEST_P(ClosedFormPpoGradient, EqualsAutograd) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Heads, ClosedFormPpoGradient,
+    Heads, ClosedFormPpoGradient_Unit,
     ::testing::Values(Case{"DiscreteTanhClipped", false, "tanh", 0.2, 0.1, 0.01, true},
                       Case{"DiscreteReluUnclipped", false, "relu", 0.0, 0.0, 0.0, false},
                       Case{"GaussianTanhClipped", true, "tanh", 0.2, 0.1, 0.01, true},
                       Case{"GaussianReluEntropy", true, "relu", 0.3, 0.0, 0.05, false}),
     [](const auto& test) { return std::string(test.param.name); });
 
-TEST(ClosedFormA2cGradient, EqualsAutograd) {
+TEST(ClosedFormA2cGradient_Unit, EqualsAutograd) {
   for (bool continuous : {false, true}) {
     PpoConfig config = a2c_config();
     config.hidden = {16, 8};
@@ -135,7 +135,7 @@ class PpoWithValuePenalty : public Ppo {
   }
 };
 
-TEST(Ppo, AnOverriddenLossIsTrainedThroughAutograd) {
+TEST(Ppo_Unit, AnOverriddenLossIsTrainedThroughAutograd) {
   PpoConfig config;
   config.n_steps = 16;
   config.batch_size = 32;

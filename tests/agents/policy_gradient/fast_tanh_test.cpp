@@ -38,16 +38,16 @@ void expect_close_to_tanh(void (*tanh_fn)(float*, std::int64_t), double abs_tol,
   EXPECT_LE(worst_rel, rel_tol);
 }
 
-TEST(FastTanh, AvxPathIsWithinAFewUlpOfTanh) {
+TEST(FastTanh_Unit, AvxPathIsWithinAFewUlpOfTanh) {
   if (!detail::has_avx2_fma()) GTEST_SKIP() << "this CPU has no AVX2/FMA";
   expect_close_to_tanh(detail::tanh_avx2, 2e-7, 1e-6);
 }
 
-TEST(FastTanh, PortablePathIsWithinAFewUlpOfTanh) {
+TEST(FastTanh_Unit, PortablePathIsWithinAFewUlpOfTanh) {
   expect_close_to_tanh(detail::tanh_portable, 5e-7, 1e-6);
 }
 
-TEST(FastTanh, HandlesEveryLength) {
+TEST(FastTanh_Unit, HandlesEveryLength) {
   for (int n = 0; n < 20; ++n) {
     std::vector<float> y(static_cast<std::size_t>(n), 0.5f);
     tanh_in_place(y.data(), n);

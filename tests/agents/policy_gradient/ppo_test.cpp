@@ -24,7 +24,7 @@ class InspectablePpo : public Ppo {
   using Ppo::Ppo;
 };
 
-TEST(Ppo, ClippedSurrogateOnAHandMadeBatch) {
+TEST(Ppo_Unit, ClippedSurrogateOnAHandMadeBatch) {
   PpoConfig config;
   config.clip_range = 0.2;
   config.vf_coef = 0.0;
@@ -56,7 +56,7 @@ TEST(Ppo, ClippedSurrogateOnAHandMadeBatch) {
               1e-5);
 }
 
-TEST(A2c, LossIsTheAdvantageWeightedLogLikelihoodPlusTheValueError) {
+TEST(A2c_Unit, LossIsTheAdvantageWeightedLogLikelihoodPlusTheValueError) {
   PpoConfig config = a2c_config();
   config.vf_coef = 0.5;
   config.ent_coef = 0.1;
@@ -77,7 +77,7 @@ TEST(A2c, LossIsTheAdvantageWeightedLogLikelihoodPlusTheValueError) {
   EXPECT_NEAR(agent.compute_loss(batch, stats).item<double>(), expected, 1e-5);
 }
 
-TEST(A2c, RejectsPpoOnlySettings) {
+TEST(A2c_Unit, RejectsPpoOnlySettings) {
   for (auto change : std::vector<void (*)(PpoConfig&)>{
            [](PpoConfig& c) { c.n_epochs = 4; }, [](PpoConfig& c) { c.clip_range = 0.2; },
            [](PpoConfig& c) { c.clip_range_vf = 0.2; }, [](PpoConfig& c) { c.target_kl = 0.01; }}) {
@@ -87,13 +87,13 @@ TEST(A2c, RejectsPpoOnlySettings) {
   }
 }
 
-TEST(Ppo, RejectsAVectorEnvThatResetsOnTheNextStep) {
+TEST(Ppo_Unit, RejectsAVectorEnvThatResetsOnTheNextStep) {
   auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kNextStep);
   Ppo agent(4, env.single_action_space(), PpoConfig{}, 0);
   EXPECT_THROW(agent.begin(env, 0), std::invalid_argument);
 }
 
-TEST(Ppo, ACheckpointContinuesExactly) {
+TEST(Ppo_Unit, ACheckpointContinuesExactly) {
   PpoConfig config;
   config.n_steps = 16;
   config.batch_size = 32;
@@ -118,9 +118,9 @@ TEST(Ppo, ACheckpointContinuesExactly) {
   EXPECT_TRUE(torch::equal(copy.parameters_snapshot(), agent.parameters_snapshot()));
 }
 
-class PolicyExport : public ::testing::TestWithParam<bool> {};
+class PolicyExport_Unit : public ::testing::TestWithParam<bool> {};
 
-TEST_P(PolicyExport, ReloadedPolicyActsLikeTheLiveNetwork) {
+TEST_P(PolicyExport_Unit, ReloadedPolicyActsLikeTheLiveNetwork) {
   const bool continuous = GetParam();
   const Space space =
       continuous ? Space(Box(Eigen::VectorXf::Constant(2, -1.f), Eigen::VectorXf::Constant(2, 1.f)))
@@ -161,7 +161,7 @@ TEST_P(PolicyExport, ReloadedPolicyActsLikeTheLiveNetwork) {
                std::invalid_argument);
 }
 
-TEST_P(PolicyExport, PythonLoadsThePolicyAndAgrees) {
+TEST_P(PolicyExport_Unit, PythonLoadsThePolicyAndAgrees) {
   const bool continuous = GetParam();
   const Space space = continuous ? Space(Box(2, -1.f, 1.f)) : Space(Discrete(3));
   PpoConfig config;
@@ -188,7 +188,7 @@ TEST_P(PolicyExport, PythonLoadsThePolicyAndAgrees) {
     }
   }
 }
-INSTANTIATE_TEST_SUITE_P(DiscreteAndContinuous, PolicyExport, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(DiscreteAndContinuous, PolicyExport_Unit, ::testing::Bool());
 
 // Trains with `config` for its total_steps and returns the deterministic
 // policy's mean return over `episodes` evaluation episodes.
@@ -205,7 +205,7 @@ double train_and_evaluate(const std::string& id, const Kwargs& kwargs, const Ppo
   return testing::deterministic_mean_return<Act>(agent, id, kwargs, episodes);
 }
 
-TEST(PpoLearning, SolvesCartPoleWithAFixedSeed) {
+TEST(Ppo_Learning, SolvesCartPoleWithAFixedSeed) {
   // The RL Zoo's CartPole settings and its 100k steps (2.5 s here): the end of
   // a shorter run, with the learning rate annealed only part way, is a matter
   // of luck.
@@ -221,7 +221,7 @@ TEST(PpoLearning, SolvesCartPoleWithAFixedSeed) {
   EXPECT_GE(train_and_evaluate<int>("CartPole-v1", {}, config, 8, 1, 10), 475.0);
 }
 
-TEST(A2cLearning, SolvesCartPoleWithAFixedSeed) {
+TEST(A2c_Learning, SolvesCartPoleWithAFixedSeed) {
   // SB3's A2C defaults with 8 envs. A2C finds a solving policy and can lose it
   // again, so, like the apps' greedy checks, the deterministic policy is tried
   // whenever the last 10 training episodes average 475, until one passes.
@@ -241,7 +241,7 @@ TEST(A2cLearning, SolvesCartPoleWithAFixedSeed) {
   EXPECT_GE(best, 475.0) << "after " << agent.env_steps() << " env steps";
 }
 
-TEST(PpoLearning, ContinuousLunarLanderImprovesOnARandomStart) {
+TEST(Ppo_Learning, ContinuousLunarLanderImprovesOnARandomStart) {
   // Untrained, the Gaussian mean is near 0: main engine at half throttle or off,
   // side engines off; it crashes at about -230 on these seeds. 160k steps must
   // do clearly better (-150 to +130 on seeds 0-5, -33 on this one; solving

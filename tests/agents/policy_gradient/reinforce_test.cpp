@@ -34,7 +34,7 @@ std::vector<float> values(const torch::Tensor& t) {
   return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
 }
 
-TEST(Reinforce, ReturnsFromEachStepOrOfTheWholeEpisode) {
+TEST(Reinforce_Unit, ReturnsFromEachStepOrOfTheWholeEpisode) {
   ReinforceConfig config;
   config.gamma = 0.5;
   InspectableReinforce to_go(4, Discrete(2), config, 0);
@@ -52,7 +52,7 @@ TEST(Reinforce, ReturnsFromEachStepOrOfTheWholeEpisode) {
   EXPECT_EQ(values(whole.batch().returns), (std::vector<float>{2.75f, 2.75f, 2.75f, 10.0f}));
 }
 
-TEST(Reinforce, ATruncatedEpisodeEndsWithTheValueOfItsFinalObservation) {
+TEST(Reinforce_Unit, ATruncatedEpisodeEndsWithTheValueOfItsFinalObservation) {
   ReinforceConfig config;
   config.gamma = 0.5;
   InspectableReinforce agent(4, Discrete(2), config, 0);
@@ -61,7 +61,7 @@ TEST(Reinforce, ATruncatedEpisodeEndsWithTheValueOfItsFinalObservation) {
   EXPECT_EQ(values(agent.batch().returns), (std::vector<float>{3.25f, 4.5f, 5.0f}));
 }
 
-TEST(Reinforce, SumLossIsMinusTheReturnWeightedLogLikelihoodPerEpisode) {
+TEST(Reinforce_Unit, SumLossIsMinusTheReturnWeightedLogLikelihoodPerEpisode) {
   ReinforceConfig config;
   config.normalize = false;
   config.gamma = 1.0;
@@ -77,7 +77,7 @@ TEST(Reinforce, SumLossIsMinusTheReturnWeightedLogLikelihoodPerEpisode) {
   EXPECT_EQ(stats.value_loss, 0.0) << "no critic without a baseline";
 }
 
-TEST(Reinforce, CollectPlaysOneWholeEpisodePerEnv) {
+TEST(Reinforce_Unit, CollectPlaysOneWholeEpisodePerEnv) {
   auto env = make_vector_env<int>("CartPole-v1", {}, 3, AutoReset::kSameStep);
   InspectableReinforce agent(4, env.single_action_space(), ReinforceConfig{}, 5);
   agent.begin(env, 5);
@@ -96,7 +96,7 @@ TEST(Reinforce, CollectPlaysOneWholeEpisodePerEnv) {
   EXPECT_EQ(agent.updates(), 1);
 }
 
-TEST(Reinforce, RejectsBadSettings) {
+TEST(Reinforce_Unit, RejectsBadSettings) {
   auto make = [](void (*change)(ReinforceConfig&)) {
     ReinforceConfig config;
     change(config);
@@ -108,7 +108,7 @@ TEST(Reinforce, RejectsBadSettings) {
   EXPECT_THROW(make([](ReinforceConfig& c) { c.hidden.clear(); }), std::invalid_argument);
 }
 
-TEST(ReinforceLearning, BalancesCartPoleWithAFixedSeed) {
+TEST(Reinforce_Learning, BalancesCartPoleWithAFixedSeed) {
   // With a value baseline, 4 episodes per update; stops at a training mean of
   // 450 over 20 episodes, or after 1,600 episodes.
   ReinforceConfig config;

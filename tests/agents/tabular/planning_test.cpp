@@ -22,7 +22,7 @@ TabularModel coin_chain() {
   return model;
 }
 
-TEST(Planning, HandComputedChain) {
+TEST(Planning_Unit, HandComputedChain) {
   const auto model = coin_chain();
   EXPECT_NEAR(finite_horizon_optimum(model, 3), 1 - 0.125, 1e-12);
   EXPECT_NEAR(horizon_return(model, one_hot_policy({1, 0}, 2), 3), 0.875, 1e-12);
@@ -38,7 +38,7 @@ TEST(Planning, HandComputedChain) {
   EXPECT_NEAR(vi.values[0], 0.5 / 0.55, 1e-9);
 }
 
-TEST(Planning, DeterministicLakeIsSolvedByTheShortestPath) {
+TEST(Planning_Unit, DeterministicLakeIsSolvedByTheShortestPath) {
   auto env = make("FrozenLake-v1", {{"is_slippery", "false"}});
   const auto vi = value_iteration(*env->model(), {/*gamma=*/1.0});
   // With gamma = 1 every path to G ties; the tie rule must still walk to G, and
@@ -47,7 +47,7 @@ TEST(Planning, DeterministicLakeIsSolvedByTheShortestPath) {
   EXPECT_NEAR(horizon_return(*env->model(), one_hot_policy(vi.policy, 4), 5), 0.0, 1e-12);
 }
 
-TEST(Planning, SlipperyReferencesMatchGymnasiumsComments) {
+TEST(Planning_Reference, SlipperyReferencesMatchGymnasiumsComments) {
   // Gymnasium's comments put the optimum at about 0.74 (4x4, 100 steps) and 0.91
   // (8x8, 200 steps).
   auto small = make("FrozenLake-v1");
@@ -62,7 +62,7 @@ TEST(Planning, SlipperyReferencesMatchGymnasiumsComments) {
             horizon_return(*big->model(), one_hot_policy(gamma1.policy, 4), 200));
 }
 
-TEST(Planning, GreedyPolicySplitsExactTies) {
+TEST(Planning_Unit, GreedyPolicySplitsExactTies) {
   Eigen::MatrixXd q(2, 3);
   q << 1, 1, 0, 0, 2, 1;
   const auto random_ties = greedy_policy(q, true);

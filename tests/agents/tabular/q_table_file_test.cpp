@@ -25,14 +25,14 @@ std::string load_error(const std::string& content) {
   return "";
 }
 
-TEST(QTableFile, RoundTripsBitForBit) {
+TEST(QTableFile_Unit, RoundTripsBitForBit) {
   Eigen::MatrixXd q(3, 2);
   q << 0.1, 1.0 / 3.0, -2.5e-17, 7, 0, 1e300;
   save_q_table(scratch("q.csv"), q);
   EXPECT_EQ(load_q_table(scratch("q.csv")), q);
 }
 
-TEST(QTableFile, MalformedFilesNameTheLine) {
+TEST(QTableFile_Unit, MalformedFilesNameTheLine) {
   EXPECT_NE(load_error("").find("empty"), std::string::npos);
   EXPECT_NE(load_error("s,q0\n0,1\n").find(":1:"), std::string::npos);
   EXPECT_NE(load_error("state,q0,q1\n0,1,2\n1,3\n").find(":3:"), std::string::npos);

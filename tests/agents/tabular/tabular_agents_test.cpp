@@ -30,17 +30,17 @@ TabularConfig tuned_deterministic() {
   return config;
 }
 
-class EveryAgent : public ::testing::TestWithParam<std::string> {};
+class EveryAgent_Learning : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(EveryAgent, SolvesTheDeterministicLake) {
+TEST_P(EveryAgent_Learning, SolvesTheDeterministicLake) {
   auto env = make_env<int, int>("FrozenLake-v1", {{"is_slippery", "false"}});
   auto agent = make_tabular_agent(GetParam(), 16, 4, tuned_deterministic(), /*seed=*/3);
   EXPECT_EQ(train_and_evaluate(*agent, *env, 1000, 3), 1.0) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(Tabular, EveryAgent, ::testing::ValuesIn(tabular_algorithms()));
+INSTANTIATE_TEST_SUITE_P(Tabular, EveryAgent_Learning, ::testing::ValuesIn(tabular_algorithms()));
 
-TEST(QLearning, WorkshopSettingsNeverReachTheGoal) {
+TEST(QLearning_Reference, WorkshopSettingsNeverReachTheGoal) {
   // The workshop: epsilon x0.995 per step reaches its floor after 919 steps, before
   // any reward, and numpy's argmax of an all-zero row always picks Left.
   TabularConfig workshop;
@@ -52,7 +52,7 @@ TEST(QLearning, WorkshopSettingsNeverReachTheGoal) {
   EXPECT_DOUBLE_EQ(agent.epsilon(), 0.01);
 }
 
-TEST(QLearning, RandomTieBreakingAloneFixesTheWorkshopSettings) {
+TEST(QLearning_Learning, RandomTieBreakingAloneFixesTheWorkshopSettings) {
   TabularConfig workshop;
   workshop.tie_break = "random";
   auto env = make_env<int, int>("FrozenLake-v1", {{"is_slippery", "false"}});
@@ -60,7 +60,7 @@ TEST(QLearning, RandomTieBreakingAloneFixesTheWorkshopSettings) {
   EXPECT_EQ(train_and_evaluate(agent, *env, 2000, 0), 1.0);
 }
 
-TEST(QLearning, TunedSlipperyPolicyMatchesValueIteration) {
+TEST(QLearning_Learning, TunedSlipperyPolicyMatchesValueIteration) {
   // The shipped slippery_4x4 settings, on a shorter budget.
   TabularConfig config;
   const int episodes = 30000;
@@ -78,7 +78,7 @@ TEST(QLearning, TunedSlipperyPolicyMatchesValueIteration) {
   EXPECT_GT(learned, reference - 0.02) << "reference " << reference;
 }
 
-TEST(TabularAgent, TruncationBootstrapsTerminationDoesNot) {
+TEST(TabularAgent_Unit, TruncationBootstrapsTerminationDoesNot) {
   TabularConfig config;
   config.alpha = Schedule::constant(1.0);
   config.gamma = 0.5;
@@ -92,7 +92,7 @@ TEST(TabularAgent, TruncationBootstrapsTerminationDoesNot) {
   EXPECT_DOUBLE_EQ(agent.q_table()(0, 0), 1.0);
 }
 
-TEST(TabularAgent, TargetsOfSarsaAndExpectedSarsa) {
+TEST(TabularAgent_Unit, TargetsOfSarsaAndExpectedSarsa) {
   TabularConfig config;
   config.alpha = Schedule::constant(1.0);
   config.gamma = 1.0;
@@ -131,13 +131,13 @@ class BoltzmannQLearning : public QLearning {
   double temperature_;
 };
 
-TEST(TabularAgent, SubclassOverridesExploration) {
+TEST(TabularAgent_Learning, SubclassOverridesExploration) {
   auto env = make_env<int, int>("FrozenLake-v1", {{"is_slippery", "false"}});
   BoltzmannQLearning agent(16, 4, tuned_deterministic(), 5, /*temperature=*/0.05);
   EXPECT_EQ(train_and_evaluate(agent, *env, 1500, 5), 1.0);
 }
 
-TEST(TabularAgent, ConfigValidationNamesTheField) {
+TEST(TabularAgent_Unit, ConfigValidationNamesTheField) {
   TabularConfig config;
   config.gamma = 1.5;
   EXPECT_THROW(QLearning(16, 4, config, 0), std::invalid_argument);

@@ -29,9 +29,9 @@ torch::Tensor fixed_batch() {
   return torch::randn({32, 4}) * 0.5;
 }
 
-class Export : public ::testing::TestWithParam<bool> {};
+class Export_Unit : public ::testing::TestWithParam<bool> {};
 
-TEST_P(Export, ReloadedPolicyMatchesTheLiveNetwork) {
+TEST_P(Export_Unit, ReloadedPolicyMatchesTheLiveNetwork) {
   torch::manual_seed(7);
   QNetwork network(QNetworkOptions{4, 2, {16, 8}, /*dueling=*/GetParam()});
   const auto path = scratch(GetParam() ? "dueling.pt" : "plain.pt");
@@ -50,9 +50,9 @@ TEST_P(Export, ReloadedPolicyMatchesTheLiveNetwork) {
   EXPECT_EQ(loaded.forward({obs[0]}).toTensor().size(0), 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(PlainAndDueling, Export, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(PlainAndDueling, Export_Unit, ::testing::Bool());
 
-TEST(Export, PythonLoadsThePolicyAndAgrees) {
+TEST(Export_Unit, PythonLoadsThePolicyAndAgrees) {
   torch::manual_seed(11);
   QNetwork network(QNetworkOptions{4, 2, {32, 32}, false});
   const auto policy = scratch("python.pt");
@@ -68,7 +68,7 @@ TEST(Export, PythonLoadsThePolicyAndAgrees) {
     EXPECT_EQ(python_actions[i], cpp_actions[i].item<long>()) << "row " << i;
 }
 
-TEST(TorchScriptPolicy, BadFilesAreClearErrors) {
+TEST(TorchScriptPolicy_Unit, BadFilesAreClearErrors) {
   auto message_of = [](const fs::path& path, int obs, int actions) {
     try {
       TorchScriptPolicy policy(path, obs, actions);
@@ -126,7 +126,7 @@ double evaluate_greedy(Dqn& agent, int episodes) {
   return mean_std(result.returns).mean;
 }
 
-TEST(Dqn, LearnsCartPoleInAShortRun) {
+TEST(Dqn_Learning, LearnsCartPoleInAShortRun) {
   torch::set_num_threads(1);
   Dqn agent(4, 2, short_config(), /*seed=*/1);
   const double training = train(agent, 1, 20000);
@@ -153,7 +153,7 @@ class BoltzmannDqn : public Dqn {
   long calls = 0;
 };
 
-TEST(Dqn, SubclassReplacesExploration) {
+TEST(Dqn_Learning, SubclassReplacesExploration) {
   torch::set_num_threads(1);
   torch::manual_seed(3);
   BoltzmannDqn agent(4, 2, short_config(), /*seed=*/3);
@@ -162,7 +162,7 @@ TEST(Dqn, SubclassReplacesExploration) {
   EXPECT_GT(std::max(training, evaluate_greedy(agent, 10)), 100.0);
 }
 
-TEST(Dqn, ConfigValidationNamesTheField) {
+TEST(Dqn_Unit, ConfigValidationNamesTheField) {
   DqnConfig config;
   config.gamma = 1.5;
   EXPECT_THROW(Dqn(4, 2, config, 0), std::invalid_argument);

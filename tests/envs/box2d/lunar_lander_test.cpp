@@ -33,7 +33,7 @@ double play(AnyEnv& env, std::uint64_t seed, Policy policy, int* steps = nullptr
   }
 }
 
-TEST(LunarLander, SameSeedSameTerrainAndTrajectory) {
+TEST(LunarLander_Reference, SameSeedSameTerrainAndTrajectory) {
   LunarLander a, b;
   a.reset(11);
   b.reset(11);
@@ -50,7 +50,7 @@ TEST(LunarLander, SameSeedSameTerrainAndTrajectory) {
   EXPECT_NE(a.world().terrain(), b.world().terrain());
 }
 
-TEST(LunarLander, TerrainFlattensThePadAndSmoothsTheRest) {
+TEST(LunarLander_Reference, TerrainFlattensThePadAndSmoothsTheRest) {
   LunarLander env;
   const double world_height = 400.0 / 30.0, pad = world_height / 4;
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
@@ -66,7 +66,7 @@ TEST(LunarLander, TerrainFlattensThePadAndSmoothsTheRest) {
   }
 }
 
-TEST(LunarLander, ResetTakesOneNoOpStepFromTheTopCentre) {
+TEST(LunarLander_Reference, ResetTakesOneNoOpStepFromTheTopCentre) {
   LunarLander env;
   const auto obs = env.reset(3);
   EXPECT_NEAR(obs[0], 0.0, 0.01) << "starts at the centre, pushed for one frame";
@@ -76,7 +76,7 @@ TEST(LunarLander, ResetTakesOneNoOpStepFromTheTopCentre) {
   EXPECT_EQ(obs[7], 0.0f);
 }
 
-TEST(LunarLander, RewardIsTheChangeOfShapingMinusFuel) {
+TEST(LunarLander_Reference, RewardIsTheChangeOfShapingMinusFuel) {
   LunarLander env;
   auto obs = env.reset(5);
   const double fuel[4] = {0.0, 0.03, 0.30, 0.03};
@@ -91,7 +91,7 @@ TEST(LunarLander, RewardIsTheChangeOfShapingMinusFuel) {
   }
 }
 
-TEST(LunarLander, MainEngineLiftsAndSideEnginesTurn) {
+TEST(LunarLander_Reference, MainEngineLiftsAndSideEnginesTurn) {
   LunarLander idle, main, left, right;
   for (LunarLander* env : {&idle, &main, &left, &right}) env->reset(8);
   Eigen::VectorXf o_idle, o_main, o_left, o_right;
@@ -108,7 +108,7 @@ TEST(LunarLander, MainEngineLiftsAndSideEnginesTurn) {
   EXPECT_LT(o_right[5], o_idle[5]);
 }
 
-TEST(LunarLander, FallingWithoutEnginesCrashesWithMinus100) {
+TEST(LunarLander_Reference, FallingWithoutEnginesCrashesWithMinus100) {
   LunarLander env;
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
     env.reset(seed);
@@ -123,7 +123,7 @@ TEST(LunarLander, FallingWithoutEnginesCrashesWithMinus100) {
   }
 }
 
-TEST(LunarLander, LeavingTheScreenSidewaysEndsTheEpisode) {
+TEST(LunarLander_Reference, LeavingTheScreenSidewaysEndsTheEpisode) {
   LunarLanderContinuous env;
   env.reset(2);
   Eigen::VectorXf tilt(2);
@@ -143,7 +143,7 @@ TEST(LunarLander, LeavingTheScreenSidewaysEndsTheEpisode) {
   EXPECT_GE(std::abs(obs[0]), 1.0f) << "it left the screen rather than crashing";
 }
 
-TEST(LunarLander, HeuristicPilotLandsAbove200On100Seeds) {
+TEST(LunarLander_Reference, HeuristicPilotLandsAbove200On100Seeds) {
   // Gymnasium's heuristic scores about 250 per episode on its own physics; this
   // checks engines, contacts, sleeping and the reward end to end.
   auto env = make("LunarLander-v3");
@@ -160,7 +160,7 @@ TEST(LunarLander, HeuristicPilotLandsAbove200On100Seeds) {
   EXPECT_GT(landed, 90);
 }
 
-TEST(LunarLander, ContinuousHeuristicPilotLandsAbove200) {
+TEST(LunarLander_Reference, ContinuousHeuristicPilotLandsAbove200) {
   auto env = make("LunarLander-v3", {{"continuous", "true"}});
   double total = 0.0;
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
@@ -171,7 +171,7 @@ TEST(LunarLander, ContinuousHeuristicPilotLandsAbove200) {
   EXPECT_GT(total / 100, 200.0);
 }
 
-TEST(LunarLander, WindPushesTheLanderAndIsSeeded) {
+TEST(LunarLander_Reference, WindPushesTheLanderAndIsSeeded) {
   auto calm = make("LunarLander-v3");
   auto windy = make("LunarLander-v3", {{"enable_wind", "true"}, {"wind_power", "20"}});
   auto windy_again = make("LunarLander-v3", {{"enable_wind", "true"}, {"wind_power", "20"}});
@@ -189,7 +189,7 @@ TEST(LunarLander, WindPushesTheLanderAndIsSeeded) {
   EXPECT_EQ(w, w2) << "the wind's phase comes from the seed";
 }
 
-TEST(LunarLander, KeywordsAreCheckedAndContinuousChangesTheActionSpace) {
+TEST(LunarLander_Unit, KeywordsAreCheckedAndContinuousChangesTheActionSpace) {
   EXPECT_THROW(make("LunarLander-v3", {{"gravity", "-12.5"}}), std::invalid_argument);
   EXPECT_THROW(make("LunarLander-v3", {{"gravity", "0"}}), std::invalid_argument);
   EXPECT_THROW(make("LunarLander-v3", {{"continous", "true"}}), std::invalid_argument);
@@ -209,7 +209,7 @@ namespace {
 
 // A checkpoint mid-episode (the generator and the thrusts since the reset,
 // replayed into a new world) continues exactly as the original.
-TEST(LunarLanderCheckpoint, ALoadedEnvContinuesTheEpisodeExactly) {
+TEST(LunarLanderCheckpoint_Unit, ALoadedEnvContinuesTheEpisodeExactly) {
   for (const bool wind : {false, true}) {
     const Kwargs kwargs{{"enable_wind", wind ? "true" : "false"}};
     auto original = make_env<Eigen::VectorXf, int>("LunarLander-v3", kwargs);
@@ -233,7 +233,7 @@ TEST(LunarLanderCheckpoint, ALoadedEnvContinuesTheEpisodeExactly) {
   }
 }
 
-TEST(LunarLanderCheckpoint, ContinuousActionsToo) {
+TEST(LunarLanderCheckpoint_Unit, ContinuousActionsToo) {
   auto original =
       make_env<Eigen::VectorXf, Eigen::VectorXf>("LunarLander-v3", {{"continuous", "true"}});
   original->reset(5);

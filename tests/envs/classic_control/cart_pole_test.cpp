@@ -8,7 +8,7 @@
 namespace rl {
 namespace {
 
-TEST(CartPole, OneStepMatchesGymnasiumsEquations) {
+TEST(CartPole_Reference, OneStepMatchesGymnasiumsEquations) {
   // Evaluated by hand from Gymnasium's equations for state (0.01, 0.02, 0.03, 0.04)
   // and a push to the right: xacc = 9.73396, thetaacc = -14.15343.
   CartPole env;
@@ -23,7 +23,7 @@ TEST(CartPole, OneStepMatchesGymnasiumsEquations) {
   EXPECT_FALSE(step.done());
 }
 
-TEST(CartPole, SemiImplicitIntegratorUpdatesVelocitiesFirst) {
+TEST(CartPole_Reference, SemiImplicitIntegratorUpdatesVelocitiesFirst) {
   CartPoleParams params;
   params.semi_implicit = true;
   CartPole env(params);
@@ -35,7 +35,7 @@ TEST(CartPole, SemiImplicitIntegratorUpdatesVelocitiesFirst) {
   EXPECT_NEAR(step.observation[2], 0.03 + 0.02 * -0.2430687, 1e-6);
 }
 
-TEST(CartPole, TerminatesPastTheAngleAndPositionLimitsWithReward1) {
+TEST(CartPole_Reference, TerminatesPastTheAngleAndPositionLimitsWithReward1) {
   CartPole env;
   const double edge = CartPole::kThetaThreshold;
   for (const std::vector<double>& state : {std::vector<double>{0, 0, edge + 1e-3, 0.5},
@@ -55,7 +55,7 @@ TEST(CartPole, TerminatesPastTheAngleAndPositionLimitsWithReward1) {
   EXPECT_NEAR(CartPole::kThetaThreshold, 0.2094395102, 1e-9);
 }
 
-TEST(CartPole, SuttonBartoReward) {
+TEST(CartPole_Reference, SuttonBartoReward) {
   auto env = make_env<Eigen::VectorXf, int>("CartPole-v1", {{"sutton_barto_reward", "true"}});
   env->reset(0);
   EXPECT_EQ(env->step(0).reward, 0.0);
@@ -63,7 +63,7 @@ TEST(CartPole, SuttonBartoReward) {
   EXPECT_EQ(env->step(0).reward, -1.0);
 }
 
-TEST(CartPole, ResetIsUniformInTheSmallBoxAndSeeded) {
+TEST(CartPole_Reference, ResetIsUniformInTheSmallBoxAndSeeded) {
   CartPole env;
   double largest = 0;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
@@ -76,7 +76,7 @@ TEST(CartPole, ResetIsUniformInTheSmallBoxAndSeeded) {
   EXPECT_NE(env.reset(7), env.reset(8));
 }
 
-TEST(CartPole, RegisteredLimitsTruncate) {
+TEST(CartPole_Reference, RegisteredLimitsTruncate) {
   for (auto [id, limit] : {std::pair{"CartPole-v1", 500}, std::pair{"CartPole-v0", 200}}) {
     auto env = make_env<Eigen::VectorXf, int>(id);
     EXPECT_EQ(env->max_episode_steps(), limit);
@@ -94,7 +94,7 @@ TEST(CartPole, RegisteredLimitsTruncate) {
   }
 }
 
-TEST(CartPole, BadInput) {
+TEST(CartPole_Unit, BadInput) {
   CartPole env;
   EXPECT_THROW(env.step(0), ResetNeeded);
   env.reset(0);

@@ -15,7 +15,7 @@
 namespace rl {
 namespace {
 
-TEST(MountainCar, OneStepMatchesGymnasiumsEquations) {
+TEST(MountainCar_Reference, OneStepMatchesGymnasiumsEquations) {
   // From (-0.5, 0), push right: v = 0.001 - 0.0025 cos(-1.5), then x += v.
   MountainCar env;
   env.reset(0);
@@ -27,7 +27,7 @@ TEST(MountainCar, OneStepMatchesGymnasiumsEquations) {
   EXPECT_FALSE(step.done());
 }
 
-TEST(MountainCar, LeftWallStopsTheCar) {
+TEST(MountainCar_Reference, LeftWallStopsTheCar) {
   MountainCar env;
   env.reset(0);
   env.set_state({-1.19, -0.05});
@@ -37,7 +37,7 @@ TEST(MountainCar, LeftWallStopsTheCar) {
   EXPECT_EQ(env.state()[1], 0.0);
 }
 
-TEST(MountainCar, VelocityAndPositionStayInBounds) {
+TEST(MountainCar_Reference, VelocityAndPositionStayInBounds) {
   MountainCar env;
   env.reset(0);
   env.set_state({-0.52, 0.0699});
@@ -53,7 +53,7 @@ TEST(MountainCar, VelocityAndPositionStayInBounds) {
   EXPECT_TRUE(over.terminated);
 }
 
-TEST(MountainCar, TerminatesAtTheGoalWithEnoughVelocity) {
+TEST(MountainCar_Reference, TerminatesAtTheGoalWithEnoughVelocity) {
   MountainCar env;
   env.reset(0);
   env.set_state({0.49, 0.02});
@@ -64,7 +64,7 @@ TEST(MountainCar, TerminatesAtTheGoalWithEnoughVelocity) {
   EXPECT_FALSE(picky.step(1).terminated) << "velocity ~0.02 < goal_velocity 0.05";
 }
 
-TEST(MountainCar, StartsUniformlyInTheValleyAtRest) {
+TEST(MountainCar_Reference, StartsUniformlyInTheValleyAtRest) {
   MountainCar env;
   double low = 1, high = -1;
   for (std::uint64_t seed = 0; seed < 500; ++seed) {
@@ -80,7 +80,7 @@ TEST(MountainCar, StartsUniformlyInTheValleyAtRest) {
   EXPECT_EQ(env.reset(7), env.reset(7)) << "same seed, same start";
 }
 
-TEST(MountainCar, RegisteredLimitsAndTheHeuristic) {
+TEST(MountainCar_Reference, RegisteredLimitsAndTheHeuristic) {
   // The limit truncates an idle car after exactly 200 steps; pushing in the
   // direction of motion reaches the goal well within them from every start.
   auto idle = make_env<Eigen::VectorXf, int>("MountainCar-v0");
@@ -114,7 +114,7 @@ TEST(MountainCar, RegisteredLimitsAndTheHeuristic) {
   EXPECT_LT(mean, -90);
 }
 
-TEST(MountainCarContinuous, ThrottleCostAndGoalBonus) {
+TEST(MountainCarContinuous_Reference, ThrottleCostAndGoalBonus) {
   auto env = make_env<Eigen::VectorXf, Eigen::VectorXf>("MountainCarContinuous-v0");
   env->reset(0);
   env->set_state({-0.5, 0.0});
@@ -133,7 +133,7 @@ TEST(MountainCarContinuous, ThrottleCostAndGoalBonus) {
 // Without wind, the workshop's car is the plain valley without the wall rule,
 // moved twice per step, and its reward the progress (x + 1.2) / 1.8, plus 10
 // at the goal.
-TEST(WindyMountainCar, NoWindIsTheWorkshopsDoubleMove) {
+TEST(WindyMountainCar_Reference, NoWindIsTheWorkshopsDoubleMove) {
   auto env = make_env<Eigen::VectorXf, int>("WindyMountainCar-v0", {{"wind_strength", "0"}});
   auto obs = env->reset(3);
   EXPECT_FLOAT_EQ(obs[0], -0.5f) << "the workshop's fixed start";
@@ -156,7 +156,7 @@ TEST(WindyMountainCar, NoWindIsTheWorkshopsDoubleMove) {
 
 // With the wind as a force of strength 0, a random start and the sparse reward,
 // the windy car is MountainCar-v0, step for step.
-TEST(WindyMountainCar, NoForceWindIsMountainCar) {
+TEST(WindyMountainCar_Reference, NoForceWindIsMountainCar) {
   auto windy = make_env<Eigen::VectorXf, int>(
       "WindyMountainCar-v0",
       {{"wind", "force"}, {"wind_strength", "0"}, {"random_start", "true"}, {"reward", "sparse"}});
@@ -179,7 +179,7 @@ TEST(WindyMountainCar, NoForceWindIsMountainCar) {
   }
 }
 
-TEST(WindyMountainCar, TheWorkshopsWindIsAddedToTheVelocityAndMovesTheCarAgain) {
+TEST(WindyMountainCar_Reference, TheWorkshopsWindIsAddedToTheVelocityAndMovesTheCarAgain) {
   WindyMountainCar env;  // wind_strength 0.1, velocity wind
   env.reset(11);
   env.set_state({-0.3, 0.01, 0.0});
@@ -194,7 +194,7 @@ TEST(WindyMountainCar, TheWorkshopsWindIsAddedToTheVelocityAndMovesTheCarAgain) 
   EXPECT_NEAR(step.reward, (position + 1.2) / 1.8 - 0.1 * std::abs(wind), 1e-9);
 }
 
-TEST(WindyMountainCar, GustsPersistWithTheirStandardDeviation) {
+TEST(WindyMountainCar_Unit, GustsPersistWithTheirStandardDeviation) {
   WindyMountainCarParams params;
   params.wind = WindyMountainCarParams::Wind::kForce;
   params.wind_strength = 2.0;
@@ -216,7 +216,7 @@ TEST(WindyMountainCar, GustsPersistWithTheirStandardDeviation) {
   EXPECT_NEAR(lag1, 0.9, 0.03);
 }
 
-TEST(WindyMountainCar, SameSeedSameEpisode) {
+TEST(WindyMountainCar_Reference, SameSeedSameEpisode) {
   auto run = [](std::uint64_t seed) {
     auto env = make_env<Eigen::VectorXf, int>("WindyMountainCar-v0", {{"wind_strength", "0.05"}});
     std::vector<float> trace;
@@ -233,7 +233,7 @@ TEST(WindyMountainCar, SameSeedSameEpisode) {
   EXPECT_NE(run(1), run(2));
 }
 
-TEST(WindyMountainCar, SparseRewardObservedWindAndTruncation) {
+TEST(WindyMountainCar_Unit, SparseRewardObservedWindAndTruncation) {
   auto env = make_env<Eigen::VectorXf, int>("WindyMountainCar-v0", {{"reward", "sparse"},
                                                                     {"observe_wind", "true"},
                                                                     {"wind", "force"},
@@ -251,7 +251,7 @@ TEST(WindyMountainCar, SparseRewardObservedWindAndTruncation) {
   EXPECT_TRUE(step.truncated);
 }
 
-TEST(WindyMountainCar, BadKeywordsAreRejectedByName) {
+TEST(WindyMountainCar_Unit, BadKeywordsAreRejectedByName) {
   for (const auto& [key, value] :
        std::vector<std::pair<std::string, std::string>>{{"wind_strength", "-0.1"},
                                                         {"wind", "breeze"},

@@ -25,9 +25,9 @@ struct Case {
   bool slippery;
 };
 
-class TransitionTable : public ::testing::TestWithParam<Case> {};
+class TransitionTable_Reference : public ::testing::TestWithParam<Case> {};
 
-TEST_P(TransitionTable, FollowsGymnasiumsRules) {
+TEST_P(TransitionTable_Reference, FollowsGymnasiumsRules) {
   const Case c = GetParam();
   auto env = make(c.id, {{"is_slippery", c.slippery ? "true" : "false"}});
   const auto& lake = dynamic_cast<const FrozenLake&>(env->unwrapped());
@@ -66,13 +66,13 @@ TEST_P(TransitionTable, FollowsGymnasiumsRules) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllMaps, TransitionTable,
+INSTANTIATE_TEST_SUITE_P(AllMaps, TransitionTable_Reference,
                          ::testing::Values(Case{"FrozenLake-v1", false},
                                            Case{"FrozenLake-v1", true},
                                            Case{"FrozenLake8x8-v1", false},
                                            Case{"FrozenLake8x8-v1", true}));
 
-TEST(FrozenLake, HandCheckedEntriesOfEnvP) {
+TEST(FrozenLake_Reference, HandCheckedEntriesOfEnvP) {
   auto env = make("FrozenLake-v1");
   const auto& p = *env->model();
   // Gymnasium: P[14][2] == [(1/3, 14, 0.0, False), (1/3, 15, 1.0, True), (1/3, 10, 0.0, False)]
@@ -91,7 +91,7 @@ TEST(FrozenLake, HandCheckedEntriesOfEnvP) {
   EXPECT_EQ(left_of_0[2].next_state, 4);
 }
 
-TEST(FrozenLake, SamplingFollowsTheTable) {
+TEST(FrozenLake_Reference, SamplingFollowsTheTable) {
   FrozenLakeParams params;
   params.desc = FrozenLake::map_4x4();
   FrozenLake lake(params);
@@ -108,7 +108,7 @@ TEST(FrozenLake, SamplingFollowsTheTable) {
   for (int next : {10, 5, 2}) EXPECT_NEAR(counts[next], n / 3.0, 400) << "next state " << next;
 }
 
-TEST(FrozenLake, SuccessRateAndRewardScheduleKeywords) {
+TEST(FrozenLake_Reference, SuccessRateAndRewardScheduleKeywords) {
   auto env = make("FrozenLake-v1", {{"success_rate", "0.8"}, {"reward_schedule", "10,-1,-0.01"}});
   const auto& outcomes = env->model()->outcomes(14, FrozenLake::kRight);
   EXPECT_NEAR(outcomes[0].probability, 0.1, 1e-12);
@@ -118,7 +118,7 @@ TEST(FrozenLake, SuccessRateAndRewardScheduleKeywords) {
   EXPECT_EQ(outcomes[0].reward, -0.01);
 }
 
-TEST(FrozenLake, SameSeedSameEpisodesDifferentSeedsDiffer) {
+TEST(FrozenLake_Reference, SameSeedSameEpisodesDifferentSeedsDiffer) {
   auto play = [](std::uint64_t seed) {
     auto env = make_env<int, int>("FrozenLake8x8-v1");
     std::vector<int> trajectory{env->reset(seed)};
@@ -133,7 +133,7 @@ TEST(FrozenLake, SameSeedSameEpisodesDifferentSeedsDiffer) {
   EXPECT_NE(play(5), play(6));
 }
 
-TEST(FrozenLake, ProtocolErrors) {
+TEST(FrozenLake_Unit, ProtocolErrors) {
   auto env = make_env<int, int>("FrozenLake-v1", {{"is_slippery", "false"}});
   EXPECT_THROW(env->step(0), ResetNeeded);
   env->reset(0);
@@ -146,7 +146,7 @@ TEST(FrozenLake, ProtocolErrors) {
   EXPECT_THROW(env->set_state({1.5}), std::invalid_argument);
 }
 
-TEST(FrozenLake, RejectsBadMaps) {
+TEST(FrozenLake_Unit, RejectsBadMaps) {
   FrozenLakeParams params;
   params.desc = {"SFF", "FH"};
   EXPECT_THROW(FrozenLake{params}, std::invalid_argument);
@@ -159,7 +159,7 @@ TEST(FrozenLake, RejectsBadMaps) {
   EXPECT_THROW(FrozenLake{params}, std::invalid_argument);
 }
 
-TEST(RandomMap, AlwaysHasAPathAndFollowsP) {
+TEST(RandomMap_Unit, AlwaysHasAPathAndFollowsP) {
   Rng rng(9);
   int holes = 0, tiles = 0;
   for (int i = 0; i < 200; ++i) {
