@@ -19,7 +19,7 @@ RunRequest short_cartpole_dqn(const std::string& name) {
   return request;
 }
 
-TEST(AppRuns, CartPoleDqnRunsInProcessAndReturnsItsSummary) {
+TEST(AppRuns_App, CartPoleDqnRunsInProcessAndReturnsItsSummary) {
   const auto request = short_cartpole_dqn("dqn");
   const auto summary = find_app_run("cartpole_dqn")(request);
   EXPECT_EQ(summary["app"], "cartpole_dqn");
@@ -31,7 +31,7 @@ TEST(AppRuns, CartPoleDqnRunsInProcessAndReturnsItsSummary) {
   EXPECT_EQ(find_app_run("cartpole_dqn")(again)["eval_mean_return"], summary["eval_mean_return"]);
 }
 
-TEST(AppRuns, ACheckCallbackPrunesATrial) {
+TEST(AppRuns_App, ACheckCallbackPrunesATrial) {
   auto request = short_cartpole_dqn("pruned");
   // Checks after every episode of 10 or more, each reported; stop at the second.
   request.options.sets.insert(request.options.sets.end(),
@@ -45,7 +45,7 @@ TEST(AppRuns, ACheckCallbackPrunesATrial) {
   EXPECT_LT(summary["env_steps"].get<int>(), 20000);
 }
 
-TEST(AppRuns, UnknownNamesListTheKnownOnes) {
+TEST(AppRuns_App, UnknownNamesListTheKnownOnes) {
   try {
     find_app_run("no_such_app");
     FAIL();

@@ -5,7 +5,7 @@
 namespace rl {
 namespace {
 
-TEST(FlatParameters, ParametersAreViewsAndSnapshotsRestoreThem) {
+TEST(FlatParameters_Unit, ParametersAreViewsAndSnapshotsRestoreThem) {
   torch::manual_seed(1);
   torch::nn::Linear layer(3, 2);
   FlatParameters flat(*layer);
@@ -28,7 +28,7 @@ TEST(FlatParameters, ParametersAreViewsAndSnapshotsRestoreThem) {
 // changes it fails here rather than silently stopping learning: backward lands
 // in the flat gradient, a torch::optim step over the flat tensor moves the
 // module's own parameters, and zeroing in place keeps the two connected.
-TEST(FlatParameters, AnOptimizerStepMovesTheModulesParameters) {
+TEST(FlatParameters_Unit, AnOptimizerStepMovesTheModulesParameters) {
   torch::manual_seed(2);
   torch::nn::Sequential net(torch::nn::Linear(3, 4), torch::nn::Tanh(), torch::nn::Linear(4, 1));
   FlatParameters flat(*net);

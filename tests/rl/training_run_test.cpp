@@ -101,7 +101,7 @@ RunSetup setup_in(const std::string& name) {
   return setup;
 }
 
-TEST(TrainingRun, TrainsToTheBudgetAndWritesTheRunFolder) {
+TEST(TrainingRun_Unit, TrainsToTheBudgetAndWritesTheRunFolder) {
   ScriptedTrainee trainee(200);
   TrainingRunConfig config;
   config.eval_episodes = 3;
@@ -124,7 +124,7 @@ TEST(TrainingRun, TrainsToTheBudgetAndWritesTheRunFolder) {
   EXPECT_EQ(rows, 20);
 }
 
-TEST(TrainingRun, APassingCheckStopsTheRun) {
+TEST(TrainingRun_Unit, APassingCheckStopsTheRun) {
   ScriptedTrainee trainee(1000);
   TrainingRunConfig config;
   config.check.episodes = 2;
@@ -136,7 +136,7 @@ TEST(TrainingRun, APassingCheckStopsTheRun) {
   EXPECT_EQ(trainee.checks, 1);
 }
 
-TEST(TrainingRun, AnUnsolvedRunShipsTheBestCheckedPolicy) {
+TEST(TrainingRun_Unit, AnUnsolvedRunShipsTheBestCheckedPolicy) {
   // Skill peaks at 30 and falls past 400 steps: the checks (from 25 on, every
   // 50 steps) keep 30, and the final check, far lower, loses to it.
   ScriptedTrainee trainee(500, /*peak=*/30);
@@ -150,7 +150,7 @@ TEST(TrainingRun, AnUnsolvedRunShipsTheBestCheckedPolicy) {
   EXPECT_DOUBLE_EQ(summary["eval_mean_return"].get<double>(), 30.0);
 }
 
-TEST(TrainingRun, StopsOnTheTrainingMean) {
+TEST(TrainingRun_Unit, StopsOnTheTrainingMean) {
   ScriptedTrainee trainee(1000);
   TrainingRunConfig config;
   config.stop_window = 5;
@@ -160,7 +160,7 @@ TEST(TrainingRun, StopsOnTheTrainingMean) {
   EXPECT_TRUE(summary["stopped_at_train_mean"].get<bool>());
 }
 
-TEST(TrainingRun, TheCheckCallbackCanPruneTheRun) {
+TEST(TrainingRun_Unit, TheCheckCallbackCanPruneTheRun) {
   ScriptedTrainee trainee(1000);
   TrainingRunConfig config;
   config.check.episodes = 1;
@@ -179,7 +179,7 @@ TEST(TrainingRun, TheCheckCallbackCanPruneTheRun) {
   EXPECT_EQ(reported, (std::vector<double>{1, 2, 3}));
 }
 
-TEST(TrainingRun, AStoppedRunResumesToTheSameSummary) {
+TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   TrainingRunConfig config;
   config.checkpoint_every = 50;
   config.check.episodes = 1;

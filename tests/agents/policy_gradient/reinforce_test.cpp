@@ -47,7 +47,7 @@ class TinyReinforce : public Reinforce {
   }
 };
 
-TEST(Reinforce, AnOverriddenNetworkIsTheOneThatPlaysAndLearns) {
+TEST(Reinforce_Unit, AnOverriddenNetworkIsTheOneThatPlaysAndLearns) {
   auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
   TinyReinforce agent(4, env.single_action_space(), ReinforceConfig{}, 3);
   EXPECT_EQ(agent.network()->actor_layers()[0]->weight.size(0), 4);
@@ -60,7 +60,7 @@ TEST(Reinforce, AnOverriddenNetworkIsTheOneThatPlaysAndLearns) {
   EXPECT_FALSE(torch::equal(before, agent.parameters_snapshot()));
 }
 
-TEST(Reinforce, ReturnsFromEachStepOrOfTheWholeEpisode) {
+TEST(Reinforce_Unit, ReturnsFromEachStepOrOfTheWholeEpisode) {
   ReinforceConfig config;
   config.gamma = 0.5;
   InspectableReinforce to_go(4, Discrete(2), config, 0);
@@ -78,7 +78,7 @@ TEST(Reinforce, ReturnsFromEachStepOrOfTheWholeEpisode) {
   EXPECT_EQ(values(whole.batch().returns), (std::vector<float>{2.75f, 2.75f, 2.75f, 10.0f}));
 }
 
-TEST(Reinforce, ATruncatedEpisodeEndsWithTheValueOfItsFinalObservation) {
+TEST(Reinforce_Unit, ATruncatedEpisodeEndsWithTheValueOfItsFinalObservation) {
   ReinforceConfig config;
   config.gamma = 0.5;
   InspectableReinforce agent(4, Discrete(2), config, 0);
@@ -87,7 +87,7 @@ TEST(Reinforce, ATruncatedEpisodeEndsWithTheValueOfItsFinalObservation) {
   EXPECT_EQ(values(agent.batch().returns), (std::vector<float>{3.25f, 4.5f, 5.0f}));
 }
 
-TEST(Reinforce, SumLossIsMinusTheReturnWeightedLogLikelihoodPerEpisode) {
+TEST(Reinforce_Unit, SumLossIsMinusTheReturnWeightedLogLikelihoodPerEpisode) {
   ReinforceConfig config;
   config.normalize = false;
   config.gamma = 1.0;
@@ -103,7 +103,7 @@ TEST(Reinforce, SumLossIsMinusTheReturnWeightedLogLikelihoodPerEpisode) {
   EXPECT_EQ(stats.value_loss, 0.0) << "no critic without a baseline";
 }
 
-TEST(Reinforce, CollectPlaysOneWholeEpisodePerEnv) {
+TEST(Reinforce_Unit, CollectPlaysOneWholeEpisodePerEnv) {
   auto env = make_vector_env<int>("CartPole-v1", {}, 3, AutoReset::kSameStep);
   InspectableReinforce agent(4, env.single_action_space(), ReinforceConfig{}, 5);
   agent.begin(env, 5);
@@ -122,7 +122,7 @@ TEST(Reinforce, CollectPlaysOneWholeEpisodePerEnv) {
   EXPECT_EQ(agent.updates(), 1);
 }
 
-TEST(Reinforce, RejectsBadSettings) {
+TEST(Reinforce_Unit, RejectsBadSettings) {
   auto make = [](void (*change)(ReinforceConfig&)) {
     ReinforceConfig config;
     change(config);
@@ -134,7 +134,7 @@ TEST(Reinforce, RejectsBadSettings) {
   EXPECT_THROW(make([](ReinforceConfig& c) { c.hidden.clear(); }), std::invalid_argument);
 }
 
-TEST(ReinforceLearning, BalancesCartPoleWithAFixedSeed) {
+TEST(Reinforce_Learning, BalancesCartPoleWithAFixedSeed) {
   // With a value baseline, 4 episodes per update; stops at a training mean of
   // 450 over 20 episodes, or after 1,600 episodes.
   ReinforceConfig config;

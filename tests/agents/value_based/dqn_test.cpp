@@ -29,9 +29,9 @@ torch::Tensor fixed_batch() {
   return torch::randn({32, 4}) * 0.5;
 }
 
-class Export : public ::testing::TestWithParam<bool> {};
+class Export_Unit : public ::testing::TestWithParam<bool> {};
 
-TEST_P(Export, ReloadedPolicyMatchesTheLiveNetwork) {
+TEST_P(Export_Unit, ReloadedPolicyMatchesTheLiveNetwork) {
   torch::manual_seed(7);
   QNetwork network(QNetworkOptions{4, 2, {16, 8}, /*dueling=*/GetParam()});
   const auto path = scratch(GetParam() ? "dueling.pt" : "plain.pt");
@@ -50,9 +50,9 @@ TEST_P(Export, ReloadedPolicyMatchesTheLiveNetwork) {
   EXPECT_EQ(loaded.forward({obs[0]}).toTensor().size(0), 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(PlainAndDueling, Export, ::testing::Bool());
+INSTANTIATE_TEST_SUITE_P(PlainAndDueling, Export_Unit, ::testing::Bool());
 
-TEST(Export, PythonLoadsThePolicyAndAgrees) {
+TEST(Export_Unit, PythonLoadsThePolicyAndAgrees) {
   torch::manual_seed(11);
   QNetwork network(QNetworkOptions{4, 2, {32, 32}, false});
   const auto policy = scratch("python.pt");
@@ -68,7 +68,7 @@ TEST(Export, PythonLoadsThePolicyAndAgrees) {
     EXPECT_EQ(python_actions[i], cpp_actions[i].item<long>()) << "row " << i;
 }
 
-TEST(TorchScriptPolicy, BadFilesAreClearErrors) {
+TEST(TorchScriptPolicy_Unit, BadFilesAreClearErrors) {
   auto message_of = [](const fs::path& path, int obs, int actions) {
     try {
       TorchScriptPolicy policy(path, obs, actions);
@@ -125,7 +125,7 @@ double evaluate_greedy(Dqn& agent, int episodes) {
   return mean_std(result.returns).mean;
 }
 
-TEST(Dqn, LearnsCartPoleInAShortRun) {
+TEST(Dqn_Learning, LearnsCartPoleInAShortRun) {
   torch::set_num_threads(1);
   Dqn agent(4, 2, short_config(), /*seed=*/1);
   const double training = train(agent, 1, 20000);
@@ -152,7 +152,7 @@ class BoltzmannDqn : public Dqn {
   long calls = 0;
 };
 
-TEST(Dqn, SubclassReplacesExploration) {
+TEST(Dqn_Learning, SubclassReplacesExploration) {
   torch::set_num_threads(1);
   torch::manual_seed(3);
   BoltzmannDqn agent(4, 2, short_config(), /*seed=*/3);
@@ -170,7 +170,7 @@ class LinearDqn : public Dqn {
   }
 };
 
-TEST(Dqn, TdTargetsOnHandComputedNumbers) {
+TEST(Dqn_Unit, TdTargetsOnHandComputedNumbers) {
   DqnConfig config;
   config.prioritized = true;  // leaves the TD errors in last_td_errors()
   config.double_dqn = true;
@@ -214,7 +214,7 @@ TEST(Dqn, TdTargetsOnHandComputedNumbers) {
   EXPECT_NEAR(plain.last_td_errors()[0].item<float>(), 1.0f + 0.9f * 2.7f - 1.0f, 1e-6);
 }
 
-TEST(Dqn, AnOverriddenNetworkIsTrainedCheckpointedAndExported) {
+TEST(Dqn_Unit, AnOverriddenNetworkIsTrainedCheckpointedAndExported) {
   DqnConfig config = short_config();
   LinearDqn agent(4, 2, config, 5);
   auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
@@ -257,14 +257,14 @@ class ShiftedDqn : public Dqn {
   }
 };
 
-TEST(Dqn, ADerivedNetworkActsAndIsNotExportedAsTheBuiltInOne) {
+TEST(Dqn_Unit, ADerivedNetworkActsAndIsNotExportedAsTheBuiltInOne) {
   ShiftedDqn agent(4, 2, short_config(), 1);
   const auto actions = agent.greedy(fixed_batch());
   for (int a : actions) EXPECT_EQ(a, 1) << "the shift makes action 1 the greedy one";
   EXPECT_THROW(agent.export_policy(scratch("shifted.pt")), std::logic_error);
 }
 
-TEST(Dqn, WeightsComeFromTheAgentsOwnGenerator) {
+TEST(Dqn_Unit, WeightsComeFromTheAgentsOwnGenerator) {
   // Built alone, or after another agent, or in the other order: the same weights.
   const auto alone = Dqn(4, 2, short_config(), 1).parameters_snapshot();
   const auto other_alone = Dqn(4, 2, short_config(), 2).parameters_snapshot();
@@ -280,7 +280,7 @@ TEST(Dqn, WeightsComeFromTheAgentsOwnGenerator) {
   EXPECT_TRUE(torch::equal(torch::rand({3}), expected));
 }
 
-TEST(Dqn, ConfigValidationNamesTheField) {
+TEST(Dqn_Unit, ConfigValidationNamesTheField) {
   DqnConfig config;
   config.gamma = 1.5;
   EXPECT_THROW(Dqn(4, 2, config, 0), std::invalid_argument);
