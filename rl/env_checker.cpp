@@ -10,10 +10,20 @@ namespace {
 
 using Status = CheckResult::Status;
 
+// True if every element of `flat` is an integer small enough for an int.
+bool integral(const Eigen::VectorXf& flat) {
+  for (Eigen::Index i = 0; i < flat.size(); ++i) {
+    if (!(flat[i] == std::round(flat[i]) && std::abs(flat[i]) < 1e9f)) return false;
+  }
+  return true;
+}
+
 bool in_space(const Space& space, const Eigen::VectorXf& flat) {
   if (const auto* discrete = std::get_if<Discrete>(&space)) {
-    return flat.size() == 1 && flat[0] == std::round(flat[0]) &&
-           discrete->contains(static_cast<int>(flat[0]));
+    return flat.size() == 1 && integral(flat) && discrete->contains(static_cast<int>(flat[0]));
+  }
+  if (const auto* multi = std::get_if<MultiDiscrete>(&space)) {
+    return integral(flat) && multi->contains(flat.cast<int>());
   }
   return std::get<Box>(space).contains(flat);
 }
@@ -22,7 +32,23 @@ Eigen::VectorXf sample_flat(const Space& space, Rng& rng) {
   if (const auto* discrete = std::get_if<Discrete>(&space)) {
     return Eigen::VectorXf::Constant(1, static_cast<float>(discrete->sample(rng)));
   }
+  if (const auto* multi = std::get_if<MultiDiscrete>(&space)) {
+    return multi->sample(rng).cast<float>();
+  }
   return std::get<Box>(space).sample(rng);
+}
+
+// An action just outside `space`: one past the range, or one element too many.
+Eigen::VectorXf invalid_action(const Space& space) {
+  if (const auto* discrete = std::get_if<Discrete>(&space)) {
+    return Eigen::VectorXf::Constant(1, static_cast<float>(discrete->start + discrete->n));
+  }
+  if (const auto* multi = std::get_if<MultiDiscrete>(&space)) {
+    Eigen::VectorXf bad = multi->start.cast<float>();
+    bad[0] = static_cast<float>(multi->start[0] + multi->nvec[0]);
+    return bad;
+  }
+  return Eigen::VectorXf::Zero(std::get<Box>(space).size() + 1);
 }
 
 struct Trajectory {
@@ -169,12 +195,7 @@ std::vector<CheckResult> check_env(const std::function<std::unique_ptr<AnyEnv>()
   guarded("invalid actions are rejected", [&] {
     auto env = make_env();
     env->reset_flat(seed);
-    Eigen::VectorXf bad;
-    if (const auto* discrete = std::get_if<Discrete>(&env->action_space())) {
-      bad = Eigen::VectorXf::Constant(1, static_cast<float>(discrete->start + discrete->n));
-    } else {
-      bad = Eigen::VectorXf::Zero(std::get<Box>(env->action_space()).size() + 1);
-    }
+    const Eigen::VectorXf bad = invalid_action(env->action_space());
     try {
       env->step_flat(bad);
       report("invalid actions are rejected", false, "an action outside the space was accepted");
