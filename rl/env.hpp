@@ -5,12 +5,14 @@
 // `truncated` (the episode was cut short, e.g. by a time limit) kept apart.
 //
 // Two layers:
-// - `Env<Obs, Act>` is typed (`int` for Discrete, `Eigen::VectorXf` for Box). Concrete
-//   envs derive from it and implement `do_reset` / `do_step`; agents are written
-//   against it.
+// - `Env<Obs, Act>` is typed (`int` for Discrete, `Eigen::VectorXf` for Box, and for
+//   actions also `Eigen::VectorXi` for MultiDiscrete). Concrete envs derive from it
+//   and implement `do_reset` / `do_step`; agents are written against it. A Box
+//   observation of shape (C, H, W) is still one flat vector, in row-major order.
 // - `AnyEnv` is its untyped face, the one the registry returns and generic tools
 //   (the `rl_env` inspector, checkers) use: observations and actions as flat float
-//   vectors, a discrete value as a vector of one element.
+//   vectors, a discrete value as a vector of one element, a multi-discrete one as a
+//   vector of its integers.
 //
 // The base class enforces the episode protocol for every env: `step()` before the
 // first `reset()` or after the episode ended, and an action outside the action
@@ -132,13 +134,17 @@ class AnyEnv {
   bool has_reset_ = false;
 };
 
-/// The typed env. `Obs` and `Act` are `int` (Discrete) or `Eigen::VectorXf` (Box).
+/// The typed env. `Obs` is `int` (Discrete) or `Eigen::VectorXf` (Box, any shape);
+/// `Act` is `int` (Discrete), `Eigen::VectorXi` (MultiDiscrete) or `Eigen::VectorXf`
+/// (Box).
 template <class Obs, class Act>
 class Env : public AnyEnv {
   static_assert(std::is_same_v<Obs, int> || std::is_same_v<Obs, Eigen::VectorXf>,
                 "observations are int (Discrete) or Eigen::VectorXf (Box)");
-  static_assert(std::is_same_v<Act, int> || std::is_same_v<Act, Eigen::VectorXf>,
-                "actions are int (Discrete) or Eigen::VectorXf (Box)");
+  static_assert(std::is_same_v<Act, int> || std::is_same_v<Act, Eigen::VectorXi> ||
+                    std::is_same_v<Act, Eigen::VectorXf>,
+                "actions are int (Discrete), Eigen::VectorXi (MultiDiscrete) or "
+                "Eigen::VectorXf (Box)");
 
  public:
   using Observation = Obs;
@@ -159,7 +165,9 @@ class Env : public AnyEnv {
   }
 
   /// Applies `action`. Throws ResetNeeded before the first reset or after the
-  /// episode ended, and std::invalid_argument for an action outside the space.
+  /// episode ended, and std::invalid_argument for an action outside the space (a
+  /// Discrete or MultiDiscrete value out of range; a Box action of the wrong size
+  /// or not finite: in-range is not required, as Gymnasium's envs clip).
   Step step(const Act& action) {
     Step result{blank_observation()};
     const StepStatus status = step(action, result.observation);
@@ -196,6 +204,8 @@ class Env : public AnyEnv {
 
  private:
   void check_action(const Act& action) const;
+  /// The action type does not match the action space: a bug in the env's constructor.
+  std::logic_error mismatched_action_space(const std::string& type) const;
   static Eigen::VectorXf flat(const Obs& obs);
   Act typed_action(const Eigen::VectorXf& action) const;
 };

@@ -1,7 +1,14 @@
 #pragma once
 // A synchronous vector env: N copies of an env stepped in one call, their
 // observations in one contiguous row-major buffer (N x obs_size floats) that a
-// deep agent wraps as a tensor without copying (torch::from_blob on data()).
+// deep agent wraps as a tensor without copying (torch::from_blob on data()). A
+// shaped Box observation (an image of shape (C, H, W), say) is one row of
+// C * H * W floats in row-major order, so the buffer is also the [N, C, H, W]
+// batch: torch::from_blob(data(), {N, C, H, W}) with the sizes of
+// observation_shape().
+//
+// `Act` is the single env's action type: int (Discrete), Eigen::VectorXi
+// (MultiDiscrete) or Eigen::VectorXf (Box).
 //
 // Autoreset (Gymnasium 1.x vector envs), chosen at construction:
 // - kNextStep (Gymnasium's default): the step that ends an episode returns its
@@ -41,7 +48,12 @@ class VectorEnv {
   VectorEnv(std::vector<std::unique_ptr<Single>> envs, AutoReset mode);
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
+  /// Floats per observation: the product of observation_shape().
   int observation_size() const { return static_cast<int>(observations_.cols()); }
+  /// The single env's observation shape, e.g. {4} or {4, 10, 10}.
+  const std::vector<int>& observation_shape() const {
+    return std::get<Box>(single_observation_space()).shape;
+  }
   AutoReset mode() const { return mode_; }
   const Space& single_action_space() const { return envs_.front()->action_space(); }
   const Space& single_observation_space() const { return envs_.front()->observation_space(); }
@@ -94,16 +106,22 @@ template <class Act>
 VectorEnv<Act>::VectorEnv(std::vector<std::unique_ptr<Single>> envs, AutoReset mode)
     : envs_(std::move(envs)), mode_(mode) {
   if (envs_.empty()) throw std::invalid_argument("VectorEnv: needs at least one env");
-  const Space& space = envs_.front()->observation_space();
-  if (!std::holds_alternative<Box>(space)) {
-    throw std::invalid_argument("VectorEnv: observations must be a Box");
-  }
-  const int size = std::get<Box>(space).size();
-  for (const auto& e : envs_) {
-    if (!e || std::get<Box>(e->observation_space()).size() != size) {
-      throw std::invalid_argument("VectorEnv: every env must have the same observation size");
+  for (std::size_t i = 0; i < envs_.size(); ++i) {
+    if (!envs_[i]) throw std::invalid_argument("VectorEnv: env " + std::to_string(i) + " is null");
+    const Space& space = envs_[i]->observation_space();
+    const Box* box = std::get_if<Box>(&space);
+    if (box == nullptr) {
+      throw std::invalid_argument("VectorEnv: observations must be a Box, env " +
+                                  std::to_string(i) + " has " + describe(space));
+    }
+    const Box& first = std::get<Box>(envs_.front()->observation_space());
+    if (box->shape != first.shape) {
+      throw std::invalid_argument(
+          "VectorEnv: every env must have the same observation shape; env " + std::to_string(i) +
+          " has " + describe(space) + ", env 0 has " + describe(first));
     }
   }
+  const int size = std::get<Box>(envs_.front()->observation_space()).size();
   const auto n = envs_.size();
   observations_ = Observations::Zero(static_cast<Eigen::Index>(n), size);
   final_observations_ = observations_;

@@ -89,6 +89,8 @@ long run_steps(rl::Env<Obs, Act>& env, long steps, rl::Rng& rng) {
     Act action;
     if constexpr (std::is_same_v<Act, int>) {
       action = std::get<rl::Discrete>(actions).sample(rng);
+    } else if constexpr (std::is_same_v<Act, Eigen::VectorXi>) {
+      action = std::get<rl::MultiDiscrete>(actions).sample(rng);
     } else {
       action = std::get<rl::Box>(actions).sample(rng);
     }
@@ -110,6 +112,8 @@ int run_bench(const std::string& id, const rl::Kwargs& kwargs, long steps, std::
   } else if (auto* continuous =
                  dynamic_cast<rl::Env<Eigen::VectorXf, Eigen::VectorXf>*>(env.get())) {
     episodes = run_steps(*continuous, steps, rng);
+  } else if (auto* multi = dynamic_cast<rl::Env<Eigen::VectorXf, Eigen::VectorXi>*>(env.get())) {
+    episodes = run_steps(*multi, steps, rng);
   } else {
     throw std::invalid_argument(id + ": bench does not know this env's types");
   }

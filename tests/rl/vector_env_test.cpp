@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "envs/classic_control/cart_pole.hpp"
 #include "envs/registry.hpp"
+#include "rl/env_checker.hpp"
 
 namespace rl {
 namespace {
@@ -70,6 +73,138 @@ TEST(VectorEnv, WrongActionCountIsAnError) {
   EXPECT_THROW(vec.step({0}), std::invalid_argument);
   EXPECT_THROW(make_vector_env<int>("CartPole-v1", {}, 0, AutoReset::kSameStep),
                std::invalid_argument);
+}
+
+// An env with image observations and MultiDiscrete actions: a (2, rows, cols)
+// image whose channel 1 marks a target pixel drawn at reset; action (r, c) paints
+// pixel (r, c) of channel 0, and painting the target ends the episode with reward 1.
+class PaintEnv : public Env<Eigen::VectorXf, Eigen::VectorXi> {
+ public:
+  PaintEnv(int rows = 3, int cols = 4)
+      : Env("Paint", Box({2, rows, cols}, 0.0f, 1.0f), MultiDiscrete({rows, cols})),
+        rows_(rows),
+        cols_(cols) {}
+
+  /// Where element (channel, r, c) sits in the flat row-major observation.
+  int index(int channel, int r, int c) const { return (channel * rows_ + r) * cols_ + c; }
+  std::vector<double> state() const override { return {double(target_r_), double(target_c_)}; }
+  void set_state(const std::vector<double>& state) override {
+    target_r_ = static_cast<int>(state.at(0));
+    target_c_ = static_cast<int>(state.at(1));
+  }
+
+ protected:
+  void do_reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXf> out) override {
+    if (seed) rng_.seed(*seed);
+    target_r_ = uniform_int(rng_, rows_);
+    target_c_ = uniform_int(rng_, cols_);
+    out.setZero();
+    out[index(1, target_r_, target_c_)] = 1.0f;
+  }
+  StepStatus do_step(const Eigen::VectorXi& action, Eigen::Ref<Eigen::VectorXf> out) override {
+    out[index(0, action[0], action[1])] = 1.0f;
+    const bool hit = action[0] == target_r_ && action[1] == target_c_;
+    return {hit ? 1.0 : 0.0, /*terminated=*/hit, /*truncated=*/false};
+  }
+
+ private:
+  int rows_, cols_;
+  int target_r_ = 0, target_c_ = 0;
+  Rng rng_{0};
+};
+
+VectorEnv<Eigen::VectorXi> two_painters(AutoReset mode) {
+  std::vector<std::unique_ptr<Env<Eigen::VectorXf, Eigen::VectorXi>>> envs;
+  envs.push_back(std::make_unique<PaintEnv>());
+  envs.push_back(std::make_unique<PaintEnv>());
+  return VectorEnv<Eigen::VectorXi>(std::move(envs), mode);
+}
+
+TEST(VectorEnv, ShapedObservationsAreRowMajorRowsOfTheBuffer) {
+  auto vec = two_painters(AutoReset::kSameStep);
+  EXPECT_EQ(vec.observation_size(), 24);
+  EXPECT_EQ(vec.observation_shape(), (std::vector<int>{2, 3, 4}));
+  EXPECT_EQ(describe(vec.single_observation_space()), "Box(0.0, 1.0, (2, 3, 4), float32)");
+  EXPECT_EQ(to_json(vec.single_observation_space())["shape"], nlohmann::json({2, 3, 4}));
+  const auto& obs = vec.reset(3);
+  ASSERT_EQ(obs.rows(), 2);
+  ASSERT_EQ(obs.cols(), 24);
+  EXPECT_EQ(obs.row(0).sum(), 1.0f) << "one target pixel in channel 1";
+  EXPECT_EQ(obs.row(0).head(12).sum(), 0.0f) << "channel 0 blank after reset";
+
+  // Paint a pixel that is not the target in each env: it lands at (0, r, c).
+  const auto& painter = static_cast<const PaintEnv&>(vec.env(0));
+  std::vector<Eigen::VectorXi> actions;
+  for (int i = 0; i < 2; ++i) {
+    const auto target = vec.env(i).state();
+    const int r = (static_cast<int>(target[0]) + 1) % 3;
+    actions.push_back(Eigen::Vector2i(r, 2));
+  }
+  vec.step(actions);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_FALSE(vec.done(i));
+    EXPECT_EQ(vec.observations()(i, painter.index(0, actions[static_cast<std::size_t>(i)][0], 2)),
+              1.0f);
+    EXPECT_EQ(vec.observations().row(i).head(12).sum(), 1.0f);
+  }
+}
+
+TEST(VectorEnv, MultiDiscreteActionsAutoresetAndKeepTheFinalImage) {
+  auto vec = two_painters(AutoReset::kSameStep);
+  vec.reset(11);
+  const auto& painter = static_cast<const PaintEnv&>(vec.env(0));
+  const auto target = vec.env(0).state();
+  const int r = static_cast<int>(target[0]), c = static_cast<int>(target[1]);
+  const Eigen::Vector2i miss(r, (c + 1) % 4);
+  vec.step({Eigen::Vector2i(r, c), miss});
+  EXPECT_TRUE(vec.terminated(0));
+  EXPECT_FALSE(vec.done(1));
+  EXPECT_EQ(vec.rewards()[0], 1.0f);
+  EXPECT_EQ(vec.final_observations()(0, painter.index(0, r, c)), 1.0f)
+      << "the final image has the painted target";
+  EXPECT_EQ(vec.observations().row(0).head(12).sum(), 0.0f) << "env 0 already reset";
+  ASSERT_EQ(vec.finished_episodes().size(), 1u);
+  EXPECT_EQ(vec.finished_episodes()[0].episode_return, 1.0);
+}
+
+TEST(VectorEnv, MultiDiscreteActionsOutsideTheSpaceAreRejected) {
+  auto vec = two_painters(AutoReset::kSameStep);
+  vec.reset(0);
+  EXPECT_THROW(vec.step({Eigen::Vector2i(0, 0), Eigen::Vector2i(3, 0)}), std::invalid_argument);
+  EXPECT_THROW(vec.step({Eigen::Vector2i(0, 0), Eigen::Vector2i(0, -1)}), std::invalid_argument);
+  EXPECT_THROW(vec.step({Eigen::Vector2i(0, 0), Eigen::VectorXi(Eigen::Vector3i(0, 0, 0))}),
+               std::invalid_argument);
+}
+
+TEST(VectorEnv, EnvsWithDifferentObservationShapesAreRejected) {
+  std::vector<std::unique_ptr<Env<Eigen::VectorXf, Eigen::VectorXi>>> envs;
+  envs.push_back(std::make_unique<PaintEnv>(3, 4));
+  envs.push_back(std::make_unique<PaintEnv>(4, 3));  // the same 24 floats, another shape
+  try {
+    VectorEnv<Eigen::VectorXi> vec(std::move(envs), AutoReset::kSameStep);
+    ADD_FAILURE() << "a (2, 4, 3) env was accepted next to a (2, 3, 4) one";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("(2, 4, 3)"), std::string::npos) << error.what();
+  }
+}
+
+TEST(MultiDiscreteEnv, FlatFaceChecksActionsAndPassesTheChecker) {
+  PaintEnv env;
+  env.reset_flat(5);
+  EXPECT_THROW(env.step_flat(Eigen::Vector2f(0.5f, 1.0f)), std::invalid_argument)
+      << "not an integer";
+  EXPECT_THROW(env.step_flat(Eigen::Vector2f(3.0f, 1.0f)), std::invalid_argument)
+      << "outside MultiDiscrete([3 4])";
+  const auto target = env.state();
+  const auto step =
+      env.step_flat(Eigen::Vector2f(static_cast<float>(target[0]), static_cast<float>(target[1])));
+  EXPECT_TRUE(step.terminated);
+  EXPECT_EQ(step.observation.size(), 24);
+
+  const auto results = check_env([] { return std::make_unique<PaintEnv>(); }, 0);
+  for (const auto& r : results) {
+    EXPECT_EQ(r.status, CheckResult::Status::kPass) << r.name << ": " << r.detail;
+  }
 }
 
 }  // namespace
