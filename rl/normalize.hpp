@@ -109,8 +109,9 @@ const Space& checked_space(const std::unique_ptr<Env>& env) {
   if (!env) throw std::invalid_argument("NormalizeObservation: the wrapped env is null");
   return env->observation_space();
 }
+// A box of the same shape as `space` (an image stays an image), without bounds.
 inline Box unbounded_like(const Space& space) {
-  return Box(std::get<Box>(space).size(), -std::numeric_limits<float>::infinity(),
+  return Box(std::get<Box>(space).shape, -std::numeric_limits<float>::infinity(),
              std::numeric_limits<float>::infinity());
 }
 }  // namespace detail

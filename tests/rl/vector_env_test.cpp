@@ -7,6 +7,7 @@
 #include "envs/classic_control/cart_pole.hpp"
 #include "envs/registry.hpp"
 #include "rl/env_checker.hpp"
+#include "rl/normalize.hpp"
 
 namespace rl {
 namespace {
@@ -186,6 +187,16 @@ TEST(VectorEnv, EnvsWithDifferentObservationShapesAreRejected) {
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("(2, 4, 3)"), std::string::npos) << error.what();
   }
+}
+
+TEST(VectorEnv, NormalizedImagesKeepTheirShape) {
+  auto stats = std::make_shared<NormalizerStats>(24);
+  std::vector<std::unique_ptr<Env<Eigen::VectorXf, Eigen::VectorXi>>> envs;
+  envs.push_back(
+      std::make_unique<NormalizeObservation<Eigen::VectorXi>>(std::make_unique<PaintEnv>(), stats));
+  VectorEnv<Eigen::VectorXi> vec(std::move(envs), AutoReset::kSameStep);
+  EXPECT_EQ(vec.observation_shape(), (std::vector<int>{2, 3, 4}));
+  EXPECT_EQ(describe(vec.single_observation_space()), "Box(-inf, inf, (2, 3, 4), float32)");
 }
 
 TEST(MultiDiscreteEnv, FlatFaceChecksActionsAndPassesTheChecker) {
