@@ -9,6 +9,7 @@
 #include "apps/cartpole_dqn/run.hpp"
 #include "apps/frozen_lake/run.hpp"
 #include "apps/lunar_lander/run.hpp"
+#include "apps/windy_mountain_car/run.hpp"
 
 namespace rl::app {
 namespace {
@@ -18,6 +19,7 @@ const std::map<std::string, AppRun>& runs() {
       {"cartpole_dqn", cartpole_dqn::run},
       {"frozen_lake", frozen_lake::run},
       {"lunar_lander", lunar_lander::run},
+      {"windy_mountain_car", windy_mountain_car::run},
   };
   return table;
 }

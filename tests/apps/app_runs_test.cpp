@@ -52,7 +52,8 @@ TEST(AppRuns_App, UnknownNamesListTheKnownOnes) {
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("cartpole_dqn"), std::string::npos) << error.what();
   }
-  EXPECT_GE(app_run_names().size(), 2u);
+  EXPECT_EQ(app_run_names(), (std::vector<std::string>{"cartpole_dqn", "frozen_lake",
+                                                       "lunar_lander", "windy_mountain_car"}));
 }
 
 }  // namespace
