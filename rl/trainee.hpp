@@ -55,6 +55,11 @@ class Trainee {
   virtual std::string budget_unit() const = 0;
   /// The agent's own numbers for progress.csv and TensorBoard, in a fixed order.
   virtual std::vector<Metric> metrics() const = 0;
+  /// Whether each episode that ends may trigger a greedy check by itself (an
+  /// agent whose policy changes every few steps, DQN's), rather than the
+  /// training mean after each advance() (an agent whose policy changes only at
+  /// its updates, the policy-gradient family's).
+  virtual bool checks_each_episode() const { return false; }
 
   /// Plays one greedy (deterministic) episode on each of `episodes` envs side
   /// by side, env i reset with `seed + i`: a greedy check.

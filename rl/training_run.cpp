@@ -121,10 +121,18 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
     }
     trainee.advance();
     const std::int64_t steps = trainee.env_steps();
+    const int window = config_.check.trigger_window;
+    auto check_if_due = [&] {
+      if (static_cast<int>(returns_.size()) >= window &&
+          checks.due(trailing_mean(returns_, window), steps)) {
+        run_check();
+      }
+    };
     for (const auto& episode : trainee.finished_episodes()) {
       returns_.push_back(episode.episode_return);
       end_steps_.push_back(static_cast<double>(steps));
       tensorboard.add_scalar("charts/episodic_return", episode.episode_return, steps);
+      if (trainee.checks_each_episode()) check_if_due();
     }
     const double recent = trailing_mean(returns_, 100);
     if (config_.log_every == 0 || steps >= next_log) {
@@ -140,11 +148,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       if (seconds > 0) tensorboard.add_scalar("charts/SPS", steps / seconds, steps);
     }
     if (line) line->update(trainee.budget_used(), steps, recent);
-    const int window = config_.check.trigger_window;
-    if (static_cast<int>(returns_.size()) >= window &&
-        checks.due(trailing_mean(returns_, window), steps)) {
-      run_check();
-    }
+    if (!trainee.checks_each_episode()) check_if_due();
     if (next_checkpoint > 0 && steps >= next_checkpoint) {
       next_checkpoint += config_.checkpoint_every;
       progress.flush();

@@ -24,7 +24,7 @@ PolicyGradientAgent::PolicyGradientAgent(int observation_size, const Space& acti
       optimizer_settings_(optimizer) {}
 
 PolicyGradientAgent& PolicyGradientAgent::built() {
-  if (network_) return *this;
+  if (optimizer_) return *this;  // the last thing built: a failed build is tried again
   with_generator(init_generator_, [&] { network_ = make_network(); });
   if (!network_) throw std::logic_error("make_network() returned an empty network");
   flat_.emplace(*network_);

@@ -22,6 +22,9 @@ void RolloutConfig::validate(const std::string& algorithm) const {
     fail(fmt::format("gae_lambda must be in [0, 1], got {}", gae_lambda));
   }
   learning_rate.validate(algorithm + ": learning_rate");
+  if (!learning_rate.is_constant() && learning_rate.unit == "episode") {
+    fail("learning_rate.unit must be step or progress: rollouts count env steps, not episodes");
+  }
   if (!(learning_rate.start > 0)) {
     fail(fmt::format("learning_rate must start > 0, got {}", learning_rate.start));
   }
@@ -246,7 +249,8 @@ void RolloutAgent::load_checkpoint(const std::filesystem::path& dir, VectorEnv<A
   std::string tag;
   int num_envs = 0;
   state >> tag >> env_steps_ >> updates_ >> num_envs;
-  if (tag != "rollout" || !state) {
+  // "ppo": the same state, written before A2C and PPO shared RolloutAgent.
+  if ((tag != "rollout" && tag != "ppo") || !state) {
     throw std::runtime_error(dir.string() + "/state.txt is malformed");
   }
   if (num_envs != num_envs_) {

@@ -55,6 +55,7 @@ class DqnTrainee : public Trainee {
   std::int64_t budget_used() const override { return agent_.env_steps(); }
   std::string budget_unit() const override { return "steps"; }
   std::vector<Metric> metrics() const override;
+  bool checks_each_episode() const override { return true; }
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
   void keep_best() override { best_.keep(agent_.parameters_snapshot()); }
   void restore_best() override { best_.restore_into(agent_); }

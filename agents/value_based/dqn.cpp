@@ -22,6 +22,9 @@ void DqnConfig::validate() const {
     if (width <= 0) fail(fmt::format("hidden widths must be positive, got {}", width));
   }
   learning_rate.validate("learning_rate");
+  if (!learning_rate.is_constant() && learning_rate.unit == "episode") {
+    fail("learning_rate.unit must be step or progress: DQN counts env steps, not episodes");
+  }
   if (!(learning_rate.start > 0) || !(learning_rate.end >= 0)) {
     fail(fmt::format("learning_rate must start positive and end >= 0, got {} to {}",
                      learning_rate.start, learning_rate.end));
@@ -86,7 +89,7 @@ Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t 
               PrioritizedReplay{config_.prioritized, config_.prioritized_alpha}) {}
 
 Dqn& Dqn::built() {
-  if (online_) return *this;
+  if (optimizer_) return *this;  // the last thing built: a failed build is tried again
   with_generator(init_generator_, [&] {
     online_ = make_network();
     target_ = make_network();

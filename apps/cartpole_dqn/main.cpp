@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
           if (eval_only && request.eval_policy.empty()) {
             throw std::invalid_argument("--eval-only needs --policy FILE");
           }
+          if (!eval_only && !request.eval_policy.empty()) {
+            throw std::invalid_argument("--policy FILE is evaluated with --eval-only only");
+          }
           return cartpole_dqn::run(request);
         },
         [&](CLI::App& cli, RunRequest& request) {

@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
     if (eval_only && request.eval_policy.empty()) {
       throw std::invalid_argument("--eval-only needs --qtable FILE");
     }
+    if (!eval_only && !request.eval_policy.empty()) {
+      throw std::invalid_argument("--qtable FILE is evaluated with --eval-only only");
+    }
     frozen_lake::run(request);
     return 0;
   });

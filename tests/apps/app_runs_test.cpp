@@ -33,7 +33,7 @@ TEST(AppRuns_App, CartPoleDqnRunsInProcessAndReturnsItsSummary) {
 
 TEST(AppRuns_App, ACheckCallbackPrunesATrial) {
   auto request = short_cartpole_dqn("pruned");
-  // Checks after every episode of 10 or more, each reported; stop at the second.
+  // A check after every episode of 10 or more, each reported; stop at the second.
   request.options.sets.insert(request.options.sets.end(),
                               {"total_steps=20000", "check.episodes=2", "check.solved_return=500",
                                "check.trigger_margin=490", "check.min_gap=0"});

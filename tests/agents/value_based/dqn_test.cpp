@@ -280,10 +280,35 @@ TEST(Dqn_Unit, WeightsComeFromTheAgentsOwnGenerator) {
   EXPECT_TRUE(torch::equal(torch::rand({3}), expected));
 }
 
+// make_network() that builds another agent's network: a clear error, not a
+// thread waiting on itself for the generator.
+class NestingDqn : public Dqn {
+ public:
+  using Dqn::Dqn;
+  QNetwork make_network() const override {
+    Dqn inner(observation_size(), num_actions(), DqnConfig{}, 1);
+    return inner.online();
+  }
+};
+
+TEST(Dqn_Unit, ANetworkBuiltInsideAnothersBuildIsAClearError) {
+  NestingDqn agent(4, 2, DqnConfig{}, 0);
+  EXPECT_THROW(agent.online(), std::logic_error);
+  Dqn(4, 2, DqnConfig{}, 0).online();  // and the lock is free again
+}
+
 TEST(Dqn_Unit, ConfigValidationNamesTheField) {
   DqnConfig config;
   config.gamma = 1.5;
   EXPECT_THROW(Dqn(4, 2, config, 0), std::invalid_argument);
+  config = {};
+  config.learning_rate = Schedule::linear(1e-3, 0.0, 100, "episode");  // DQN counts steps
+  try {
+    Dqn(4, 2, config, 0);
+    FAIL();
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("learning_rate.unit"), std::string::npos);
+  }
   config = {};
   config.loss = "l1";
   try {
