@@ -57,6 +57,39 @@ void fill_cell(mglGraph& graph, double x0, double y0, double x1, double y1,
              colour.c_str());
 }
 
+/// The corner for a line plot's legend where the lines pass least: MathGL's
+/// positions 0 (bottom left), 1 (bottom right), 2 (top left), 3 (top right).
+/// Counted over the points (and the straight segments between them, sampled)
+/// inside a box of 45 % of the width and 30 % of the height at each corner.
+int emptiest_corner(const LinePlot& plot, double x_min, double x_max, double y_min, double y_max) {
+  int hits[4] = {0, 0, 0, 0};
+  auto count = [&](double x, double y) {
+    const double u = (x - x_min) / (x_max - x_min), v = (y - y_min) / (y_max - y_min);
+    if (!std::isfinite(u) || !std::isfinite(v)) return;
+    const bool left = u <= 0.45, right = u >= 0.55, bottom = v <= 0.30, top = v >= 0.70;
+    if (bottom && left) ++hits[0];
+    if (bottom && right) ++hits[1];
+    if (top && left) ++hits[2];
+    if (top && right) ++hits[3];
+  };
+  for (const auto& s : plot.series) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      count(s.x[i], s.y[i]);
+      if (i + 1 == s.x.size()) continue;
+      for (int k = 1; k < 4; ++k) {
+        const double t = k / 4.0;
+        count(s.x[i] + t * (s.x[i + 1] - s.x[i]), s.y[i] + t * (s.y[i + 1] - s.y[i]));
+      }
+    }
+  }
+  // Ties keep the conventional order: bottom right, top right, top left, bottom left.
+  int best = 1;
+  for (int corner : {3, 2, 0}) {
+    if (hits[corner] < hits[best]) best = corner;
+  }
+  return best;
+}
+
 }  // namespace
 
 void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
@@ -92,7 +125,7 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
     graph.Plot(to_data(s.x), to_data(s.y), s.style.c_str());
     graph.AddLegend(plain(s.label).c_str(), s.style.c_str());
   }
-  graph.Legend(1, "#");
+  graph.Legend(emptiest_corner(plot, x_min, x_max, y_min - pad, y_max + pad), "#");
   write_png(graph, path);
 }
 

@@ -53,6 +53,18 @@ Schedule Schedule::linear(double start, double end, double duration, std::string
   return {"linear", std::move(unit), start, end, 1.0, duration};
 }
 
+void validate_step_size(const Schedule& rate, const std::string& name, bool counts_episodes) {
+  rate.validate(name);
+  if (!(rate.start > 0) || !(rate.end >= 0)) {
+    throw std::invalid_argument(fmt::format(
+        "{} must start above 0 and end at 0 or above, got {} to {}", name, rate.start, rate.end));
+  }
+  if (!counts_episodes && !rate.is_constant() && rate.unit == "episode") {
+    throw std::invalid_argument(
+        name + ".unit must be step or progress: this learner counts env steps, not episodes");
+  }
+}
+
 void bind_schedule(Config& config, const std::string& prefix, Schedule* schedule) {
   config.bind_choice(prefix + ".kind", &schedule->kind, {"constant", "exponential", "linear"},
                      "how the value moves");

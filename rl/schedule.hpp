@@ -43,6 +43,12 @@ struct Schedule {
   static Schedule linear(double start, double end, double duration, std::string unit);
 };
 
+/// Checks a step size's schedule: valid, starting above 0 and ending at 0 or
+/// above; and, for a learner that does not count episodes (`counts_episodes`
+/// false), not counted in episodes, which would never move it. Throws
+/// std::invalid_argument naming `name`.
+void validate_step_size(const Schedule& rate, const std::string& name, bool counts_episodes);
+
 /// Binds the fields of `schedule` as `<prefix>.kind`, `<prefix>.start`, ...,
 /// and `<prefix>` itself as the shorthand for a constant.
 void bind_schedule(Config& config, const std::string& prefix, Schedule* schedule);

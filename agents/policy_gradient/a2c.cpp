@@ -2,8 +2,6 @@
 
 #include <typeinfo>
 
-#include "agents/policy_gradient/ppo.hpp"
-
 namespace rl {
 
 A2cConfig::A2cConfig() {

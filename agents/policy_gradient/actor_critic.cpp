@@ -114,6 +114,19 @@ PolicyEvaluation ActorCriticImpl::evaluate(const torch::Tensor& observations,
   return result;
 }
 
+ActorCriticOptions actor_critic_options(int observation_size, const PolicyActions& actions,
+                                        const std::vector<int>& hidden,
+                                        const std::string& activation, double log_std_init) {
+  ActorCriticOptions options;
+  options.observation_size = observation_size;
+  options.num_actions = actions.dims;
+  options.continuous = actions.continuous;
+  options.hidden = hidden;
+  options.activation = activation;
+  options.log_std_init = log_std_init;
+  return options;
+}
+
 template <>
 std::vector<int> to_env_actions<int>(const torch::Tensor& actions, const Eigen::VectorXf&,
                                      const Eigen::VectorXf&) {

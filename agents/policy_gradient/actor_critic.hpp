@@ -80,6 +80,11 @@ struct PolicyActions {
   Eigen::VectorXf low, high;  ///< continuous only
 };
 
+/// The built-in MLP of a policy-gradient config, for `actions`.
+ActorCriticOptions actor_critic_options(int observation_size, const PolicyActions& actions,
+                                        const std::vector<int>& hidden,
+                                        const std::string& activation, double log_std_init);
+
 /// A batch of policy actions as a vector env takes them: [B] integers -> ints,
 /// or [B, dims] floats -> vectors clipped to the Box [low, high].
 template <class Act>

@@ -27,19 +27,6 @@ void PpoConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "target_kl", &target_kl, "stop the epochs past 1.5 x this KL (0 = off)");
 }
 
-ActorCriticOptions actor_critic_options(int observation_size, const PolicyActions& actions,
-                                        const std::vector<int>& hidden,
-                                        const std::string& activation, double log_std_init) {
-  ActorCriticOptions options;
-  options.observation_size = observation_size;
-  options.num_actions = actions.dims;
-  options.continuous = actions.continuous;
-  options.hidden = hidden;
-  options.activation = activation;
-  options.log_std_init = log_std_init;
-  return options;
-}
-
 Ppo::Ppo(int observation_size, const Space& action_space, PpoConfig config, std::uint64_t seed)
     : RolloutAgent(observation_size, action_space, (config.validate(), config), seed, "ppo"),
       config_(std::move(config)) {}

@@ -44,9 +44,4 @@ class Ppo : public RolloutAgent {
   PpoConfig config_;
 };
 
-/// The built-in MLP of a policy-gradient config, for `actions`.
-ActorCriticOptions actor_critic_options(int observation_size, const PolicyActions& actions,
-                                        const std::vector<int>& hidden,
-                                        const std::string& activation, double log_std_init);
-
 }  // namespace rl

@@ -18,11 +18,7 @@ void ReinforceConfig::validate() const {
   if (hidden.empty()) fail("hidden needs at least one layer");
   if (activation != "tanh" && activation != "relu") fail("activation must be tanh or relu");
   if (!(gamma >= 0 && gamma <= 1)) fail(fmt::format("gamma must be in [0, 1], got {}", gamma));
-  learning_rate.validate("reinforce: learning_rate");
-  if (!(learning_rate.start > 0) || !(learning_rate.end >= 0)) {
-    fail(fmt::format("learning_rate must start > 0 and end >= 0, got {} to {}", learning_rate.start,
-                     learning_rate.end));
-  }
+  validate_step_size(learning_rate, "reinforce: learning_rate", /*counts_episodes=*/true);
   if (baseline != "none" && baseline != "value") fail("baseline must be none or value");
   if (reduction != "sum" && reduction != "mean") fail("reduction must be sum or mean");
   if (!(max_grad_norm >= 0)) fail("max_grad_norm must be >= 0");
@@ -59,13 +55,8 @@ Reinforce::Reinforce(int observation_size, const Space& action_space, ReinforceC
       config_(std::move(config)) {}
 
 ActorCritic Reinforce::make_network() const {
-  ActorCriticOptions options;
-  options.observation_size = observation_size_;
-  options.num_actions = actions_.dims;
-  options.continuous = actions_.continuous;
-  options.hidden = config_.hidden;
-  options.activation = config_.activation;
-  options.log_std_init = config_.log_std_init;
+  auto options = actor_critic_options(observation_size_, actions_, config_.hidden,
+                                      config_.activation, config_.log_std_init);
   options.orthogonal_init = config_.orthogonal_init;
   return ActorCritic(options);
 }

@@ -21,16 +21,7 @@ void RolloutConfig::validate(const std::string& algorithm) const {
   if (!(gae_lambda >= 0 && gae_lambda <= 1)) {
     fail(fmt::format("gae_lambda must be in [0, 1], got {}", gae_lambda));
   }
-  learning_rate.validate(algorithm + ": learning_rate");
-  if (!learning_rate.is_constant() && learning_rate.unit == "episode") {
-    fail("learning_rate.unit must be step or progress: rollouts count env steps, not episodes");
-  }
-  if (!(learning_rate.start > 0)) {
-    fail(fmt::format("learning_rate must start > 0, got {}", learning_rate.start));
-  }
-  if (!(learning_rate.end >= 0)) {
-    fail(fmt::format("learning_rate.end must be >= 0, got {}", learning_rate.end));
-  }
+  validate_step_size(learning_rate, algorithm + ": learning_rate", /*counts_episodes=*/false);
   if (optimizer != "adam" && optimizer != "rmsprop") fail("optimizer must be adam or rmsprop");
   if (!(max_grad_norm >= 0)) fail("max_grad_norm must be >= 0");
 }

@@ -24,16 +24,6 @@ VectorEnv<Act> vector_of(const EnvMaker<Act>& make_env, int num_envs, AutoReset 
   return VectorEnv<Act>(std::move(envs), mode);
 }
 
-/// The check envs, made again when a check asks for another number of episodes.
-template <class Act>
-VectorEnv<Act>& check_envs(std::optional<VectorEnv<Act>>& envs, const EnvMaker<Act>& make_env,
-                           int episodes) {
-  if (!envs || envs->num_envs() != episodes) {
-    envs.emplace(vector_of(make_env, episodes, AutoReset::kNextStep));
-  }
-  return *envs;
-}
-
 template <class Matrix>
 torch::Tensor tensor_of(const Matrix& observations) {
   return torch::from_blob(const_cast<float*>(observations.data()),
@@ -50,12 +40,18 @@ void BestParameters::load(const std::filesystem::path& dir) {
   if (std::filesystem::exists(dir / "best.pt")) torch::load(best_, (dir / "best.pt").string());
 }
 
+template <class Agent, class Act>
+VectorEnv<Act>& AgentTrainee<Agent, Act>::check_envs(int episodes) {
+  if (!check_envs_ || check_envs_->num_envs() != episodes) {
+    check_envs_.emplace(vector_of(make_env_, episodes, AutoReset::kNextStep));
+  }
+  return *check_envs_;
+}
+
 // --- DQN -----------------------------------------------------------------------
 
 DqnTrainee::DqnTrainee(Dqn& agent, EnvMaker<int> make_env, int num_envs)
-    : agent_(agent),
-      make_env_(std::move(make_env)),
-      envs_(vector_of(make_env_, num_envs, AutoReset::kSameStep)) {}
+    : AgentTrainee(agent, make_env, vector_of(make_env, num_envs, AutoReset::kSameStep)) {}
 
 std::vector<Metric> DqnTrainee::metrics() const {
   return {{"epsilon", "charts/epsilon", agent_.epsilon()},
@@ -65,7 +61,7 @@ std::vector<Metric> DqnTrainee::metrics() const {
 
 Evaluation DqnTrainee::greedy_check(int episodes, std::uint64_t seed) {
   return evaluate_batched<int>(
-      check_envs(check_envs_, make_env_, episodes), seed,
+      this->check_envs(episodes), seed,
       [&](const VectorEnv<int>::Observations& obs) { return agent_.greedy(tensor_of(obs)); });
 }
 
@@ -102,12 +98,18 @@ void DqnTrainee::diagnose(Diagnostics& d, const RunFacts&) const {
 template <class Act, class Agent>
 PolicyGradientTrainee<Act, Agent>::PolicyGradientTrainee(Agent& agent, EnvMaker<Act> make_env,
                                                          int num_envs, bool normalize_observation)
-    : agent_(agent),
-      make_env_(std::move(make_env)),
-      observation_stats_(normalize_observation
-                             ? std::make_shared<NormalizerStats>(agent.observation_size())
-                             : nullptr),
-      envs_(vector_of(make_env_, num_envs, AutoReset::kSameStep, observation_stats_)) {}
+    : PolicyGradientTrainee(agent, std::move(make_env), num_envs,
+                            normalize_observation
+                                ? std::make_shared<NormalizerStats>(agent.observation_size())
+                                : nullptr) {}
+
+template <class Act, class Agent>
+PolicyGradientTrainee<Act, Agent>::PolicyGradientTrainee(Agent& agent, EnvMaker<Act> make_env,
+                                                         int num_envs,
+                                                         std::shared_ptr<NormalizerStats> stats)
+    : AgentTrainee<Agent, Act>(agent, make_env,
+                               vector_of(make_env, num_envs, AutoReset::kSameStep, stats)),
+      observation_stats_(std::move(stats)) {}
 
 namespace {
 std::int64_t budget_of(const RolloutAgent& agent) { return agent.rollout_config().total_steps; }
@@ -118,12 +120,12 @@ std::int64_t used_of(const Reinforce& agent) { return agent.episodes(); }
 
 template <class Act, class Agent>
 std::int64_t PolicyGradientTrainee<Act, Agent>::budget() const {
-  return budget_of(agent_);
+  return budget_of(this->agent_);
 }
 
 template <class Act, class Agent>
 std::int64_t PolicyGradientTrainee<Act, Agent>::budget_used() const {
-  return used_of(agent_);
+  return used_of(this->agent_);
 }
 
 template <class Act, class Agent>
@@ -133,7 +135,7 @@ std::string PolicyGradientTrainee<Act, Agent>::budget_unit() const {
 
 template <class Act, class Agent>
 std::vector<Metric> PolicyGradientTrainee<Act, Agent>::metrics() const {
-  const UpdateStats& s = agent_.last_stats();
+  const UpdateStats& s = this->agent_.last_stats();
   return {{"policy_loss", "losses/policy_loss", s.policy_loss},
           {"value_loss", "losses/value_loss", s.value_loss},
           {"entropy", "losses/entropy", s.entropy},
@@ -159,32 +161,31 @@ torch::Tensor PolicyGradientTrainee<Act, Agent>::policy_input(
 
 template <class Act, class Agent>
 Evaluation PolicyGradientTrainee<Act, Agent>::greedy_check(int episodes, std::uint64_t seed) {
-  const auto& actions = agent_.actions();
-  return evaluate_batched<Act>(check_envs(check_envs_, make_env_, episodes), seed,
-                               [&](const typename VectorEnv<Act>::Observations& obs) {
-                                 return to_env_actions<Act>(
-                                     agent_.act_deterministic(policy_input(obs)), actions.low,
-                                     actions.high);
-                               });
+  const auto& actions = this->agent_.actions();
+  return evaluate_batched<Act>(
+      this->check_envs(episodes), seed, [&](const typename VectorEnv<Act>::Observations& obs) {
+        return to_env_actions<Act>(this->agent_.act_deterministic(policy_input(obs)), actions.low,
+                                   actions.high);
+      });
 }
 
 template <class Act, class Agent>
 void PolicyGradientTrainee<Act, Agent>::export_policy(const std::filesystem::path& path) {
-  PolicyExportOptions options{agent_.actions().low, agent_.actions().high, {}, {}};
+  PolicyExportOptions options{this->agent_.actions().low, this->agent_.actions().high, {}, {}};
   if (observation_stats_) {
     options.observation_mean = observation_stats_->stats.mean().template cast<float>();
     options.observation_variance = observation_stats_->stats.variance().template cast<float>();
   }
-  agent_.export_policy(path, options);
+  this->agent_.export_policy(path, options);
 }
 
 template <class Act, class Agent>
 Evaluation PolicyGradientTrainee<Act, Agent>::evaluate_policy_file(
     const std::filesystem::path& path, int episodes, std::uint64_t seed) {
-  const auto env = make_env_();
+  const auto env = this->make_env_();
   auto policy = torch::jit::load(path.string());
-  const auto& actions = agent_.actions();
-  const int obs_size = agent_.observation_size();
+  const auto& actions = this->agent_.actions();
+  const int obs_size = this->agent_.observation_size();
   return evaluate<Eigen::VectorXf, Act>(*env, episodes, seed, [&](const Eigen::VectorXf& obs) {
     torch::NoGradGuard no_grad;
     const auto input = torch::from_blob(const_cast<float*>(obs.data()), {1, obs_size});

@@ -40,30 +40,19 @@ class BestParameters {
   torch::Tensor best_;
 };
 
-class DqnTrainee : public Trainee {
+/// What every adapter shares: the agent and its training envs, the env maker
+/// for checks and evaluation, the best parameters, and the calls that pass
+/// straight through to the agent.
+template <class Agent, class Act>
+class AgentTrainee : public Trainee {
  public:
-  DqnTrainee(Dqn& agent, EnvMaker<int> make_env, int num_envs);
-
   void begin(std::uint64_t seed) override { agent_.begin(envs_, seed); }
-  void advance() override { agent_.step(envs_); }
-  const std::vector<EpisodeRecord>& finished_episodes() const override {
-    return envs_.finished_episodes();
-  }
   std::int64_t env_steps() const override { return agent_.env_steps(); }
   std::int64_t updates() const override { return agent_.updates(); }
-  std::int64_t budget() const override { return agent_.config().total_steps; }
-  std::int64_t budget_used() const override { return agent_.env_steps(); }
-  std::string budget_unit() const override { return "steps"; }
-  std::vector<Metric> metrics() const override;
-  bool checks_each_episode() const override { return true; }
-  Evaluation greedy_check(int episodes, std::uint64_t seed) override;
   void keep_best() override { best_.keep(agent_.parameters_snapshot()); }
   void restore_best() override { best_.restore_into(agent_); }
   void save_best(const std::filesystem::path& dir) const override { best_.save(dir); }
   void load_best(const std::filesystem::path& dir) override { best_.load(dir); }
-  void export_policy(const std::filesystem::path& path) override { agent_.export_policy(path); }
-  Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
-                                  std::uint64_t seed) override;
   void save_checkpoint(const std::filesystem::path& dir,
                        const std::function<void(const std::filesystem::path&)>& extra) override {
     agent_.save_checkpoint(dir, envs_, extra);
@@ -71,15 +60,39 @@ class DqnTrainee : public Trainee {
   void load_checkpoint(const std::filesystem::path& dir) override {
     agent_.load_checkpoint(dir, envs_);
   }
+
+ protected:
+  AgentTrainee(Agent& agent, EnvMaker<Act> make_env, VectorEnv<Act> envs)
+      : agent_(agent), make_env_(std::move(make_env)), envs_(std::move(envs)) {}
+  /// `episodes` envs for a greedy check, made again when the count changes.
+  VectorEnv<Act>& check_envs(int episodes);
+
+  Agent& agent_;
+  EnvMaker<Act> make_env_;
+  VectorEnv<Act> envs_;
+  std::optional<VectorEnv<Act>> check_envs_;
+  BestParameters best_;
+};
+
+class DqnTrainee : public AgentTrainee<Dqn, int> {
+ public:
+  DqnTrainee(Dqn& agent, EnvMaker<int> make_env, int num_envs);
+
+  void advance() override { agent_.step(envs_); }
+  const std::vector<EpisodeRecord>& finished_episodes() const override {
+    return envs_.finished_episodes();
+  }
+  std::int64_t budget() const override { return agent_.config().total_steps; }
+  std::int64_t budget_used() const override { return agent_.env_steps(); }
+  std::string budget_unit() const override { return "steps"; }
+  std::vector<Metric> metrics() const override;
+  bool checks_each_episode() const override { return true; }
+  Evaluation greedy_check(int episodes, std::uint64_t seed) override;
+  void export_policy(const std::filesystem::path& path) override { agent_.export_policy(path); }
+  Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
+                                  std::uint64_t seed) override;
   /// NaN, and Q-values beyond the largest possible return.
   void diagnose(Diagnostics& diagnostics, const RunFacts& facts) const override;
-
- private:
-  Dqn& agent_;
-  EnvMaker<int> make_env_;
-  VectorEnv<int> envs_;
-  std::optional<VectorEnv<int>> check_envs_;
-  BestParameters best_;
 };
 
 /// A2C, PPO (Agent = RolloutAgent) or REINFORCE (Agent = Reinforce), on
@@ -88,53 +101,36 @@ class DqnTrainee : public Trainee {
 /// running statistics shared by all of them; checks see raw observations
 /// normalised with the statistics so far, and the exported policy carries them.
 template <class Act, class Agent>
-class PolicyGradientTrainee : public Trainee {
+class PolicyGradientTrainee : public AgentTrainee<Agent, Act> {
  public:
   PolicyGradientTrainee(Agent& agent, EnvMaker<Act> make_env, int num_envs,
                         bool normalize_observation);
 
-  void begin(std::uint64_t seed) override { agent_.begin(envs_, seed); }
   void advance() override {
-    agent_.collect(envs_);
-    agent_.learn();
+    this->agent_.collect(this->envs_);
+    this->agent_.learn();
   }
   const std::vector<EpisodeRecord>& finished_episodes() const override {
-    return agent_.finished_episodes();
+    return this->agent_.finished_episodes();
   }
-  std::int64_t env_steps() const override { return agent_.env_steps(); }
-  std::int64_t updates() const override { return agent_.updates(); }
   std::int64_t budget() const override;
   std::int64_t budget_used() const override;
   std::string budget_unit() const override;
   std::vector<Metric> metrics() const override;
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
-  void keep_best() override { best_.keep(agent_.parameters_snapshot()); }
-  void restore_best() override { best_.restore_into(agent_); }
-  void save_best(const std::filesystem::path& dir) const override { best_.save(dir); }
-  void load_best(const std::filesystem::path& dir) override { best_.load(dir); }
   void export_policy(const std::filesystem::path& path) override;
   Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
                                   std::uint64_t seed) override;
-  void save_checkpoint(const std::filesystem::path& dir,
-                       const std::function<void(const std::filesystem::path&)>& extra) override {
-    agent_.save_checkpoint(dir, envs_, extra);
-  }
-  void load_checkpoint(const std::filesystem::path& dir) override {
-    agent_.load_checkpoint(dir, envs_);
-  }
   nlohmann::json state() const override;
   void load_state(const nlohmann::json& state) override;
 
  private:
+  PolicyGradientTrainee(Agent& agent, EnvMaker<Act> make_env, int num_envs,
+                        std::shared_ptr<NormalizerStats> stats);
   /// Raw observations as the policy was trained on them.
   torch::Tensor policy_input(const typename VectorEnv<Act>::Observations& observations) const;
 
-  Agent& agent_;
-  EnvMaker<Act> make_env_;
   std::shared_ptr<NormalizerStats> observation_stats_;  ///< null unless normalising
-  VectorEnv<Act> envs_;
-  std::optional<VectorEnv<Act>> check_envs_;
-  BestParameters best_;
 };
 
 }  // namespace rl

@@ -21,14 +21,7 @@ void DqnConfig::validate() const {
   for (int width : hidden) {
     if (width <= 0) fail(fmt::format("hidden widths must be positive, got {}", width));
   }
-  learning_rate.validate("learning_rate");
-  if (!learning_rate.is_constant() && learning_rate.unit == "episode") {
-    fail("learning_rate.unit must be step or progress: DQN counts env steps, not episodes");
-  }
-  if (!(learning_rate.start > 0) || !(learning_rate.end >= 0)) {
-    fail(fmt::format("learning_rate must start positive and end >= 0, got {} to {}",
-                     learning_rate.start, learning_rate.end));
-  }
+  validate_step_size(learning_rate, "learning_rate", /*counts_episodes=*/false);
   if (total_steps <= 0) fail(fmt::format("total_steps must be positive, got {}", total_steps));
   if (!(gamma >= 0 && gamma <= 1)) fail(fmt::format("gamma must be in [0, 1], got {}", gamma));
   if (buffer_size <= 0) fail(fmt::format("buffer_size must be positive, got {}", buffer_size));

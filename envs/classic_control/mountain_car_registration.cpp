@@ -5,8 +5,8 @@
 #include <memory>
 
 #include "envs/classic_control/mountain_car.hpp"
-#include "envs/registry_entries.hpp"
 #include "envs/classic_control/windy_mountain_car.hpp"
+#include "envs/registry_entries.hpp"
 
 namespace rl {
 namespace {

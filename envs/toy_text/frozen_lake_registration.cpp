@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include "envs/toy_text/frozen_lake.hpp"
 #include "envs/registry_entries.hpp"
+#include "envs/toy_text/frozen_lake.hpp"
 #include "rl/wrappers.hpp"
 
 namespace rl {

@@ -5,8 +5,8 @@
 // comparable with a plain LibTorch Adam step of the same MLP (~230 us here).
 #include <benchmark/benchmark.h>
 
-#include "agents/value_based/dqn.hpp"
 #include "agents/torch_runtime.hpp"
+#include "agents/value_based/dqn.hpp"
 #include "envs/registry.hpp"
 
 namespace {

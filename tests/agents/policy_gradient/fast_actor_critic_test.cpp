@@ -166,5 +166,39 @@ TEST(Ppo_Unit, AnOverriddenLossIsTrainedThroughAutogradFromTheFirstMinibatch) {
   EXPECT_FALSE(torch::equal(plain.parameters_snapshot(), custom.parameters_snapshot()));
 }
 
+// A subclass that keeps the built-in loss (it only counts its updates) says so
+// through loss_is_builtin() and keeps the closed form: it trains exactly as Ppo.
+class CountingPpo : public Ppo {
+ public:
+  using Ppo::Ppo;
+  int learns = 0;
+  void learn() override {
+    ++learns;
+    Ppo::learn();
+  }
+
+ protected:
+  bool loss_is_builtin() const override { return true; }
+};
+
+TEST(Ppo_Unit, ASubclassThatKeepsTheBuiltInLossKeepsTheClosedForm) {
+  PpoConfig config;
+  config.n_steps = 16;
+  config.batch_size = 8;
+  auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  auto env_copy = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
+  Ppo plain(4, env.single_action_space(), config, 5);
+  CountingPpo counting(4, env.single_action_space(), config, 5);
+  plain.begin(env, 5);
+  counting.begin(env_copy, 5);
+  for (int rollout = 0; rollout < 2; ++rollout) {
+    plain.collect(env), plain.learn();
+    counting.collect(env_copy), counting.learn();
+  }
+  EXPECT_EQ(counting.learns, 2);
+  EXPECT_TRUE(counting.uses_closed_form_gradient());
+  EXPECT_TRUE(torch::equal(counting.parameters_snapshot(), plain.parameters_snapshot()));
+}
+
 }  // namespace
 }  // namespace rl

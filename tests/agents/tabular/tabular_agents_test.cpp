@@ -8,8 +8,8 @@
 #include "agents/tabular/q_learning.hpp"
 #include "agents/tabular/tabular_evaluation.hpp"
 #include "agents/tabular/tabular_factory.hpp"
-#include "envs/toy_text/frozen_lake.hpp"
 #include "envs/registry.hpp"
+#include "envs/toy_text/frozen_lake.hpp"
 
 namespace rl {
 namespace {

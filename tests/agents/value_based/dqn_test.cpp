@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "agents/training/trainees.hpp"
 #include "agents/value_based/q_policy_export.hpp"
 #include "envs/registry.hpp"
 #include "rl/evaluation.hpp"
@@ -262,6 +263,37 @@ TEST(Dqn_Unit, ADerivedNetworkActsAndIsNotExportedAsTheBuiltInOne) {
   const auto actions = agent.greedy(fixed_batch());
   for (int a : actions) EXPECT_EQ(a, 1) << "the shift makes action 1 the greedy one";
   EXPECT_THROW(agent.export_policy(scratch("shifted.pt")), std::logic_error);
+}
+
+// The export hook for such a network: the training run's export (through the
+// trainee) reaches the override, which here saves the network's shift folded
+// into the head, a plain QNetwork computing the same Q-values.
+class ExportingShiftedDqn : public ShiftedDqn {
+ public:
+  using ShiftedDqn::ShiftedDqn;
+  void export_policy(const std::filesystem::path& path) override {
+    QNetwork plain(online()->options());
+    {
+      torch::NoGradGuard no_grad;
+      plain->hidden_layers()[0]->weight.copy_(online()->hidden_layers()[0]->weight);
+      plain->hidden_layers()[0]->bias.copy_(online()->hidden_layers()[0]->bias);
+      plain->head()->weight.copy_(online()->head()->weight);
+      plain->head()->bias.copy_(online()->head()->bias + torch::tensor({0.0f, 1000.0f}));
+    }
+    save_q_policy(plain, path);
+  }
+};
+
+TEST(Dqn_Unit, AnOverriddenExportIsTheOneTheTrainingRunCalls) {
+  ExportingShiftedDqn agent(4, 2, short_config(), 1);
+  DqnTrainee trainee(
+      agent, [] { return make_env<Eigen::VectorXf, int>("CartPole-v1"); }, 1);
+  const auto path = scratch("shifted_exported.pt");
+  trainee.export_policy(path);
+  auto loaded = torch::jit::load(path.string());
+  const auto obs = fixed_batch();
+  EXPECT_TRUE(torch::allclose(loaded.get_method("q_values")({obs}).toTensor(), agent.q_values(obs),
+                              1e-4, 1e-4));
 }
 
 TEST(Dqn_Unit, WeightsComeFromTheAgentsOwnGenerator) {

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "envs/registry.hpp"
 #include "envs/classic_control/windy_mountain_car.hpp"
+#include "envs/registry.hpp"
 #include "rl/stats.hpp"
 
 namespace rl {
