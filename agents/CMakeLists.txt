@@ -20,6 +20,7 @@ add_library(rl_agents
   tabular/td_control.cpp
   linear/tile_coder.cpp
   linear/tile_sarsa.cpp
+  off_policy_agent.cpp
   torch_generator.cpp
   training/trainees.cpp
   torch_runtime.cpp
