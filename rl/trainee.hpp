@@ -27,6 +27,7 @@ struct Metric {
 
 /// What the run knows when it asks a trainee to look for trouble.
 struct RunFacts {
+  bool trained = true;  ///< false: a policy file was only evaluated
   double eval_mean_return = 0;
   double train_recent_mean = 0;  ///< the last 20 training episodes
   std::int64_t env_steps = 0;
@@ -55,6 +56,9 @@ class Trainee {
   virtual std::string budget_unit() const = 0;
   /// The agent's own numbers for progress.csv and TensorBoard, in a fixed order.
   virtual std::vector<Metric> metrics() const = 0;
+  /// Called after each progress row: metrics that summarise the episodes since
+  /// the last row (a tabular agent's largest TD error) start again.
+  virtual void start_interval() {}
   /// Whether each episode that ends may trigger a greedy check by itself (an
   /// agent whose policy changes every few steps, DQN's), rather than the
   /// training mean after each advance() (an agent whose policy changes only at
@@ -71,7 +75,9 @@ class Trainee {
   virtual void save_best(const std::filesystem::path& dir) const = 0;
   virtual void load_best(const std::filesystem::path& dir) = 0;
 
-  /// Saves the policy as TorchScript to `path`, atomically.
+  /// The saved policy's file name in the run folder.
+  virtual std::string policy_file_name() const { return "policy.pt"; }
+  /// Saves the policy to `path`, atomically: TorchScript for the deep agents.
   virtual void export_policy(const std::filesystem::path& path) = 0;
   /// Evaluates a saved policy file (this trainee's export, or one made
   /// elsewhere with the same signature) on a fresh env, episode i reset with
@@ -90,7 +96,9 @@ class Trainee {
   virtual nlohmann::json state() const { return nlohmann::json::object(); }
   virtual void load_state(const nlohmann::json& /*state*/) {}
 
-  /// Adds warnings about what this family of agents can get wrong.
+  /// Adds warnings about what this family of agents can get wrong; after an
+  /// evaluation alone too (facts.trained false). A warning given here takes
+  /// the place of the run's own warning with the same code.
   virtual void diagnose(Diagnostics& /*diagnostics*/, const RunFacts& /*facts*/) const {}
 };
 

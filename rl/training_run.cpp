@@ -22,7 +22,9 @@ void TrainingRunConfig::bind(Config& config) {
   config.bind("eval_episodes", &eval_episodes, "evaluation episodes of the saved policy");
   config.bind("checkpoint_every", &checkpoint_every,
               "env steps between checkpoints (0 = none); --resume continues from the last");
-  config.bind("log_every", &log_every, "env steps between progress rows (0 = every update)");
+  config.bind("log_every", &log_every,
+              "progress rows every this many env steps (episodes where the run counts "
+              "episodes; 0 = a row every update)");
   config.bind("stop_window", &stop_window,
               "stop when the mean of this many training returns reaches stop_mean_return "
               "(0 = off)");
@@ -135,7 +137,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       if (trainee.checks_each_episode()) check_if_due();
     }
     const double recent = trailing_mean(returns_, 100);
-    if (config_.log_every == 0 || steps >= next_log) {
+    if (config_.log_every == 0 || trainee.budget_used() >= next_log) {
       if (config_.log_every > 0) next_log += config_.log_every;
       const double seconds = elapsed();
       std::vector<double> row{double(steps), double(returns_.size()), recent};
@@ -145,6 +147,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       }
       row.insert(row.end(), {double(trainee.updates()), seconds});
       progress.add_row(row);
+      trainee.start_interval();
       if (seconds > 0) tensorboard.add_scalar("charts/SPS", steps / seconds, steps);
     }
     if (line) line->update(trainee.budget_used(), steps, recent);
@@ -167,8 +170,9 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   if (line) line->finish(trainee.budget_used(), trainee.env_steps(), trailing_mean(returns_, 100));
   progress.flush();
   tensorboard.flush();
-  trainee.export_policy(dir / "policy.pt");
-  return evaluate_and_report(trainee, dir / "policy.pt", /*trained=*/true);
+  const auto policy = dir / trainee.policy_file_name();
+  trainee.export_policy(policy);
+  return evaluate_and_report(trainee, policy, /*trained=*/true);
 }
 
 nlohmann::json TrainingRun::evaluate_only(Trainee& trainee, const std::filesystem::path& policy) {
@@ -186,9 +190,10 @@ nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
       std::max<std::size_t>(evaluation.terminated.size(), 1);
 
   Diagnostics diagnostics;
+  const RunFacts facts{trained, eval_return.mean, trailing_mean(returns_, 20),
+                       trained ? trainee.env_steps() : 0};
+  trainee.diagnose(diagnostics, facts);
   if (trained) {
-    const RunFacts facts{eval_return.mean, trailing_mean(returns_, 20), trainee.env_steps()};
-    trainee.diagnose(diagnostics, facts);
     // "Far below": under half of a positive training mean, or half as much
     // again below a negative one.
     const double recent = facts.train_recent_mean;
@@ -201,6 +206,8 @@ nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
                       "the best policy with greedy checks (check.episodes).",
                       setup_.evaluation_kind, eval_return.mean, recent));
     }
+  }
+  if (trained && setup_.returns_plot) {
     const auto moving = moving_mean(returns_, static_cast<std::size_t>(setup_.plot_window));
     save_line_plot(setup_.run_dir / "returns.png",
                    {fmt::format("{}, seed {}", setup_.title, setup_.seed),

@@ -33,7 +33,9 @@ class Config;
 struct TrainingRunConfig {
   int eval_episodes = 100;            ///< evaluation episodes of the saved policy
   std::int64_t checkpoint_every = 0;  ///< env steps between checkpoints (0 = none)
-  std::int64_t log_every = 0;         ///< env steps between progress rows (0 = every update)
+  /// Progress rows every this many env steps (episodes where the budget counts
+  /// episodes: REINFORCE, tabular agents); 0 = a row every advance().
+  std::int64_t log_every = 0;
   /// Stop once the mean training return of the last stop_window episodes
   /// reaches stop_mean_return (the workshop's "solved" rule); 0 = off.
   int stop_window = 0;
@@ -55,6 +57,9 @@ struct RunSetup {
   bool resuming = false;        ///< continue from run_dir/checkpoint
   std::int64_t stop_after = 0;  ///< stop as if killed after this many env steps (0 = never)
   int plot_window = 100;        ///< episodes in the returns plot's moving average
+  /// returns.png; off where returns are only 0 or 1 (a goal reached or not), which
+  /// plot as a solid band: such an app plots its success rate instead.
+  bool returns_plot = true;
   int threads = 1;              ///< reported only: the app sets them
   std::string evaluation_kind = "deterministic";  ///< "greedy" for value-based agents
   bool quiet = false;  ///< no progress line and no printed report (in-process trials)

@@ -53,6 +53,7 @@ rl_add_test(rl_envs_tests
   LIBS rl::envs)
 rl_add_test(rl_agents_tests
   SOURCES agents/tabular/planning_test.cpp agents/tabular/tabular_agents_test.cpp agents/tabular/q_table_file_test.cpp
+          agents/tabular/tabular_trainee_test.cpp
   LIBS rl::agents rl::envs)
 rl_add_test(rl_torch_tests
   SOURCES rl/replay_buffer_test.cpp rl/rollout_buffer_test.cpp rl/flat_parameters_test.cpp

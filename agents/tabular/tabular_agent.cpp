@@ -69,6 +69,7 @@ EpisodeRecord TabularAgent::train_episode(DiscreteEnv& env,
     record.length += 1;
     if (step.done()) {
       record.terminated = step.terminated;
+      last_state_ = step.observation;
       break;
     }
     state = step.observation;

@@ -91,6 +91,8 @@ class TabularAgent {
   double alpha() const { return config_.alpha.value(steps_, episodes_); }
   std::int64_t steps_done() const { return steps_; }
   std::int64_t episodes_done() const { return episodes_; }
+  /// The state the last training episode ended in (-1 before any).
+  int last_state() const { return last_state_; }
   /// The largest |TD error| seen since the last call: shows when learning has stalled.
   double take_max_td_error();
 
@@ -113,6 +115,7 @@ class TabularAgent {
  private:
   std::int64_t steps_ = 0;
   std::int64_t episodes_ = 0;
+  int last_state_ = -1;
   double max_td_error_ = 0.0;
 };
 

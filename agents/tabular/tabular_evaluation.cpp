@@ -23,6 +23,7 @@ TabularEvaluation evaluate_greedy(const TabularAgent& agent, DiscreteEnv& env, i
       state = step.observation;
       if (step.done()) {
         if (step.terminated && is_success(state)) ++result.successes;
+        result.terminated.push_back(step.terminated ? 1 : 0);
         break;
       }
     }

@@ -6,12 +6,11 @@
 #include <vector>
 
 #include "agents/tabular/tabular_agent.hpp"
+#include "rl/evaluation.hpp"
 
 namespace rl {
 
-struct TabularEvaluation {
-  std::vector<double> returns;
-  std::vector<int> lengths;
+struct TabularEvaluation : Evaluation {
   int successes = 0;  ///< episodes that ended in a state `is_success` accepts
   double success_rate() const {
     return returns.empty() ? 0.0

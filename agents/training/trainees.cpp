@@ -75,7 +75,8 @@ Evaluation DqnTrainee::evaluate_policy_file(const std::filesystem::path& path, i
   });
 }
 
-void DqnTrainee::diagnose(Diagnostics& d, const RunFacts&) const {
+void DqnTrainee::diagnose(Diagnostics& d, const RunFacts& facts) const {
+  if (!facts.trained) return;  // the live agent was not the one evaluated
   if (!std::isfinite(agent_.last_loss()) || !std::isfinite(agent_.last_mean_q())) {
     d.warn("nan",
            "the loss or the Q-values became NaN or infinite: lower learning_rate, or "

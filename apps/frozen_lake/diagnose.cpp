@@ -17,14 +17,10 @@ void TrainingWatch::after_episode(int episode, const TabularAgent& agent,
   }
 }
 
-double TrainingWatch::take_interval_td_error(TabularAgent& agent) {
-  interval_td_errors_.push_back(agent.take_max_td_error());
-  return interval_td_errors_.back();
-}
-
-Diagnostics TrainingWatch::diagnose(bool eval_only, double eval_success, double train_success_100,
-                                    double optimal_success, const TabularAgent& agent) const {
-  Diagnostics d;
+void TrainingWatch::diagnose(Diagnostics& d, bool eval_only, double eval_success,
+                             double train_success_100, double optimal_success,
+                             const std::vector<double>& interval_td_errors,
+                             const TabularAgent& agent) const {
   const bool never_rewarded = !first_reward_episode_;
   if (!eval_only && floor_episode_ &&
       (never_rewarded || *first_reward_episode_ > *floor_episode_)) {
@@ -50,11 +46,11 @@ Diagnostics TrainingWatch::diagnose(bool eval_only, double eval_success, double 
     d.warn("q_table_unchanged",
            "the Q-table never changed from its initial values: the agent learned nothing. With "
            "rewards only at the goal, it must reach the goal at least once while exploring.");
-  } else if (interval_td_errors_.size() >= 4) {
+  } else if (interval_td_errors.size() >= 4) {
     // Stalled: the last quarter of the run moved no Q-value, yet the policy is short of optimal.
-    const std::size_t tail = interval_td_errors_.size() / 4;
-    const bool still = std::all_of(interval_td_errors_.end() - static_cast<long>(tail),
-                                   interval_td_errors_.end(), [](double e) { return e < 1e-12; });
+    const std::size_t tail = interval_td_errors.size() / 4;
+    const bool still = std::all_of(interval_td_errors.end() - static_cast<long>(tail),
+                                   interval_td_errors.end(), [](double e) { return e < 1e-12; });
     if (still && eval_success < optimal_success - 0.02) {
       d.warn("q_values_stalled",
              fmt::format("Q-values stopped changing over the last quarter of training while the "
@@ -77,7 +73,6 @@ Diagnostics TrainingWatch::diagnose(bool eval_only, double eval_success, double 
                        "epsilon decay.",
                        eval_success, optimal_success));
   }
-  return d;
 }
 
 }  // namespace rl::app

@@ -18,13 +18,13 @@ class TrainingWatch {
 
   /// After every training episode.
   void after_episode(int episode, const TabularAgent& agent, const EpisodeRecord& record);
-  /// The largest |TD error| since the last call, remembered for diagnose().
-  double take_interval_td_error(TabularAgent& agent);
 
-  /// The warnings for the finished run.
-  Diagnostics diagnose(bool eval_only, double eval_success, double train_success_100,
-                       double optimal_success, const TabularAgent& agent) const;
-
+  /// Adds the warnings for the finished run (or the evaluated Q-table) to
+  /// `diagnostics`; `interval_td_errors` is the largest |TD error| of every
+  /// progress interval, in order.
+  void diagnose(Diagnostics& diagnostics, bool eval_only, double eval_success,
+                double train_success_100, double optimal_success,
+                const std::vector<double>& interval_td_errors, const TabularAgent& agent) const;
   /// The first training episode with a non-zero return (0-based), if any.
   std::optional<int> first_reward_episode() const { return first_reward_episode_; }
 
@@ -33,7 +33,6 @@ class TrainingWatch {
   std::optional<int> first_reward_episode_;
   std::optional<int> floor_episode_;
   std::int64_t floor_steps_ = 0;
-  std::vector<double> interval_td_errors_;
 };
 
 }  // namespace rl::app

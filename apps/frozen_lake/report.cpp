@@ -8,7 +8,7 @@ namespace rl::app {
 
 void plot_learning_curve(const std::filesystem::path& path, const CsvLog& progress,
                          const std::string& title) {
-  const auto episodes = progress.column("episode");
+  const auto episodes = progress.column("episodes");
   save_line_plot(
       path, {title,
              "episode",

@@ -14,8 +14,7 @@ void FrozenLakeRunConfig::bind(Config& binder) {
   binder.bind_choice("algorithm", &algorithm, tabular_algorithms(), "tabular learning algorithm");
   binder.bind("episodes", &episodes, "training episodes");
   agent.bind(binder);
-  binder.bind("eval_episodes", &eval_episodes, "greedy evaluation episodes");
-  binder.bind("log_every", &log_every, "episodes per progress.csv row");
+  run.bind(binder);
 }
 
 void FrozenLakeRunConfig::validate() const {
@@ -24,9 +23,12 @@ void FrozenLakeRunConfig::validate() const {
       throw std::invalid_argument(fmt::format("{} must be positive, got {}", key, value));
   };
   positive("episodes", episodes);
-  positive("eval_episodes", eval_episodes);
-  positive("log_every", log_every);
   agent.validate();
+  run.validate();
+  if (run.checkpoint_every > 0) {
+    throw std::invalid_argument(
+        "checkpoint_every: frozen_lake trains in well under a second and keeps no checkpoints");
+  }
 }
 
 std::string default_config_name(const std::string& env, const Kwargs& kwargs) {

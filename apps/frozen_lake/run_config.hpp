@@ -6,6 +6,7 @@
 #include "agents/tabular/tabular_agent.hpp"
 #include "rl/config.hpp"
 #include "rl/parse.hpp"
+#include "rl/training_run.hpp"
 
 namespace rl::app {
 
@@ -13,11 +14,17 @@ struct FrozenLakeRunConfig {
   std::string env = "FrozenLake-v1";  ///< registered ID
   Kwargs env_kwargs;                  ///< env keywords, as rl_env --kw takes them
   std::string algorithm =
-      "q_learning";           ///< q_learning | sarsa | expected_sarsa | double_q_learning
-  int episodes = 2000;        ///< training episodes
-  TabularConfig agent;        ///< alpha, gamma, epsilon, tie_break, initial_q
-  int eval_episodes = 10000;  ///< greedy evaluation episodes
-  int log_every = 100;        ///< episodes per progress.csv row
+      "q_learning";     ///< q_learning | sarsa | expected_sarsa | double_q_learning
+  int episodes = 2000;  ///< training episodes
+  TabularConfig agent;  ///< alpha, gamma, epsilon, tie_break, initial_q
+  /// The training run's settings: eval_episodes (greedy evaluation episodes,
+  /// 10,000 here), log_every (episodes per progress row, 100 here), check.*.
+  TrainingRunConfig run;
+
+  FrozenLakeRunConfig() {
+    run.eval_episodes = 10000;
+    run.log_every = 100;
+  }
 
   void bind(Config& binder);
   /// Throws std::invalid_argument naming the bad key.

@@ -2,6 +2,7 @@
 // one-line errors for bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -135,7 +136,14 @@ TEST(FrozenLake_App, WritesTheContractFilesAndEvaluatesItsSavedTable) {
   ASSERT_TRUE(fs::exists(dir / "tensorboard"));
   const auto event_file = fs::directory_iterator(dir / "tensorboard")->path();
   const auto events = rl::read_scalar_events(event_file);
-  EXPECT_EQ(events.size(), 5u * 5u) << "five scalars at each of the five logging rows";
+  auto count = [&](const std::string& tag) {
+    return std::count_if(events.begin(), events.end(),
+                         [&](const auto& event) { return event.tag == tag; });
+  };
+  EXPECT_EQ(count("charts/episodic_return"), 500) << "one per training episode";
+  EXPECT_EQ(count("losses/max_td_error"), 5) << "one at each of the five logging rows";
+  EXPECT_EQ(events.size(), 500u + 5u * 6u) << "returns, and six scalars at each logging row";
+  EXPECT_EQ(count("charts/success_rate"), 5);
   const auto summary = read_json(dir / "summary.json");
   for (const char* key : {"eval_mean_return", "eval_std_return", "eval_episodes", "env_steps",
                           "train_seconds", "seed", "success_rate", "optimal_success_rate"}) {
