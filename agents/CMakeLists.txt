@@ -22,6 +22,7 @@ add_library(rl_agents
   linear/tile_sarsa.cpp
   off_policy_agent.cpp
   torch_generator.cpp
+  training/episodic_trainee.cpp
   training/tabular_trainee.cpp
   training/trainees.cpp
   torch_runtime.cpp

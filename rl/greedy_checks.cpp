@@ -23,6 +23,14 @@ void GreedyCheckConfig::bind(Config& config, const std::string& prefix) {
               "how far below solved_return training returns still trigger a check");
   config.bind_choice(prefix + "criterion", &criterion, {"every", "mean"},
                      "every episode, or their mean, must reach solved_return");
+  config.bind(prefix + "every", &every,
+              "a check every this many episodes or env steps (the run's unit), in place of "
+              "the trigger (0 = off)");
+  config.bind_choice(prefix + "rank", &rank, {"return", "goal"},
+                     "the best check: highest mean return, or most episodes that reached the "
+                     "goal (terminated), then return");
+  config.bind(prefix + "stop_when_solved", &stop_when_solved,
+              "stop training at the first check that passes");
 }
 
 void GreedyCheckConfig::validate() const {
@@ -33,10 +41,15 @@ void GreedyCheckConfig::validate() const {
   if (criterion != "every" && criterion != "mean") {
     throw std::invalid_argument("check.criterion must be every or mean");
   }
+  if (every < 0) throw std::invalid_argument("check.every must be >= 0");
+  if (rank != "return" && rank != "goal") {
+    throw std::invalid_argument("check.rank must be return or goal");
+  }
 }
 
 bool GreedyChecks::due(double training_return, std::int64_t env_steps) const {
-  if (!enabled() || solved_ || training_return < config_.solved_return - config_.trigger_margin) {
+  if (!enabled() || config_.every > 0 || stops_training() ||
+      training_return < config_.solved_return - config_.trigger_margin) {
     return false;
   }
   return last_step_ < 0 || env_steps - last_step_ >= config_.min_gap;
@@ -58,23 +71,38 @@ bool GreedyChecks::record(const Evaluation& check, std::int64_t env_steps) {
     solved_ = true;
     solved_step_ = env_steps;
   }
-  const bool best = best_step_ < 0 || mean >= best_mean_;
+  const double goal_share =
+      static_cast<double>(std::count(check.terminated.begin(), check.terminated.end(), 1)) /
+      static_cast<double>(std::max<std::size_t>(check.terminated.size(), 1));
+  bool best = best_step_ < 0;
+  if (!best && config_.rank == "goal" && goal_share != best_goal_share_) {
+    best = goal_share > best_goal_share_;
+  } else if (!best) {
+    best = mean >= best_mean_;
+  }
   if (best) {
     best_mean_ = mean;
+    best_goal_share_ = goal_share;
     best_step_ = env_steps;
   }
   return best;
 }
 
 nlohmann::json GreedyChecks::to_json() const {
-  return {{"count", count_},         {"last_step", last_step_}, {"best_mean", best_mean_},
-          {"best_step", best_step_}, {"solved", solved_},       {"solved_step", solved_step_}};
+  return {{"count", count_},
+          {"last_step", last_step_},
+          {"best_mean", best_mean_},
+          {"best_goal_share", best_goal_share_},
+          {"best_step", best_step_},
+          {"solved", solved_},
+          {"solved_step", solved_step_}};
 }
 
 void GreedyChecks::load_json(const nlohmann::json& state) {
   count_ = state.at("count").get<int>();
   last_step_ = state.at("last_step").get<std::int64_t>();
   best_mean_ = state.at("best_mean").get<double>();
+  best_goal_share_ = state.value("best_goal_share", 0.0);  // absent before check.rank
   best_step_ = state.at("best_step").get<std::int64_t>();
   solved_ = state.at("solved").get<bool>();
   solved_step_ = state.at("solved_step").get<std::int64_t>();

@@ -31,6 +31,16 @@ struct GreedyCheckConfig {
   /// "every": a check passes when every episode reaches solved_return (for envs
   /// with a ceiling, like CartPole); "mean": when their mean does (LunarLander).
   std::string criterion = "every";
+  /// A check every this many units of the run's budget (episodes or env steps),
+  /// whatever the training returns, in place of the trigger above; 0 = off.
+  std::int64_t every = 0;
+  /// Which check is best: "return" (the highest mean return) or "goal" (the
+  /// largest share of episodes that terminated, that is reached the goal, then
+  /// the highest mean return: for envs whose only termination is success).
+  std::string rank = "return";
+  /// Whether a check that passes ends training; if not, checks go on and the
+  /// best one is kept.
+  bool stop_when_solved = true;
 
   void bind(Config& config, const std::string& prefix = "check.");
   void validate() const;
@@ -48,11 +58,13 @@ class GreedyChecks {
   bool due(double training_return, std::int64_t env_steps) const;
   /// The seed of the next check's first episode: each check plays fresh episodes.
   std::uint64_t next_seed(std::uint64_t run_seed) const;
-  /// Records a check; returns whether it is the best so far (highest mean return;
-  /// ties go to the later one), whose parameters the caller should keep.
+  /// Records a check; returns whether it is the best so far (by `rank`; ties go
+  /// to the later one), whose parameters the caller should keep.
   bool record(const Evaluation& check, std::int64_t env_steps);
 
   bool solved() const { return solved_; }
+  /// Whether a check passed and training should stop there.
+  bool stops_training() const { return solved_ && config_.stop_when_solved; }
   int count() const { return count_; }
   double best_mean() const { return best_mean_; }
   std::int64_t best_step() const { return best_step_; }
@@ -67,6 +79,7 @@ class GreedyChecks {
   int count_ = 0;
   std::int64_t last_step_ = -1;
   double best_mean_ = 0.0;
+  double best_goal_share_ = 0.0;
   std::int64_t best_step_ = -1;
   bool solved_ = false;
   std::int64_t solved_step_ = -1;

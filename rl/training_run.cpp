@@ -81,7 +81,9 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
     return seconds_before +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
+  std::int64_t checked_at = -1;  // budget used at the last check
   auto run_check = [&] {
+    checked_at = trainee.budget_used();
     const auto check = trainee.greedy_check(config_.check.episodes, checks.next_seed(seed));
     if (checks.record(check, trainee.env_steps())) trainee.keep_best();
     if (callbacks_.on_check &&
@@ -112,8 +114,11 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
 
   std::optional<ProgressLine> line;
   if (!setup_.quiet) line.emplace(setup_.app, trainee.budget(), trainee.budget_unit());
-  while (trainee.budget_used() < trainee.budget() && !checks.solved() && !reached_stop_mean() &&
-         !pruned_) {
+  // check.every: checks at whole multiples of it, counted in the budget's unit.
+  const std::int64_t every = checks.enabled() ? config_.check.every : 0;
+  std::int64_t next_every = every > 0 ? (trainee.budget_used() / every + 1) * every : -1;
+  while (trainee.budget_used() < trainee.budget() && !checks.stops_training() &&
+         !reached_stop_mean() && !pruned_) {
     if (setup_.stop_after > 0 && trainee.env_steps() >= setup_.stop_after) {
       if (!setup_.quiet) {
         fmt::print("{}: stopped after {} env steps as asked; continue with --resume {}\n",
@@ -152,6 +157,10 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
     }
     if (line) line->update(trainee.budget_used(), steps, recent);
     if (!trainee.checks_each_episode()) check_if_due();
+    if (every > 0 && trainee.budget_used() >= next_every) {
+      next_every = (trainee.budget_used() / every + 1) * every;
+      run_check();
+    }
     if (next_checkpoint > 0 && steps >= next_checkpoint) {
       next_checkpoint += config_.checkpoint_every;
       progress.flush();
@@ -159,8 +168,9 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       trainee.save_checkpoint(checkpoint_dir, save_run_state);
     }
   }
-  if (checks.enabled() && !checks.solved() && !pruned_) {
-    run_check();  // the final policy against the best checked one
+  if (checks.enabled() && !checks.stops_training() && !pruned_) {
+    // The final policy against the best checked one (unless just checked).
+    if (checked_at != trainee.budget_used()) run_check();
     trainee.restore_best();
   }
   train_seconds_ = elapsed();

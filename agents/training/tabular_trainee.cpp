@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <numeric>
 #include <stdexcept>
 
 #include "agents/tabular/q_table_file.hpp"
@@ -13,41 +12,32 @@ namespace rl {
 
 TabularTrainee::TabularTrainee(TabularAgent& agent, EnvMaker make_env, int episodes,
                                IsSuccess is_success)
-    : agent_(agent),
+    : EpisodicTrainee(episodes),
+      agent_(agent),
       make_env_(std::move(make_env)),
       env_(make_env_()),
-      episodes_(episodes),
-      is_success_(std::move(is_success)) {
-  if (episodes_ < 1) throw std::invalid_argument("episodes must be at least 1");
-}
+      is_success_(std::move(is_success)) {}
 
 void TabularTrainee::advance() {
-  // Only the first episode's reset is seeded; the env's own generator goes on from there.
-  const EpisodeRecord record = agent_.train_episode(*env_, first_reset_seed_);
-  first_reset_seed_.reset();
-  finished_.assign(1, record);
-  ++interval_episodes_;
-  successes_.push_back(record.terminated && is_success_(agent_.last_state()) ? 1.0 : 0.0);
-  interval_length_ += record.length;
+  const EpisodeRecord episode = agent_.train_episode(*env_, next_reset_seed());
+  record(episode, episode.terminated && is_success_(agent_.last_state()));
   interval_td_error_ = std::max(interval_td_error_, agent_.take_max_td_error());
 }
 
 std::vector<Metric> TabularTrainee::metrics() const {
-  const double n = std::max(interval_episodes_, 1);
-  const double interval_successes =
-      std::accumulate(successes_.end() - interval_episodes_, successes_.end(), 0.0);
-  return {{"epsilon", "charts/epsilon", agent_.epsilon()},
-          {"alpha", "charts/learning_rate", agent_.alpha()},
-          {"success_rate", "", interval_successes / n},
-          {"success_rate_100", "charts/success_rate", trailing_mean(successes_, 100)},
-          {"mean_length", "charts/episodic_length", interval_length_ / n},
-          {"max_td_error", "losses/max_td_error", interval_td_error_}};
+  std::vector<Metric> metrics{
+      {"epsilon", "charts/epsilon", agent_.epsilon()},
+      {"alpha", "charts/learning_rate", agent_.alpha()},
+      {"success_rate_100", "charts/success_rate", trailing_mean(successes(), 100)}};
+  for (auto& metric : interval_metrics()) metrics.push_back(std::move(metric));
+  metrics.push_back({"max_td_error", "losses/max_td_error", interval_td_error_});
+  return metrics;
 }
 
 void TabularTrainee::start_interval() {
+  EpisodicTrainee::start_interval();
   interval_td_errors_.push_back(interval_td_error_);
-  interval_episodes_ = 0;
-  interval_length_ = interval_td_error_ = 0;
+  interval_td_error_ = 0;
 }
 
 Evaluation TabularTrainee::play_greedy(DiscreteEnv& env, int episodes, std::uint64_t seed) {
@@ -84,17 +74,6 @@ Evaluation TabularTrainee::evaluate_policy_file(const std::filesystem::path& pat
   agent_.set_q_table(load_q_table(path));
   const auto env = make_env_();
   return play_greedy(*env, episodes, seed);
-}
-
-void TabularTrainee::save_checkpoint(const std::filesystem::path&,
-                                     const std::function<void(const std::filesystem::path&)>&) {
-  throw std::invalid_argument(
-      "a tabular run trains in well under a second and keeps no checkpoints: set "
-      "checkpoint_every: 0");
-}
-
-void TabularTrainee::load_checkpoint(const std::filesystem::path&) {
-  throw std::invalid_argument("a tabular run keeps no checkpoints: it cannot be resumed");
 }
 
 }  // namespace rl

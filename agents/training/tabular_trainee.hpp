@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "agents/tabular/tabular_agent.hpp"
-#include "rl/trainee.hpp"
+#include "agents/training/episodic_trainee.hpp"
 
 namespace rl {
 
-class TabularTrainee : public Trainee {
+class TabularTrainee : public EpisodicTrainee {
  public:
   /// Makes one fresh env of the run's kind.
   using EnvMaker = std::function<std::unique_ptr<DiscreteEnv>()>;
@@ -25,15 +25,10 @@ class TabularTrainee : public Trainee {
 
   TabularTrainee(TabularAgent& agent, EnvMaker make_env, int episodes, IsSuccess is_success);
 
-  void begin(std::uint64_t seed) override { first_reset_seed_ = seed; }
   void advance() override;
-  const std::vector<EpisodeRecord>& finished_episodes() const override { return finished_; }
   std::int64_t env_steps() const override { return agent_.steps_done(); }
   /// One TD update per env step.
   std::int64_t updates() const override { return agent_.steps_done(); }
-  std::int64_t budget() const override { return episodes_; }
-  std::int64_t budget_used() const override { return agent_.episodes_done(); }
-  std::string budget_unit() const override { return "episodes"; }
   /// epsilon, alpha, the share of the last 100 episodes that reached the goal,
   /// and over the episodes since the last progress row: the share that reached
   /// it, the mean length, the largest |TD error|.
@@ -52,15 +47,6 @@ class TabularTrainee : public Trainee {
   Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
                                   std::uint64_t seed) override;
 
-  /// Tabular runs take well under a second: there are no checkpoints to resume.
-  void save_checkpoint(const std::filesystem::path& dir,
-                       const std::function<void(const std::filesystem::path&)>& extra) override;
-  void load_checkpoint(const std::filesystem::path& dir) override;
-
-  /// The env the agent trains on (its state tells where the last episode ended).
-  const DiscreteEnv& env() const { return *env_; }
-  /// 1 for every training episode that reached its goal, 0 for the others.
-  const std::vector<double>& successes() const { return successes_; }
   /// The largest |TD error| of every closed progress interval, in order.
   const std::vector<double>& interval_td_errors() const { return interval_td_errors_; }
   /// The success rate of the last greedy evaluation (a check or the final one).
@@ -74,15 +60,9 @@ class TabularTrainee : public Trainee {
 
   EnvMaker make_env_;
   std::unique_ptr<DiscreteEnv> env_, check_env_;
-  int episodes_;
   IsSuccess is_success_;
-  std::optional<std::uint64_t> first_reset_seed_;
-  std::vector<EpisodeRecord> finished_;
-  std::vector<double> successes_;
   std::optional<Eigen::MatrixXd> best_;
-  // The interval since the last progress row.
-  int interval_episodes_ = 0;
-  double interval_length_ = 0, interval_td_error_ = 0;
+  double interval_td_error_ = 0;  ///< since the last progress row
   std::vector<double> interval_td_errors_;
   double last_success_rate_ = 0;
 };

@@ -90,5 +90,48 @@ TEST(GreedyChecks_Unit, MeanCriterionPassesOnTheAverage) {
   EXPECT_THROW(config.validate(), std::invalid_argument);
 }
 
+TEST(GreedyChecks_Unit, RankByGoalPrefersMoreEpisodesAtTheGoalOverReturn) {
+  GreedyCheckConfig config;
+  config.episodes = 2;
+  config.rank = "goal";
+  GreedyChecks checks(config);
+  auto check = [](std::vector<double> returns, std::vector<std::uint8_t> terminated) {
+    Evaluation e = returns_of(std::move(returns));
+    e.terminated = std::move(terminated);
+    return e;
+  };
+  EXPECT_TRUE(checks.record(check({-150, -200}, {1, 0}), 100));
+  EXPECT_FALSE(checks.record(check({-120, -200}, {0, 0}), 200)) << "a better return, no goal";
+  EXPECT_TRUE(checks.record(check({-190, -195}, {1, 1}), 300)) << "both at the goal wins";
+  EXPECT_TRUE(checks.record(check({-180, -185}, {1, 1}), 400)) << "as many goals, better return";
+  EXPECT_DOUBLE_EQ(checks.best_mean(), -182.5);
+  EXPECT_EQ(checks.to_json()["best_goal_share"], 1.0);
+
+  GreedyCheckConfig by_return = config;
+  by_return.rank = "return";
+  GreedyChecks plain(by_return);
+  plain.record(check({-150, -200}, {1, 0}), 100);
+  EXPECT_TRUE(plain.record(check({-120, -200}, {0, 0}), 200));
+}
+
+TEST(GreedyChecks_Unit, EveryReplacesTheTriggerAndSolvedNeedNotStop) {
+  GreedyCheckConfig config;
+  config.episodes = 1;
+  config.every = 50;
+  config.solved_return = 10;
+  config.stop_when_solved = false;
+  GreedyChecks checks(config);
+  EXPECT_FALSE(checks.due(1e9, 1000)) << "the run schedules checks itself with every";
+  checks.record(returns_of({20}), 50);
+  EXPECT_TRUE(checks.solved());
+  EXPECT_FALSE(checks.stops_training());
+  config.stop_when_solved = true;
+  GreedyChecks stopping(config);
+  stopping.record(returns_of({20}), 50);
+  EXPECT_TRUE(stopping.stops_training());
+  config.rank = "best";
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rl

@@ -179,6 +179,25 @@ TEST(TrainingRun_Unit, TheCheckCallbackCanPruneTheRun) {
   EXPECT_EQ(reported, (std::vector<double>{1, 2, 3}));
 }
 
+TEST(TrainingRun_Unit, CheckEveryChecksAtMultiplesOfTheBudgetAndOnceAtTheEnd) {
+  ScriptedTrainee trainee(95);  // steps of 10: the budget ends at 100
+  TrainingRunConfig config;
+  config.check.episodes = 1;
+  config.check.every = 30;
+  config.check.solved_return = 5;  // passes from the fifth step on, and does not stop
+  config.check.stop_when_solved = false;
+  std::vector<std::int64_t> checked_at;
+  RunCallbacks callbacks;
+  callbacks.on_check = [&](double, std::int64_t env_steps) {
+    checked_at.push_back(env_steps);
+    return true;
+  };
+  const auto summary = TrainingRun(setup_in("every"), config, callbacks).train(trainee);
+  EXPECT_EQ(checked_at, (std::vector<std::int64_t>{30, 60, 90, 100}));
+  EXPECT_EQ(summary["env_steps"], 100) << "a passing check did not stop the run";
+  EXPECT_TRUE(summary["checks"]["solved"].get<bool>());
+}
+
 TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   TrainingRunConfig config;
   config.checkpoint_every = 50;
