@@ -24,6 +24,7 @@ add_library(rl_agents
   torch_generator.cpp
   training/episodic_trainee.cpp
   training/tabular_trainee.cpp
+  training/tile_sarsa_trainee.cpp
   training/trainees.cpp
   torch_runtime.cpp
 )

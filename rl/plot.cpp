@@ -23,6 +23,22 @@ std::string plain(const std::string& text) {
   return out;
 }
 
+// A title too wide for the picture (about 60 characters at the titles' size)
+// goes on two lines, broken at the ", " nearest its middle.
+std::string fitted_title(const std::string& title) {
+  constexpr std::size_t kMaxChars = 60;
+  if (title.size() <= kMaxChars) return plain(title);
+  std::size_t best = std::string::npos;
+  for (std::size_t at = title.find(", "); at != std::string::npos; at = title.find(", ", at + 1)) {
+    const auto distance = [&](std::size_t i) {
+      return i > title.size() / 2 ? i - title.size() / 2 : title.size() / 2 - i;
+    };
+    if (best == std::string::npos || distance(at) < distance(best)) best = at;
+  }
+  if (best == std::string::npos) return plain(title);
+  return plain(title.substr(0, best + 1)) + "\n" + plain(title.substr(best + 2));
+}
+
 void write_png(mglGraph& graph, const std::filesystem::path& path) {
   write_via_temporary(path, [&](const std::filesystem::path& temporary) {
     graph.WritePNG(temporary.c_str(), "", false);
@@ -112,7 +128,7 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
 
   mglGraph graph(0, 900, 560);
   graph.SetFontSize(3);
-  graph.Title(plain(plot.title).c_str(), "", 4.5);
+  graph.Title(fitted_title(plot.title).c_str(), "", 4.5);
   graph.SetRanges(x_min, x_max, y_min - pad, y_max + pad);
   graph.SetOrigin(x_min, y_min - pad);
   graph.Axis();
@@ -174,7 +190,7 @@ void save_grid_policy(const std::filesystem::path& path, const std::string& titl
   const int cell = std::clamp(560 / std::max(rows, cols), 40, 120);
   mglGraph graph(0, cols * cell + 80, rows * cell + 120);
   graph.SetFontSize(3);
-  graph.Title(plain(title).c_str(), "", 4);
+  graph.Title(fitted_title(title).c_str(), "", 4);
   graph.SetRanges(0, cols, 0, rows);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
@@ -222,7 +238,7 @@ void save_action_map(const std::filesystem::path& path, const ActionMap& map) {
   constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
   mglGraph graph(0, 900, 620);
   graph.SetFontSize(3);
-  graph.Title(plain(map.title).c_str(), "", 4.5);
+  graph.Title(fitted_title(map.title).c_str(), "", 4.5);
   graph.SetRanges(map.x_min, map.x_max, map.y_min, map.y_max);
   graph.SetOrigin(map.x_min, map.y_min);
   const double dx = (map.x_max - map.x_min) / cols, dy = (map.y_max - map.y_min) / rows;

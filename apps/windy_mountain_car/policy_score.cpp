@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include "envs/classic_control/mountain_car.hpp"
+#include "rl/random.hpp"
+
 namespace rl::app {
 
 double PolicyScore::success_error() const {
@@ -81,6 +84,40 @@ std::string compare_in_words(const PolicyScore& learned, const PolicyScore& rand
         best.policy, 100 * learned.success_rate, 100 * best.success_rate);
   }
   return text;
+}
+
+Scores score_with_baselines(const Evaluation& learned, Env<Eigen::VectorXf, int>& env,
+                            std::uint64_t eval_seed, std::uint64_t run_seed) {
+  const int episodes = static_cast<int>(learned.returns.size());
+  Rng random_actions(derive_seed(run_seed, "random_policy"));
+  const int actions = std::get<Discrete>(env.action_space()).n;
+  auto play = [&](const char* name, const std::function<int(const Eigen::VectorXf&)>& act) {
+    return score_policy(name, evaluate<Eigen::VectorXf, int>(env, episodes, eval_seed, act));
+  };
+  return {
+      score_policy("learned", learned),
+      play("random", [&](const Eigen::VectorXf&) { return uniform_int(random_actions, actions); }),
+      play("heuristic", [](const Eigen::VectorXf& obs) { return mountain_car_heuristic(obs); })};
+}
+
+void warn_against_baselines(Diagnostics& diagnostics, const Scores& scores) {
+  if (scores.learned.success_rate == 0) {
+    diagnostics.warn("never_reached_goal",
+                     fmt::format("the learned policy never reached the goal in {} greedy "
+                                 "episodes: train longer (episodes, or ppo.total_steps with "
+                                 "algo=ppo), or check that the reward is not too sparse to learn "
+                                 "from (reward=progress).",
+                                 scores.learned.episodes));
+  } else if (!at_least_as_good(scores.learned, scores.random) ||
+             !at_least_as_good(scores.learned, scores.heuristic)) {
+    diagnostics.warn(
+        "below_baseline",
+        fmt::format("the learned policy reaches the goal in {:.1f} % of episodes, "
+                    "below a baseline by more than two standard errors ({}): train "
+                    "longer, or try the other learner (algo).",
+                    100 * scores.learned.success_rate,
+                    compare_in_words(scores.learned, scores.random, scores.heuristic)));
+  }
 }
 
 }  // namespace rl::app

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "rl/diagnostics.hpp"
 #include "rl/evaluation.hpp"
 
 namespace rl::app {
@@ -34,5 +35,19 @@ std::string compare_in_words(const PolicyScore& learned, const PolicyScore& rand
 /// Whether `learned` is at least as good as `baseline`: its success rate is not
 /// below by more than two standard errors.
 bool at_least_as_good(const PolicyScore& learned, const PolicyScore& baseline);
+
+/// The learned policy and the two baselines over the same evaluation episodes.
+struct Scores {
+  PolicyScore learned, random, heuristic;
+};
+
+/// Scores `learned` (played on episodes seeded from `eval_seed`) and plays
+/// uniformly random actions (drawn from `run_seed`'s "random_policy" stream)
+/// and the heuristic (push with the motion) on the same episodes of `env`.
+Scores score_with_baselines(const Evaluation& learned, Env<Eigen::VectorXf, int>& env,
+                            std::uint64_t eval_seed, std::uint64_t run_seed);
+
+/// Warns when the learned policy never reached the goal, or is below a baseline.
+void warn_against_baselines(Diagnostics& diagnostics, const Scores& scores);
 
 }  // namespace rl::app

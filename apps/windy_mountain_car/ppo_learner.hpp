@@ -1,21 +1,14 @@
 #pragma once
-// PPO as the windy app's second learner: a vector of envs whose observations
-// are normalised with running statistics (the car's position, speed and wind
-// differ in scale by a thousand), trained for ppo.total_steps env steps. The
-// result is the exported TorchScript policy, which normalises raw
-// observations itself, so that it drives an env like any other policy.
+// PPO as the windy app's second learner: its settings (under "ppo.") and its
+// exported TorchScript policy, which normalises raw observations itself, as a
+// driver of one car.
 
 #include <torch/script.h>
 
 #include <Eigen/Core>
-#include <cstdint>
 #include <filesystem>
-#include <functional>
-#include <string>
 
 #include "agents/policy_gradient/ppo.hpp"
-#include "envs/registry.hpp"
-#include "rl/wrappers.hpp"
 
 namespace rl::app {
 
@@ -37,16 +30,5 @@ class LearnedPpo {
  private:
   mutable torch::jit::Module policy_;
 };
-
-/// Called for every training episode that ends: its record, the env steps and
-/// seconds of training so far.
-using EpisodeCallback = std::function<void(const EpisodeRecord&, std::int64_t, double)>;
-
-/// Trains PPO on `env_id` with `kwargs`; returns the exported policy and the
-/// env steps taken.
-std::pair<LearnedPpo, std::int64_t> train_ppo(const PpoLearnerConfig& config,
-                                              const std::string& env_id, const Kwargs& kwargs,
-                                              std::uint64_t seed,
-                                              const EpisodeCallback& on_episode);
 
 }  // namespace rl::app

@@ -1,8 +1,7 @@
 #pragma once
-// windy_mountain_car's run as a library function (see apps/common/app.hpp).
-// Each run (or sweep point) trains in seconds, so it keeps its own short loop
-// and its own scoring against the random and heuristic drivers, rather than
-// rl::TrainingRun's checkpoints; `sweep: true` trains at every wind strength.
+// windy_mountain_car's run as a library function (see apps/common/app.hpp):
+// a training run scored against the random and heuristic drivers; `sweep:
+// true` trains one at every wind strength. Runs take seconds: no checkpoints.
 
 #include "apps/common/app.hpp"
 

@@ -11,6 +11,9 @@ gamma: 1.0
 epsilon: 0.0
 epsilon_end: 0.0
 episodes: 1000
-check_every: 50
-check_episodes: 100
+check:  # greedy checks every 50 episodes; the one that reaches the goal most often is kept
+  episodes: 100
+  every: 50
+  rank: goal
+  stop_when_solved: false
 eval_episodes: 1000

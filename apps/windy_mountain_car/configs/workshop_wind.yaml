@@ -12,6 +12,9 @@ epsilon: 0.1
 epsilon_end: 0.0
 epsilon_decay_episodes: 500
 episodes: 1000
-check_every: 50
-check_episodes: 100
+check:  # greedy checks every 50 episodes; the one that reaches the goal most often is kept
+  episodes: 100
+  every: 50
+  rank: goal
+  stop_when_solved: false
 eval_episodes: 1000
