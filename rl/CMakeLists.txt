@@ -21,6 +21,8 @@ add_library(rl_core
   training_run.cpp
   stats.cpp
   tensorboard.cpp
+  study/search_space.cpp
+  study/trial.cpp
 )
 add_library(rl::core ALIAS rl_core)
 set_target_properties(rl_core PROPERTIES EXPORT_NAME core)

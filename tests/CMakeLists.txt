@@ -47,6 +47,9 @@ rl_add_test(rl_core_tests
           rl/normalize_test.cpp
           rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp
   LIBS rl::envs)
+rl_add_test(rl_study_tests
+  SOURCES rl/study/search_space_test.cpp
+  LIBS rl::core)
 rl_add_test(rl_envs_tests
   SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp
           envs/box2d/lunar_lander_test.cpp envs/classic_control/mountain_car_test.cpp
