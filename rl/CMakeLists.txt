@@ -21,7 +21,11 @@ add_library(rl_core
   training_run.cpp
   stats.cpp
   tensorboard.cpp
+  study/grid_sampler.cpp
+  study/parzen_estimator.cpp
+  study/random_sampler.cpp
   study/search_space.cpp
+  study/tpe_sampler.cpp
   study/trial.cpp
 )
 add_library(rl::core ALIAS rl_core)

@@ -48,7 +48,8 @@ rl_add_test(rl_core_tests
           rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp
   LIBS rl::envs)
 rl_add_test(rl_study_tests
-  SOURCES rl/study/search_space_test.cpp
+  SOURCES rl/study/search_space_test.cpp rl/study/parzen_estimator_test.cpp
+          rl/study/sampler_test.cpp
   LIBS rl::core)
 rl_add_test(rl_envs_tests
   SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp
