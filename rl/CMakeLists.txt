@@ -23,6 +23,7 @@ add_library(rl_core
   tensorboard.cpp
   study/grid_sampler.cpp
   study/parzen_estimator.cpp
+  study/pruner.cpp
   study/random_sampler.cpp
   study/search_space.cpp
   study/tpe_sampler.cpp
