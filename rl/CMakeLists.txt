@@ -16,6 +16,7 @@ add_library(rl_core
   schedule.cpp
   spaces.cpp
   normalize.cpp
+  robust_stats.cpp
   running_stats.cpp
   run_record.cpp
   training_run.cpp
