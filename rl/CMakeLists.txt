@@ -16,11 +16,19 @@ add_library(rl_core
   schedule.cpp
   spaces.cpp
   normalize.cpp
+  robust_stats.cpp
   running_stats.cpp
   run_record.cpp
   training_run.cpp
   stats.cpp
   tensorboard.cpp
+  study/grid_sampler.cpp
+  study/parzen_estimator.cpp
+  study/pruner.cpp
+  study/random_sampler.cpp
+  study/search_space.cpp
+  study/tpe_sampler.cpp
+  study/trial.cpp
 )
 add_library(rl::core ALIAS rl_core)
 set_target_properties(rl_core PROPERTIES EXPORT_NAME core)
