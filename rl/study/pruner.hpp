@@ -73,15 +73,16 @@ class MedianPruner : public PercentilePruner {
   explicit MedianPruner(PercentilePrunerOptions options = {}) : PercentilePruner(50.0, options) {}
 };
 
-/// Optuna's SuccessiveHalvingPruner arguments, with its defaults.
+/// Optuna's SuccessiveHalvingPruner arguments, with its defaults except the
+/// reduction factor.
 struct SuccessiveHalvingOptions {
   /// Steps before the first rung; nullopt is Optuna's "auto": the largest last
   /// step of the COMPLETE trials divided by 100 (at least 1), estimated at the
   /// first check after a trial completes, then kept. >= 1 when given.
   std::optional<std::int64_t> min_resource;
-  /// Keep the best 1/reduction_factor at each rung; >= 2. (Optuna's default is
-  /// 4; ASHA's paper uses 3.)
-  int reduction_factor = 4;
+  /// Keep the best 1/reduction_factor at each rung; >= 2. 3 as in the ASHA
+  /// paper's experiments (Optuna's default is 4).
+  int reduction_factor = 3;
   /// Skips the first rungs: rung r sits at min_resource * rf^(rate + r); >= 0.
   int min_early_stopping_rate = 0;
   /// Prune until more than this many trials reached the rung; >= 0 (needs an

@@ -285,7 +285,9 @@ TEST(SuccessiveHalvingPruner_Unit, EarlyStoppingRateAndBootstrap) {
 }
 
 TEST(SuccessiveHalvingPruner_Unit, AutoMinResourceIsEstimatedOnceFromCompleteTrials) {
-  SuccessiveHalvingPruner pruner;  // auto, reduction factor 4
+  SuccessiveHalvingOptions optuna_defaults;
+  optuna_defaults.reduction_factor = 4;
+  SuccessiveHalvingPruner pruner(optuna_defaults);  // auto, reduction factor 4
   std::vector<Trial> history{make_trial(0, TrialState::kRunning, {{0, 1.0}, {900, 1.0}})};
   EXPECT_FALSE(pruner.should_prune(running({{500, 9.0}}), history, Direction::kMinimize));
   EXPECT_EQ(pruner.min_resource(), std::nullopt);  // no complete trial yet
