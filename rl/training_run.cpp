@@ -29,6 +29,9 @@ void TrainingRunConfig::bind(Config& config) {
               "stop when the mean of this many training returns reaches stop_mean_return "
               "(0 = off)");
   config.bind("stop_mean_return", &stop_mean_return, "see stop_window");
+  config.bind("stop_every", &stop_every, "training episodes between looks at that mean");
+  config.bind("max_episodes", &max_episodes,
+              "stop after this many training episodes (0 = only the budget counts)");
   check.bind(config);
 }
 
@@ -37,6 +40,8 @@ void TrainingRunConfig::validate() const {
   if (checkpoint_every < 0) throw std::invalid_argument("checkpoint_every must be >= 0");
   if (log_every < 0) throw std::invalid_argument("log_every must be >= 0");
   if (stop_window < 0) throw std::invalid_argument("stop_window must be >= 0");
+  if (stop_every < 1) throw std::invalid_argument("stop_every must be at least 1");
+  if (max_episodes < 0) throw std::invalid_argument("max_episodes must be >= 0");
   check.validate();
 }
 
@@ -91,9 +96,25 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       pruned_ = true;
     }
   };
+  // The stop rule looks at the training mean each time stop_every more episodes
+  // have ended (a resumed run has as many behind it).
+  auto stop_rule_due = [&, next = std::int64_t{0}]() mutable {
+    if (next == 0)
+      next = (static_cast<std::int64_t>(returns_.size()) / config_.stop_every + 1) *
+             config_.stop_every;
+    if (static_cast<std::int64_t>(returns_.size()) < next) return false;
+    next =
+        (static_cast<std::int64_t>(returns_.size()) / config_.stop_every + 1) * config_.stop_every;
+    return true;
+  };
+  bool stop_mean_reached = false;
   auto reached_stop_mean = [&] {
     return config_.stop_window > 0 && static_cast<int>(returns_.size()) >= config_.stop_window &&
            trailing_mean(returns_, config_.stop_window) >= config_.stop_mean_return;
+  };
+  auto episodes_left = [&] {
+    return config_.max_episodes == 0 ||
+           static_cast<std::int64_t>(returns_.size()) < config_.max_episodes;
   };
   // The run's part of a checkpoint, beside the trainee's.
   auto save_run_state = [&](const std::filesystem::path& folder) {
@@ -117,8 +138,8 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   // check.every: checks at whole multiples of it, counted in the budget's unit.
   const std::int64_t every = checks.enabled() ? config_.check.every : 0;
   std::int64_t next_every = every > 0 ? (trainee.budget_used() / every + 1) * every : -1;
-  while (trainee.budget_used() < trainee.budget() && !checks.stops_training() &&
-         !reached_stop_mean() && !pruned_) {
+  while (trainee.budget_used() < trainee.budget() && episodes_left() && !checks.stops_training() &&
+         !stop_mean_reached && !pruned_) {
     if (setup_.stop_after > 0 && trainee.env_steps() >= setup_.stop_after) {
       if (!setup_.quiet) {
         fmt::print("{}: stopped after {} env steps as asked; continue with --resume {}\n",
@@ -141,6 +162,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       tensorboard.add_scalar("charts/episodic_return", episode.episode_return, steps);
       if (trainee.checks_each_episode()) check_if_due();
     }
+    if (stop_rule_due()) stop_mean_reached = reached_stop_mean();
     const double recent = trailing_mean(returns_, 100);
     if (config_.log_every == 0 || trainee.budget_used() >= next_log) {
       if (config_.log_every > 0) next_log += config_.log_every;
@@ -175,7 +197,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   }
   train_seconds_ = elapsed();
   stopped_early_ = trainee.budget_used() < trainee.budget();
-  stopped_at_mean_ = reached_stop_mean();
+  stopped_at_mean_ = stop_mean_reached;
   checks_ = checks.to_json();
   if (line) line->finish(trainee.budget_used(), trainee.env_steps(), trailing_mean(returns_, 100));
   progress.flush();

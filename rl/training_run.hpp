@@ -40,6 +40,13 @@ struct TrainingRunConfig {
   /// reaches stop_mean_return (the workshop's "solved" rule); 0 = off.
   int stop_window = 0;
   double stop_mean_return = 200;
+  /// Training episodes between applications of that rule (the workshop's 50:
+  /// it looks at the mean only every 50 episodes).
+  int stop_every = 1;
+  /// Stop after this many training episodes, whatever the budget (0 = off): the
+  /// workshop's "train for 200 episodes" on an agent that counts env steps.
+  /// With several envs the run may end a few episodes past it.
+  std::int64_t max_episodes = 0;
   /// Greedy checks (off unless check.episodes > 0): stop at the first check
   /// that passes, otherwise ship the best-checked policy.
   GreedyCheckConfig check;

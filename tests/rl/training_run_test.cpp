@@ -160,6 +160,29 @@ TEST(TrainingRun_Unit, StopsOnTheTrainingMean) {
   EXPECT_TRUE(summary["stopped_at_train_mean"].get<bool>());
 }
 
+TEST(TrainingRun_Unit, TheStopRuleLooksEveryStopEveryEpisodes) {
+  TrainingRunConfig config;
+  config.stop_window = 2;
+  config.stop_mean_return = 5;  // episode returns are 1, 2, 3, ...
+  ScriptedTrainee every_episode(1000);
+  EXPECT_EQ(TrainingRun(setup_in("stop1"), config).train(every_episode)["episodes"], 6);
+  config.stop_every = 4;  // looks at episodes 4 (mean 3.5) and 8 (7.5)
+  ScriptedTrainee every_fourth(1000);
+  const auto summary = TrainingRun(setup_in("stop4"), config).train(every_fourth);
+  EXPECT_EQ(summary["episodes"], 8);
+  EXPECT_TRUE(summary["stopped_at_train_mean"].get<bool>());
+}
+
+TEST(TrainingRun_Unit, MaxEpisodesEndsARunThatCountsSteps) {
+  TrainingRunConfig config;
+  config.max_episodes = 3;
+  ScriptedTrainee trainee(1000);
+  const auto summary = TrainingRun(setup_in("max_episodes"), config).train(trainee);
+  EXPECT_EQ(summary["episodes"], 3);
+  EXPECT_EQ(summary["env_steps"], 30);
+  EXPECT_FALSE(summary["stopped_at_train_mean"].get<bool>());
+}
+
 TEST(TrainingRun_Unit, TheCheckCallbackCanPruneTheRun) {
   ScriptedTrainee trainee(1000);
   TrainingRunConfig config;
