@@ -12,3 +12,5 @@ target_link_libraries(rl_app_runs PUBLIC rl_app_cartpole_dqn rl_app_frozen_lake 
                       rl_app_windy_mountain_car)
 rl_target_warnings(rl_app_runs)
 rl_target_torch_pch(rl_app_runs)
+
+add_subdirectory(hyperparameter_study)

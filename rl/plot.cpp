@@ -136,12 +136,15 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
   graph.Box();
   graph.Label('x', plain(plot.x_label).c_str(), 0);
   graph.Label('y', plain(plot.y_label).c_str(), 0);
+  bool any_entry = false;
   for (const auto& s : plot.series) {
     if (s.x.empty()) continue;
     graph.Plot(to_data(s.x), to_data(s.y), s.style.c_str());
+    if (s.label.empty()) continue;
     graph.AddLegend(plain(s.label).c_str(), s.style.c_str());
+    any_entry = true;
   }
-  graph.Legend(emptiest_corner(plot, x_min, x_max, y_min - pad, y_max + pad), "#");
+  if (any_entry) graph.Legend(emptiest_corner(plot, x_min, x_max, y_min - pad, y_max + pad), "#");
   write_png(graph, path);
 }
 

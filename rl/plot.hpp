@@ -12,7 +12,7 @@ namespace rl {
 
 /// One line of a line plot.
 struct Series {
-  std::string label;
+  std::string label;  ///< empty: not in the legend (a confidence band's edge)
   std::vector<double> x;
   std::vector<double> y;
   std::string style = "b";  ///< MathGL pen: colour letter, then optional width digit

@@ -30,7 +30,7 @@ void TrainingRunConfig::bind(Config& config) {
               "(0 = off)");
   config.bind("stop_mean_return", &stop_mean_return, "see stop_window");
   config.bind("stop_every", &stop_every, "training episodes between looks at that mean");
-  config.bind("max_episodes", &max_episodes,
+  config.bind("episode_limit", &episode_limit,
               "stop after this many training episodes (0 = only the budget counts)");
   check.bind(config);
 }
@@ -41,7 +41,7 @@ void TrainingRunConfig::validate() const {
   if (log_every < 0) throw std::invalid_argument("log_every must be >= 0");
   if (stop_window < 0) throw std::invalid_argument("stop_window must be >= 0");
   if (stop_every < 1) throw std::invalid_argument("stop_every must be at least 1");
-  if (max_episodes < 0) throw std::invalid_argument("max_episodes must be >= 0");
+  if (episode_limit < 0) throw std::invalid_argument("episode_limit must be >= 0");
   check.validate();
 }
 
@@ -113,8 +113,8 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
            trailing_mean(returns_, config_.stop_window) >= config_.stop_mean_return;
   };
   auto episodes_left = [&] {
-    return config_.max_episodes == 0 ||
-           static_cast<std::int64_t>(returns_.size()) < config_.max_episodes;
+    return config_.episode_limit == 0 ||
+           static_cast<std::int64_t>(returns_.size()) < config_.episode_limit;
   };
   // The run's part of a checkpoint, beside the trainee's.
   auto save_run_state = [&](const std::filesystem::path& folder) {

@@ -46,7 +46,7 @@ struct TrainingRunConfig {
   /// Stop after this many training episodes, whatever the budget (0 = off): the
   /// workshop's "train for 200 episodes" on an agent that counts env steps.
   /// With several envs the run may end a few episodes past it.
-  std::int64_t max_episodes = 0;
+  std::int64_t episode_limit = 0;
   /// Greedy checks (off unless check.episodes > 0): stop at the first check
   /// that passes, otherwise ship the best-checked policy.
   GreedyCheckConfig check;
@@ -67,7 +67,7 @@ struct RunSetup {
   /// returns.png; off where returns are only 0 or 1 (a goal reached or not), which
   /// plot as a solid band: such an app plots its success rate instead.
   bool returns_plot = true;
-  int threads = 1;              ///< reported only: the app sets them
+  int threads = 1;                                ///< reported only: the app sets them
   std::string evaluation_kind = "deterministic";  ///< "greedy" for value-based agents
   bool quiet = false;  ///< no progress line and no printed report (in-process trials)
 };

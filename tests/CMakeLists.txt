@@ -81,6 +81,9 @@ if(RL_BUILD_APPS)
     SOURCES apps/app_runs_test.cpp
     LIBS rl_app_runs)
   rl_target_torch_pch(rl_app_runs_tests)
+  rl_add_test(rl_hyperparameter_study_tests
+    SOURCES apps/hyperparameter_study_test.cpp
+    LIBS rl_app_hyperparameter_study)
 endif()
 
 # The installed package works for another CMake project: install into a scratch

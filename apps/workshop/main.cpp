@@ -41,6 +41,7 @@ std::vector<Entry> exercises() {
   const std::string ex2 = "2. DQN on CartPole";
   const std::string ex3 = "3. Policy gradients on LunarLander";
   const std::string ex4 = "4. Windy Mountain Car";
+  const std::string ex5 = "5. Hyperparameter study";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
   const std::vector<std::string> dqn_plots{"returns.png", "loss.png"};
   return {
@@ -187,6 +188,18 @@ std::vector<Entry> exercises() {
        "",
        false,
        {"sweep.png", "sweep_steps.png"}},
+      {ex5,
+       "hyperparameter_study_workshop",
+       "the workshop's four DQN configurations, 200 episodes each, one seed and 20 seeds: the "
+       "best IQM evaluation",
+       "hyperparameter_study",
+       {"--config", "workshop", "--workers", "2"},
+       "best_iqm_eval",
+       0.0,
+       "",
+       false,
+       {"single_seed.png", "seeds.png"},
+       /*report_only=*/true},
   };
 }
 

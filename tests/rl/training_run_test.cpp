@@ -173,11 +173,11 @@ TEST(TrainingRun_Unit, TheStopRuleLooksEveryStopEveryEpisodes) {
   EXPECT_TRUE(summary["stopped_at_train_mean"].get<bool>());
 }
 
-TEST(TrainingRun_Unit, MaxEpisodesEndsARunThatCountsSteps) {
+TEST(TrainingRun_Unit, EpisodeLimitEndsARunThatCountsSteps) {
   TrainingRunConfig config;
-  config.max_episodes = 3;
+  config.episode_limit = 3;
   ScriptedTrainee trainee(1000);
-  const auto summary = TrainingRun(setup_in("max_episodes"), config).train(trainee);
+  const auto summary = TrainingRun(setup_in("episode_limit"), config).train(trainee);
   EXPECT_EQ(summary["episodes"], 3);
   EXPECT_EQ(summary["env_steps"], 30);
   EXPECT_FALSE(summary["stopped_at_train_mean"].get<bool>());

@@ -1,0 +1,45 @@
+// hyperparameter_study: exercise 5. `--config workshop` compares the
+// workshop's four DQN configurations on CartPole-v1, on one seed as the
+// workshop does and then over many seeds with interquartile means, bootstrap
+// confidence intervals and probabilities of improvement
+// (apps/hyperparameter_study/workshop_mode.hpp).
+
+#include <CLI/CLI.hpp>
+
+#include "apps/common/app.hpp"
+#include "apps/hyperparameter_study/workshop_mode.hpp"
+
+int main(int argc, char** argv) {
+  using namespace rl::app;
+  return guarded_main("hyperparameter_study", [&] {
+    CLI::App cli{"hyperparameter_study: the workshop's four DQN configurations, judged over seeds"};
+    std::string config = "workshop";
+    study::WorkshopOptions options;
+    std::string out;
+    cli.add_option("--config", config, "the study to run: workshop (exercise 5)")
+        ->check(CLI::IsMember({"workshop"}));
+    cli.add_option("--seeds", options.seeds, "seeds per configuration, from --seed on")
+        ->check(CLI::PositiveNumber);
+    cli.add_option("--seed", options.first_seed,
+                   "the first seed, whose run is the single-seed comparison");
+    cli.add_option("--episodes", options.episodes, "training episodes per run")
+        ->check(CLI::PositiveNumber);
+    cli.add_option("--eval-episodes", options.eval_episodes, "evaluation episodes per run")
+        ->check(CLI::PositiveNumber);
+    cli.add_option("--workers", options.workers, "processes running trials side by side")
+        ->check(CLI::PositiveNumber);
+    cli.add_option("--resamples", options.resamples, "bootstrap resamples per interval")
+        ->check(CLI::PositiveNumber);
+    cli.add_option("--out", out,
+                   "study folder (default runs/hyperparameter_study/<time>); "
+                   "trials already in it are read, not run again");
+    try {
+      cli.parse(argc, argv);
+    } catch (const CLI::ParseError& error) {
+      return cli.exit(error);
+    }
+    options.out = prepare_run_dir(out, "hyperparameter_study");
+    study::run_workshop_mode(options);
+    return 0;
+  });
+}

@@ -1,0 +1,96 @@
+// The hyperparameter study: jobs shared among worker processes, and the
+// workshop mode end to end on a short budget (its trials, statistics, files,
+// and a second invocation that reads the trials back instead of training).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "apps/hyperparameter_study/workers.hpp"
+#include "apps/hyperparameter_study/workshop_mode.hpp"
+#include "rl/files.hpp"
+#include "tests/support/scratch.hpp"
+
+namespace rl::app::study {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(Workers_Unit, EveryJobRunsOnceAcrossTheWorkers) {
+  const auto dir = testing::scratch_path("hyperparameter_study_test", "workers");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  run_in_workers(3, 10, [&](int job) {
+    std::ofstream(dir / std::to_string(job), std::ios::app) << getpid() << "\n";
+  });
+  std::set<std::string> writers;
+  for (int job = 0; job < 10; ++job) {
+    const auto text = read_text_file(dir / std::to_string(job));
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << "job " << job << " ran twice";
+    writers.insert(text);
+  }
+  EXPECT_EQ(writers.size(), 3u) << "three processes shared the jobs";
+}
+
+TEST(Workers_Unit, AFailedJobFailsTheRunNamingItsWorker) {
+  try {
+    run_in_workers(2, 4, [](int job) {
+      if (job == 3) throw std::runtime_error("job 3 broke");
+    });
+    FAIL() << "the failure was lost";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("workers 1"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(run_in_workers(0, 1, [](int) {}), std::invalid_argument);
+}
+
+TEST(WorkshopMode_App, ComparesTheFourConfigurationsOverSeeds) {
+  WorkshopOptions options;
+  options.seeds = 4;
+  options.episodes = 20;
+  options.eval_episodes = 2;
+  options.workers = 2;
+  options.resamples = 200;
+  options.quiet = true;
+  options.out = testing::scratch_path("hyperparameter_study_test", "workshop");
+  fs::remove_all(options.out);
+  const auto summary = run_workshop_mode(options);
+
+  ASSERT_EQ(summary["configs"].size(), 4u);
+  const std::vector<std::string> names{"Conservative", "Aggressive", "Balanced", "Slow Decay"};
+  const std::vector<std::string> folders{"conservative", "aggressive", "balanced", "slow_decay"};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto& row = summary["configs"][i];
+    EXPECT_EQ(row["name"], names[i]);
+    EXPECT_EQ(row["seeds"], 4);
+    ASSERT_EQ(row["evals"].size(), 4u);
+    const double iqm = row["iqm_eval"].get<double>();
+    const double low = row["iqm_eval_ci"][0].get<double>();
+    const double high = row["iqm_eval_ci"][1].get<double>();
+    EXPECT_LE(low, iqm);
+    EXPECT_LE(iqm, high);
+    EXPECT_EQ(row["single_seed_eval"], row["evals"][0]) << "seed 0 is the single-seed run";
+    // The trial really ran the row's settings.
+    const auto config =
+        read_text_file(options.out / "trials" / folders[i] / "seed_1" / "config.yaml");
+    EXPECT_NE(config.find("episode_limit: 20"), std::string::npos) << config;
+  }
+  EXPECT_EQ(summary["configs"][1]["learning_rate"], 1e-2);
+  for (const char* file : {"summary.json", "REPORT.md", "single_seed.png", "seeds.png"}) {
+    EXPECT_TRUE(fs::exists(options.out / file)) << file;
+  }
+  EXPECT_FALSE(summary["finding"].get<std::string>().empty());
+
+  // Again in the same folder: every trial is read back, none trained again.
+  const auto trial = options.out / "trials" / "balanced" / "seed_2" / "summary.json";
+  const auto written = fs::last_write_time(trial);
+  const auto again = run_workshop_mode(options);
+  EXPECT_EQ(fs::last_write_time(trial), written);
+  EXPECT_EQ(again["configs"], summary["configs"]);
+}
+
+}  // namespace
+}  // namespace rl::app::study
