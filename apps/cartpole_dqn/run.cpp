@@ -56,6 +56,7 @@ nlohmann::json run(const RunRequest& request) {
   config.bind(binder);
   load_run_config(binder, request, "tuned", shipped_configs(), config.env, config.env_kwargs);
   config.validate();
+  if (request.dry_run) return dry_run_summary(binder);
   set_torch_threads(config.threads);
   const auto run_dir = open_run_dir(request, "cartpole_dqn", binder);
 

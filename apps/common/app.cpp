@@ -122,6 +122,10 @@ std::filesystem::path open_run_dir(const RunRequest& request, const std::string&
   return dir;
 }
 
+nlohmann::json dry_run_summary(const Config& binder) {
+  return {{"dry_run", true}, {"config", binder.to_yaml()}};
+}
+
 RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,
                    const std::filesystem::path& run_dir) {
   RunSetup setup;

@@ -59,7 +59,11 @@ struct RunRequest {
   /// --config, its shipped config is the default.
   std::string algo;
   std::string eval_policy;  ///< evaluate this TorchScript policy instead of training
-  RunCallbacks callbacks;   ///< greedy-check reports (a pruner) and extra summary fields
+  /// Only load and check the config (keys, values, ranges): no run folder, no
+  /// training; the summary is dry_run_summary()'s. The study checks a study
+  /// file's parameters with it before any trial runs.
+  bool dry_run = false;
+  RunCallbacks callbacks;  ///< greedy-check reports (a pruner) and extra summary fields
 };
 
 /// An app's run as a library function: trains, writes the run folder and
@@ -79,6 +83,9 @@ void load_run_config(Config& binder, const RunRequest& request, const std::strin
 /// The request's run folder, created, with config.yaml written unless resuming.
 std::filesystem::path open_run_dir(const RunRequest& request, const std::string& app,
                                    const Config& binder);
+
+/// What a dry run returns: {"dry_run": true, "config": the YAML it would run}.
+nlohmann::json dry_run_summary(const Config& binder);
 
 /// The RunSetup of a request: where, which seed, resume and stop-after, quiet.
 RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,

@@ -114,6 +114,7 @@ nlohmann::json run(const RunRequest& request) {
   load_run_config(binder, request, request.algo.empty() ? "ppo" : request.algo, shipped_configs(),
                   config.env, config.env_kwargs);
   config.validate();
+  if (request.dry_run) return dry_run_summary(binder);
   set_torch_threads(config.threads);
   const auto run_dir = open_run_dir(request, "lunar_lander", binder);
 

@@ -339,6 +339,7 @@ nlohmann::json run(const RunRequest& request) {
       })) {
     throw std::invalid_argument(config.env + " has no wind_strength keyword to sweep");
   }
+  if (request.dry_run) return dry_run_summary(binder);
   set_torch_threads(config.threads);
   const auto run_dir = prepare_run_dir(options.out, "windy_mountain_car");
   write_file_atomically(run_dir / "config.yaml", binder.to_yaml());

@@ -56,5 +56,36 @@ TEST(AppRuns_App, UnknownNamesListTheKnownOnes) {
                                                        "lunar_lander", "windy_mountain_car"}));
 }
 
+TEST(AppRuns_App, ADryRunChecksTheConfigAndRunsNothing) {
+  // A key each app has, set to a value it accepts, then to one it refuses.
+  const std::vector<std::pair<std::string, std::string>> keys{{"cartpole_dqn", "gamma"},
+                                                              {"frozen_lake", "gamma"},
+                                                              {"lunar_lander", "gamma"},
+                                                              {"windy_mountain_car", "episodes"}};
+  for (const auto& [app, key] : keys) {
+    RunRequest request;
+    request.dry_run = true;
+    request.options.out = testing::scratch_path("app_runs_test", "dry_" + app).string();
+    std::filesystem::remove_all(request.options.out);
+    request.options.sets = {key + "=0.875"};
+    if (key == "episodes") request.options.sets = {key + "=321"};
+    const auto summary = find_app_run(app)(request);
+    EXPECT_TRUE(summary["dry_run"].get<bool>()) << app;
+    const auto config = summary["config"].get<std::string>();
+    EXPECT_NE(config.find(key == "episodes" ? "episodes: 321" : "gamma: 0.875"), std::string::npos)
+        << app << ":\n"
+        << config;
+    EXPECT_FALSE(std::filesystem::exists(request.options.out)) << app << " made a run folder";
+
+    request.options.sets = {"no_such_key=1"};
+    try {
+      find_app_run(app)(request);
+      ADD_FAILURE() << app << " accepted an unknown key";
+    } catch (const std::exception& error) {
+      EXPECT_NE(std::string(error.what()).find("no_such_key"), std::string::npos) << error.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rl::app
