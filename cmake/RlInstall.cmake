@@ -10,9 +10,10 @@ install(TARGETS rl_core rl_torch rl_envs rl_agents EXPORT rlTargets
 # Headers keep the spelling the project's own code uses ("rl/spaces.hpp",
 # "agents/value_based/dqn.hpp") under one folder of ours, include/rl/, so that
 # nothing lands in a bare include/agents/ that other projects could also use.
+# Headers named *_internal.hpp expose private dependencies (yaml-cpp) and stay.
 foreach(dir rl envs agents)
   install(DIRECTORY "${PROJECT_SOURCE_DIR}/${dir}/" DESTINATION ${RL_INSTALL_INCLUDEDIR}/${dir}
-          FILES_MATCHING PATTERN "*.hpp")
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "*_internal.hpp" EXCLUDE)
 endforeach()
 
 set(RL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rl)

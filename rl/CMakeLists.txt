@@ -27,6 +27,7 @@ add_library(rl_core
   study/pruner.cpp
   study/random_sampler.cpp
   study/search_space.cpp
+  study/study_file.cpp
   study/tpe_sampler.cpp
   study/trial.cpp
 )

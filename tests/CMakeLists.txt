@@ -50,6 +50,7 @@ rl_add_test(rl_core_tests
 rl_add_test(rl_study_tests
   SOURCES rl/study/search_space_test.cpp rl/study/parzen_estimator_test.cpp
           rl/study/sampler_test.cpp rl/study/pruner_test.cpp rl/robust_stats_test.cpp
+          rl/study/study_file_test.cpp
   LIBS rl::core)
 rl_add_test(rl_envs_tests
   SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp

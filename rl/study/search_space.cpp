@@ -11,6 +11,7 @@
 
 #include "rl/files.hpp"
 #include "rl/parse.hpp"
+#include "rl/study/search_space_internal.hpp"
 
 namespace rl::study {
 namespace {
@@ -367,6 +368,10 @@ SearchSpace parse_search_space(const std::string& yaml, const std::string& sourc
     throw SearchSpaceError(
         fmt::format("{}:{}: malformed YAML: {}", source, error.mark.line + 1, error.msg));
   }
+  return parse_search_space_node(root, source);
+}
+
+SearchSpace parse_search_space_node(const YAML::Node& root, const std::string& source) {
   if (root.IsNull()) throw SearchSpaceError(source + ": the search space is empty");
   if (!root.IsMap())
     throw SearchSpaceError(source + ": a search space must be a map of parameters");
