@@ -207,6 +207,14 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   return evaluate_and_report(trainee, policy, /*trained=*/true);
 }
 
+std::vector<std::string> TrainingRun::summary_keys() {
+  return {"eval_mean_return",  "eval_std_return",  "eval_terminated_share",
+          "env_steps",         "updates",          "train_seconds",
+          "steps_per_s",       "episodes",         "train_mean_return_100",
+          "checks.count",      "checks.best_mean", "checks.best_step",
+          "checks.solved_step"};
+}
+
 nlohmann::json TrainingRun::evaluate_only(Trainee& trainee, const std::filesystem::path& policy) {
   return evaluate_and_report(trainee, policy, /*trained=*/false);
 }

@@ -99,6 +99,9 @@ class TrainingRun {
   /// stops like a kill instead and returns {"stopped": true}, writing nothing
   /// more than the last checkpoint.
   nlohmann::json train(Trainee& trainee);
+  /// The numeric keys of every summary train() returns (nested ones dotted:
+  /// "checks.solved_step"), for a study's objective.
+  static std::vector<std::string> summary_keys();
   /// Evaluates a policy file without training; writes and returns the summary.
   nlohmann::json evaluate_only(Trainee& trainee, const std::filesystem::path& policy);
 

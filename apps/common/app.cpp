@@ -122,8 +122,10 @@ std::filesystem::path open_run_dir(const RunRequest& request, const std::string&
   return dir;
 }
 
-nlohmann::json dry_run_summary(const Config& binder) {
-  return {{"dry_run", true}, {"config", binder.to_yaml()}};
+nlohmann::json dry_run_summary(const Config& binder, const std::vector<std::string>& app_keys) {
+  std::vector<std::string> keys = TrainingRun::summary_keys();
+  keys.insert(keys.end(), app_keys.begin(), app_keys.end());
+  return {{"dry_run", true}, {"config", binder.to_yaml()}, {"objectives", keys}};
 }
 
 RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,

@@ -84,8 +84,10 @@ void load_run_config(Config& binder, const RunRequest& request, const std::strin
 std::filesystem::path open_run_dir(const RunRequest& request, const std::string& app,
                                    const Config& binder);
 
-/// What a dry run returns: {"dry_run": true, "config": the YAML it would run}.
-nlohmann::json dry_run_summary(const Config& binder);
+/// What a dry run returns: {"dry_run": true, "config": the YAML it would run,
+/// "objectives": the numeric keys its summary will have, the training run's and
+/// `app_keys`}.
+nlohmann::json dry_run_summary(const Config& binder, const std::vector<std::string>& app_keys = {});
 
 /// The RunSetup of a request: where, which seed, resume and stop-after, quiet.
 RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,

@@ -90,7 +90,8 @@ nlohmann::json run(const RunRequest& request) {
       default_config_name(options.env.empty() ? "FrozenLake-v1" : options.env, cli_kwargs),
       shipped_configs(), config.env, config.env_kwargs);
   config.validate();
-  if (request.dry_run) return dry_run_summary(binder);
+  if (request.dry_run)
+    return dry_run_summary(binder, {"success_rate", "greedy_success_exact", "final_epsilon"});
   const auto run_dir = open_run_dir(request, "frozen_lake", binder);
 
   // 2. Env, agent, and the references the model allows.

@@ -339,7 +339,15 @@ nlohmann::json run(const RunRequest& request) {
       })) {
     throw std::invalid_argument(config.env + " has no wind_strength keyword to sweep");
   }
-  if (request.dry_run) return dry_run_summary(binder);
+  if (request.dry_run && config.sweep) {  // one summary for all strengths
+    return {{"dry_run", true},
+            {"config", binder.to_yaml()},
+            {"objectives", {"worst_success_gap", "train_seconds"}}};
+  }
+  if (request.dry_run) {
+    return dry_run_summary(binder, {"success_rate", "mean_steps_to_goal", "random_success_rate",
+                                    "heuristic_success_rate", "best_baseline_success_rate"});
+  }
   set_torch_threads(config.threads);
   const auto run_dir = prepare_run_dir(options.out, "windy_mountain_car");
   write_file_atomically(run_dir / "config.yaml", binder.to_yaml());

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "tests/support/scratch.hpp"
 
 namespace rl::app {
@@ -76,6 +78,9 @@ TEST(AppRuns_App, ADryRunChecksTheConfigAndRunsNothing) {
         << app << ":\n"
         << config;
     EXPECT_FALSE(std::filesystem::exists(request.options.out)) << app << " made a run folder";
+    const auto objectives = summary["objectives"].get<std::vector<std::string>>();
+    EXPECT_NE(std::find(objectives.begin(), objectives.end(), "eval_mean_return"), objectives.end())
+        << app;
 
     request.options.sets = {"no_such_key=1"};
     try {

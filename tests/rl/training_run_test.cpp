@@ -183,6 +183,20 @@ TEST(TrainingRun_Unit, EpisodeLimitEndsARunThatCountsSteps) {
   EXPECT_FALSE(summary["stopped_at_train_mean"].get<bool>());
 }
 
+TEST(TrainingRun_Unit, EverySummaryKeyItAdvertisesIsANumber) {
+  ScriptedTrainee trainee(100);
+  TrainingRunConfig config;
+  config.check.episodes = 1;
+  const auto summary = TrainingRun(setup_in("keys"), config).train(trainee);
+  for (const auto& key : TrainingRun::summary_keys()) {
+    const auto dot = key.find('.');
+    const auto& value = dot == std::string::npos
+                            ? summary.at(key)
+                            : summary.at(key.substr(0, dot)).at(key.substr(dot + 1));
+    EXPECT_TRUE(value.is_number()) << key;
+  }
+}
+
 TEST(TrainingRun_Unit, TheCheckCallbackCanPruneTheRun) {
   ScriptedTrainee trainee(1000);
   TrainingRunConfig config;
