@@ -31,6 +31,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(MathGL REQUIRED)
 find_package(box2d 2.4 REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 add_subdirectory(rl)
 add_subdirectory(envs)

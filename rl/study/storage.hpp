@@ -17,12 +17,12 @@
 //   storage->finish(trial->id, TrialState::kComplete, value);
 //
 // Values: doubles are stored exactly (params and specs as JSON, whose numbers
-// round-trip). SQLite cannot store NaN (it becomes NULL), so the state says
-// what a missing value means: a COMPLETE trial always has one, and reads back
-// NaN if it was given NaN (samplers leave such trials out); a PRUNED trial
-// given NaN, and a PRUNED or FAIL trial given no value, read back nullopt.
-// An intermediate value of NaN reads back NaN. Turning a NaN objective into
-// FAIL, as Optuna's tell() does, is the caller's choice, not the storage's.
+// round-trip), save that a value or intermediate value of -0.0 reads back 0.0
+// (SQLite keeps an integral REAL as an integer). SQLite cannot store NaN (it becomes NULL), so the
+// state says what a missing value means: a COMPLETE trial always has one, and reads back NaN if it
+// was given NaN (samplers leave such trials out); a PRUNED trial given NaN, and a PRUNED or FAIL
+// trial given no value, read back nullopt. An intermediate value of NaN reads back NaN. Turning a
+// NaN objective into FAIL, as Optuna's tell() does, is the caller's choice, not the storage's.
 
 #include <cstdint>
 #include <functional>
