@@ -49,8 +49,9 @@ rl_add_test(rl_core_tests
   LIBS rl::envs)
 rl_add_test(rl_study_tests
   SOURCES rl/study/search_space_test.cpp rl/study/parzen_estimator_test.cpp
-          rl/study/sampler_test.cpp rl/study/pruner_test.cpp rl/robust_stats_test.cpp
-  LIBS rl::core)
+          rl/study/sampler_test.cpp rl/study/pruner_test.cpp rl/study/storage_test.cpp
+          rl/robust_stats_test.cpp
+  LIBS rl::core SQLite::SQLite3)
 rl_add_test(rl_envs_tests
   SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp
           envs/box2d/lunar_lander_test.cpp envs/classic_control/mountain_car_test.cpp
