@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -281,6 +282,27 @@ TEST(SqliteStorage_Unit, ReportingAStepTwiceKeepsTheFirstAndReportsAreHeartbeats
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   storage->heartbeat(trial->id);
   EXPECT_GT(storage->trials(study)[0].heartbeat, reported.heartbeat);
+}
+
+TEST(SqliteStorage_Unit, AHeartbeatThreadMayShareTheStorageWithTheTrial) {
+  const auto path = fresh_db("threads.db");
+  auto storage = open_sqlite_storage(path);
+  const int study = storage->open_study("s", Direction::kMaximize, study_spec());
+  const auto trial = storage->start_trial(study, "w", 10, sample_seen);
+  std::atomic<bool> done{false};
+  std::string thread_error;
+  std::thread beats([&] {
+    try {
+      while (!done) storage->heartbeat(trial->id);
+    } catch (const std::exception& error) {
+      thread_error = error.what();
+    }
+  });
+  for (int step = 0; step < 200; ++step) storage->report(trial->id, step, 1.0 * step);
+  done = true;
+  beats.join();
+  EXPECT_EQ(thread_error, "");
+  EXPECT_EQ(storage->trials(study)[0].trial.intermediate_values.size(), 200u);
 }
 
 TEST(SqliteStorage_Unit, FinishNeedsARunningTrialAndAValueThatFitsTheState) {
