@@ -38,7 +38,7 @@ target_include_directories(rl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR
                                           $<INSTALL_INTERFACE:${RL_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rl_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp MathGL::mgl SQLite::SQLite3)
+  PRIVATE yaml-cpp MathGL::mgl SQLite::SQLite3 OpenMP::OpenMP_CXX)
 target_compile_features(rl_core PUBLIC cxx_std_17)
 rl_target_warnings(rl_core)
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <mgl2/mgl.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -267,6 +268,11 @@ void save_action_map(const std::filesystem::path& path, const ActionMap& map) {
   }
   graph.Legend(1, "#");
   write_png(graph, path);
+}
+
+void draw_with_one_thread() {
+  omp_set_num_threads(1);  // MathGL's parallel regions then run on the calling thread
+  mgl_set_num_thr(1);
 }
 
 }  // namespace rl

@@ -58,4 +58,10 @@ struct ActionMap {
 };
 void save_action_map(const std::filesystem::path& path, const ActionMap& map);
 
+/// MathGL draws with OpenMP threads, and every process that loads it starts
+/// OpenMP's thread pool. A process forked from such a one inherits the pool's
+/// bookkeeping but not its threads, and would wait for them forever: it must
+/// draw with one thread. Call this first thing in a forked child.
+void draw_with_one_thread();
+
 }  // namespace rl

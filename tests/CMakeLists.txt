@@ -83,8 +83,11 @@ if(RL_BUILD_APPS)
     LIBS rl_app_runs)
   rl_target_torch_pch(rl_app_runs_tests)
   rl_add_test(rl_hyperparameter_study_tests
-    SOURCES apps/hyperparameter_study_test.cpp
+    SOURCES apps/hyperparameter_study_test.cpp apps/study_mode_test.cpp
     LIBS rl_app_hyperparameter_study)
+  target_compile_definitions(rl_hyperparameter_study_tests PRIVATE
+    HYPERPARAMETER_STUDY_BIN="$<TARGET_FILE:hyperparameter_study>")
+  add_dependencies(rl_hyperparameter_study_tests hyperparameter_study)
 endif()
 
 # The installed package works for another CMake project: install into a scratch

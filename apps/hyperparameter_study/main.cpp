@@ -2,22 +2,39 @@
 // workshop's four DQN configurations on CartPole-v1, on one seed as the
 // workshop does and then over many seeds with interquartile means, bootstrap
 // confidence intervals and probabilities of improvement
-// (apps/hyperparameter_study/workshop_mode.hpp).
+// (apps/hyperparameter_study/workshop_mode.hpp). `--study FILE.yaml` tunes any
+// app with a sampler, a pruner and a shared storage
+// (apps/hyperparameter_study/study_mode.hpp).
 
 #include <CLI/CLI.hpp>
 
 #include "apps/common/app.hpp"
+#include "apps/hyperparameter_study/study_mode.hpp"
 #include "apps/hyperparameter_study/workshop_mode.hpp"
 
 int main(int argc, char** argv) {
   using namespace rl::app;
   return guarded_main("hyperparameter_study", [&] {
-    CLI::App cli{"hyperparameter_study: the workshop's four DQN configurations, judged over seeds"};
+    CLI::App cli{
+        "hyperparameter_study: the workshop's four DQN configurations judged over seeds, or a "
+        "study that tunes any app"};
     std::string config = "workshop";
     study::WorkshopOptions options;
     std::string out;
-    cli.add_option("--config", config, "the study to run: workshop (exercise 5)")
-        ->check(CLI::IsMember({"workshop"}));
+    auto* config_option =
+        cli.add_option("--config", config, "the study to run: workshop (exercise 5)")
+            ->check(CLI::IsMember({"workshop"}));
+    study::StudyOptions study_options;
+    std::string study_file;
+    cli.add_option("--study", study_file, "a study file: tune an app (see README)")
+        ->check(CLI::ExistingFile)
+        ->excludes(config_option);
+    cli.add_option("--stale-after", study_options.stale_after_seconds,
+                   "seconds without a worker's heartbeat before its trial is failed and retried")
+        ->check(CLI::PositiveNumber);
+    cli.add_option("--storage", study_options.storage,
+                   "the study's storage: a SQLite file or sqlite:/// URL (default "
+                   "<out>/study.db); several commands with one storage share the study");
     cli.add_option("--seeds", options.seeds, "seeds per configuration, from --seed on")
         ->check(CLI::PositiveNumber);
     cli.add_option("--seed", options.first_seed,
@@ -39,6 +56,13 @@ int main(int argc, char** argv) {
       return cli.exit(error);
     }
     options.out = prepare_run_dir(out, "hyperparameter_study");
+    if (!study_file.empty()) {
+      study_options.study_file = study_file;
+      study_options.workers = options.workers;
+      study_options.out = options.out;
+      study::run_study_mode(study_options);
+      return 0;
+    }
     study::run_workshop_mode(options);
     return 0;
   });

@@ -1,0 +1,344 @@
+#include "apps/hyperparameter_study/study_mode.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "apps/common/app_runs.hpp"
+#include "apps/hyperparameter_study/workers.hpp"
+#include "rl/csv_log.hpp"
+#include "rl/files.hpp"
+#include "rl/random.hpp"
+#include "rl/robust_stats.hpp"
+#include "rl/stats.hpp"
+#include "rl/study/pruner.hpp"
+#include "rl/study/sampler.hpp"
+#include "rl/study/storage.hpp"
+
+namespace rl::app::study {
+namespace {
+
+using rl::study::Direction;
+using rl::study::Params;
+using rl::study::StoredTrial;
+using rl::study::StudyFile;
+using rl::study::Trial;
+using rl::study::TrialState;
+
+/// A request for one run of the study's app with `params` on top of the file's settings.
+RunRequest request_for(const StudyFile& file, const Params& params) {
+  RunRequest request;
+  request.options.config = file.config;
+  request.options.sets = file.sets;
+  for (const auto& set : rl::study::set_arguments(params)) request.options.sets.push_back(set);
+  for (const auto& [key, value] : file.env_kwargs) request.options.kw.push_back(key + "=" + value);
+  request.quiet = true;
+  return request;
+}
+
+/// Every parameter at one end of its range (or its first or last choice).
+Params corner(const StudyFile& file, bool high) {
+  Params params;
+  for (const auto& [key, param] : file.params) {
+    if (param.type == rl::study::ParamType::kCategorical) {
+      params[key] = high ? param.choices.back() : param.choices.front();
+    } else if (param.type == rl::study::ParamType::kInt) {
+      params[key] = static_cast<std::int64_t>(high ? param.high : param.low);
+    } else {
+      params[key] = high ? param.high : param.low;
+    }
+  }
+  return params;
+}
+
+nlohmann::json dry_run(const StudyFile& file, const Params& params) {
+  RunRequest request = request_for(file, params);
+  request.dry_run = true;
+  try {
+    return find_app_run(file.app)(request);
+  } catch (const std::exception& error) {
+    throw std::invalid_argument(fmt::format("{}: {} refuses the study's settings ({}): {}",
+                                            file.source, file.app,
+                                            fmt::join(request.options.sets, " "), error.what()));
+  }
+}
+
+/// The number at a summary key, dotted for nested ones ("checks.solved_step").
+double number_at(const nlohmann::json& summary, const std::string& key) {
+  const nlohmann::json* node = &summary;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = key.find('.', start);
+    node = &node->at(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (!node->is_number()) throw std::runtime_error("summary key " + key + " is not a number");
+  return node->get<double>();
+}
+
+std::unique_ptr<rl::study::Sampler> make_sampler(const std::string& name) {
+  if (name == "grid") return std::make_unique<rl::study::GridSampler>();
+  if (name == "random") return std::make_unique<rl::study::RandomSampler>();
+  return std::make_unique<rl::study::TpeSampler>();
+}
+
+std::unique_ptr<rl::study::Pruner> make_pruner(const std::string& name) {
+  if (name == "median") return std::make_unique<rl::study::MedianPruner>();
+  if (name == "successive_halving") return std::make_unique<rl::study::SuccessiveHalvingPruner>();
+  return nullptr;
+}
+
+std::vector<Trial> plain(const std::vector<StoredTrial>& stored) {
+  std::vector<Trial> trials;
+  for (const auto& t : stored) trials.push_back(t.trial);
+  return trials;
+}
+
+std::string storage_url(const StudyOptions& options) {
+  return options.storage.empty() ? (options.out / "study.db").string() : options.storage;
+}
+
+/// Keeps a trial's heartbeat fresh from a thread of its own (with its own
+/// storage connection) while the trial trains, every `interval` seconds.
+class Heartbeat {
+ public:
+  Heartbeat(const std::string& url, std::int64_t trial_id, double interval)
+      : thread_([this, url, trial_id, interval] {
+          const auto storage = rl::study::open_storage(url);
+          const auto period = std::chrono::duration<double>(interval);
+          std::unique_lock<std::mutex> lock(mutex_);
+          while (!stopped_) {
+            if (stop_.wait_for(lock, period, [&] { return stopped_; })) break;
+            storage->heartbeat(trial_id);
+          }
+        }) {}
+  ~Heartbeat() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopped_ = true;
+    }
+    stop_.notify_all();
+    thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable stop_;
+  bool stopped_ = false;
+  std::thread thread_;
+};
+
+/// Trains one trial's runs; returns its end state and value.
+std::pair<TrialState, std::optional<double>> run_trial(const StudyFile& file,
+                                                       const StudyOptions& options,
+                                                       rl::study::StudyStorage& storage,
+                                                       int study_id, const StoredTrial& stored,
+                                                       rl::study::Pruner* pruner) {
+  Trial trial = stored.trial;
+  std::vector<double> values;
+  for (int k = 0; k < file.seeds_per_trial; ++k) {
+    RunRequest request = request_for(file, trial.params);
+    request.options.seed = static_cast<std::uint64_t>(trial.number) *
+                               static_cast<std::uint64_t>(file.seeds_per_trial) +
+                           static_cast<std::uint64_t>(k);
+    request.options.out =
+        (options.out / "trials" / std::to_string(trial.number) / fmt::format("seed_{}", k))
+            .string();
+    if (k == 0 && pruner) {
+      // The first seed's checks are the trial's intermediate values, one step per check.
+      request.callbacks.on_check = [&, step = std::int64_t{0}](double mean, std::int64_t) mutable {
+        ++step;
+        storage.report(stored.id, step, mean);
+        trial.intermediate_values.emplace(step, mean);
+        return !pruner->should_prune(trial, plain(storage.trials(study_id)), file.direction);
+      };
+    }
+    const nlohmann::json summary = find_app_run(file.app)(request);
+    if (summary.value("pruned", false)) return {TrialState::kPruned, std::nullopt};
+    values.push_back(number_at(summary, file.objective));
+  }
+  const double value = values.size() >= 4 ? interquartile_mean(values) : mean_std(values).mean;
+  if (!std::isfinite(value)) return {TrialState::kFail, std::nullopt};
+  return {TrialState::kComplete, value};
+}
+
+/// One worker: takes trials until the budget is reached.
+void work(const StudyFile& file, const StudyOptions& options, int worker) {
+  const std::string url = storage_url(options);
+  const auto storage = rl::study::open_storage(url);
+  const int study_id = storage->open_study(file.name, file.direction, file.spec());
+  const auto sampler = make_sampler(file.sampler);
+  const auto pruner = make_pruner(file.pruner);
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  const std::string name = fmt::format("{}:{}", host, getpid());
+  while (true) {
+    for (int number : storage->fail_stale_trials(study_id, options.stale_after_seconds)) {
+      if (!options.quiet)
+        fmt::print("worker {}: trial {} went stale: failed, retried\n", worker, number);
+    }
+    const auto history = plain(storage->trials(study_id));
+    if (sampler->exhausted(file.params, history)) break;
+    const auto started =
+        storage->start_trial(study_id, name, file.trials, [&](const std::vector<Trial>& trials) {
+          // The sampler's draws depend only on the seed and the trial's place.
+          Rng rng(derive_seed(file.seed, fmt::format("trial {}", trials.size())));
+          return sampler->sample(file.params, trials, file.direction, rng);
+        });
+    if (!started) break;
+    storage->set_run_dir(started->id,
+                         (options.out / "trials" / std::to_string(started->trial.number)).string());
+    TrialState state = TrialState::kFail;
+    std::optional<double> value;
+    {
+      // Four beats per stale period: one late beat does not fail a live trial.
+      Heartbeat heartbeat(url, started->id, options.stale_after_seconds / 4);
+      try {
+        std::tie(state, value) =
+            run_trial(file, options, *storage, study_id, *started, pruner.get());
+      } catch (const std::exception& error) {
+        fmt::print(stderr, "worker {}: trial {} failed: {}\n", worker, started->trial.number,
+                   error.what());
+      }
+    }
+    storage->finish(started->id, state, value);
+    if (!options.quiet) {
+      fmt::print("worker {}: trial {} {}{} {}\n", worker, started->trial.number,
+                 rl::study::to_string(state), value ? fmt::format(" {:.4g}", *value) : "",
+                 fmt::join(rl::study::set_arguments(started->trial.params), " "));
+      std::fflush(stdout);
+    }
+  }
+}
+
+}  // namespace
+
+void check_study(const StudyFile& file) {
+  find_app_run(file.app);  // throws naming the known apps
+  const auto low = dry_run(file, corner(file, false));
+  dry_run(file, corner(file, true));
+  const auto objectives = low.at("objectives").get<std::vector<std::string>>();
+  if (std::find(objectives.begin(), objectives.end(), file.objective) == objectives.end()) {
+    throw std::invalid_argument(
+        fmt::format("{}: objective: {}'s summary has no number '{}'; it has {}", file.source,
+                    file.app, file.objective, fmt::join(objectives, ", ")));
+  }
+  if (file.pruner != "none") {
+    const YAML::Node config = YAML::Load(low.at("config").get<std::string>());
+    const auto check = config["check"];
+    const bool periodic = check && check["episodes"] && check["episodes"].as<int>() > 0 &&
+                          check["every"] && check["every"].as<long long>() > 0;
+    if (!periodic) {
+      throw std::invalid_argument(fmt::format(
+          "{}: pruner: {} needs periodic greedy checks, whose results are the intermediate "
+          "values: give the app check.episodes and check.every (e.g. sets: [check.episodes=10, "
+          "check.every=5000])",
+          file.source, file.pruner));
+    }
+  }
+}
+
+nlohmann::json run_study_mode(const StudyOptions& options) {
+  const StudyFile file = rl::study::load_study_file(options.study_file);
+  check_study(file);
+  std::filesystem::create_directories(options.out);
+  {  // create the study before the workers join it (a storage opened here stays out of the forks)
+    const auto storage = rl::study::open_storage(storage_url(options));
+    storage->open_study(file.name, file.direction, file.spec());
+  }
+  if (!options.quiet) {
+    fmt::print(
+        "hyperparameter_study: study {} ({} on {}, {} trials, {} sampler, {} pruner) on {} "
+        "worker(s)\n",
+        file.name, file.objective, file.app, file.trials, file.sampler, file.pruner,
+        options.workers);
+    std::fflush(stdout);
+  }
+  // A lost worker does not lose the study: the others finish it, and what is
+  // stored is written out before the loss is reported.
+  std::string lost_workers;
+  try {
+    run_in_workers(options.workers, options.workers,
+                   [&](int worker) { work(file, options, worker); });
+  } catch (const std::runtime_error& error) {
+    lost_workers = error.what();
+  }
+
+  const auto storage = rl::study::open_storage(storage_url(options));
+  const int study_id = storage->open_study(file.name, file.direction, file.spec());
+  const auto trials = storage->trials(study_id);
+  std::vector<std::string> columns{"number", "state", "value"};
+  for (const auto& [key, param] : file.params) columns.push_back(key);
+  columns.push_back("seconds");
+  // trials.csv holds text (states, choices): written by hand, atomically.
+  std::string csv = fmt::format("{}\n", fmt::join(columns, ","));
+  int complete = 0, pruned = 0, failed = 0;
+  const StoredTrial* best = nullptr;
+  double first_start = 0, last_end = 0;
+  for (const auto& t : trials) {
+    const auto& trial = t.trial;
+    complete += trial.state == TrialState::kComplete;
+    pruned += trial.state == TrialState::kPruned;
+    failed += trial.state == TrialState::kFail;
+    if (trial.state == TrialState::kComplete && trial.value &&
+        (!best || rl::study::is_better(*trial.value, *best->trial.value, file.direction))) {
+      best = &t;
+    }
+    first_start = first_start == 0 ? t.started : std::min(first_start, t.started);
+    last_end = std::max(last_end, t.finished);
+    std::vector<std::string> row{std::to_string(trial.number), rl::study::to_string(trial.state),
+                                 trial.value ? fmt::format("{}", *trial.value) : ""};
+    for (const auto& [key, param] : file.params) {
+      row.push_back(trial.params.count(key) ? rl::study::format_value(trial.params.at(key)) : "");
+    }
+    row.push_back(t.finished > 0 ? fmt::format("{:.3f}", t.finished - t.started) : "");
+    csv += fmt::format("{}\n", fmt::join(row, ","));
+  }
+  write_file_atomically(options.out / "trials.csv", csv);
+  nlohmann::json summary{{"app", "hyperparameter_study"},
+                         {"mode", "study"},
+                         {"study", file.name},
+                         {"objective", file.objective},
+                         {"direction", rl::study::to_string(file.direction)},
+                         {"n_trials", trials.size()},
+                         {"n_complete", complete},
+                         {"n_pruned", pruned},
+                         {"n_failed", failed},
+                         {"study_seconds", last_end > first_start ? last_end - first_start : 0.0}};
+  if (best) {
+    summary["best_value"] = *best->trial.value;
+    summary["best_params"] = best->trial.params;
+    summary["best_trial"] = best->trial.number;
+    write_file_atomically(options.out / "best_config.yaml",
+                          dry_run(file, best->trial.params).at("config").get<std::string>());
+  } else {
+    summary["best_value"] = nullptr;
+    summary["best_params"] = nullptr;
+  }
+  write_json_file(options.out / "summary.json", summary);
+  if (!options.quiet) {
+    fmt::print("hyperparameter_study: {} trials: {} complete, {} pruned, {} failed\n",
+               trials.size(), complete, pruned, failed);
+    if (best) {
+      fmt::print("  best {} {:.6g} (trial {}): {}\n  best_config.yaml runs it: {} --config {}\n",
+                 file.objective, *best->trial.value, best->trial.number,
+                 fmt::join(rl::study::set_arguments(best->trial.params), " "), file.app,
+                 (options.out / "best_config.yaml").string());
+    }
+    fmt::print("  results in {}\n", options.out.string());
+  }
+  if (!lost_workers.empty()) {
+    throw std::runtime_error(lost_workers +
+                             "; the study's files are written; run the command again to go on");
+  }
+  return summary;
+}
+
+}  // namespace rl::app::study

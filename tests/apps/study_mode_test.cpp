@@ -1,0 +1,221 @@
+// Study mode end to end on frozen_lake (trials of well under a second): a
+// study run to its budget by two workers whose best config reproduces its
+// value, bad study files refused before any trial, and a study that survives a
+// worker killed mid-trial and the whole command killed mid-study.
+#include "apps/hyperparameter_study/study_mode.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "apps/common/app_runs.hpp"
+#include "rl/files.hpp"
+#include "rl/study/storage.hpp"
+#include "tests/support/scratch.hpp"
+
+namespace rl::app::study {
+namespace {
+namespace fs = std::filesystem;
+using rl::study::StoredTrial;
+using rl::study::TrialState;
+
+std::string lake_study(const std::string& name, const std::string& config, int trials) {
+  return "name: " + name + "\napp: frozen_lake\nconfig: " + config +
+         "\n"
+         "sets: [eval_episodes=200, check.episodes=5, check.every=200, check.solved_return=1,\n"
+         "       check.stop_when_solved=false]\n"
+         "objective: success_rate\n"
+         "direction: maximize\n"
+         "trials: " +
+         std::to_string(trials) +
+         "\n"
+         "sampler: tpe\n"
+         "pruner: median\n"
+         "params:\n"
+         "  alpha.start: {type: float, low: 0.01, high: 0.5, log: true}\n"
+         "  tie_break: {type: categorical, choices: [first, random]}\n";
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const auto dir = testing::scratch_path("study_mode_test", name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+StudyOptions options_for(const fs::path& dir, const std::string& study_text) {
+  write_file_atomically(dir / "study.yaml", study_text);
+  StudyOptions options;
+  options.study_file = dir / "study.yaml";
+  options.out = dir / "out";
+  options.quiet = true;
+  options.stale_after_seconds = 2;
+  return options;
+}
+
+std::vector<StoredTrial> stored_trials(const fs::path& out, const std::string& name) {
+  auto storage = rl::study::open_storage((out / "study.db").string());
+  const auto file = rl::study::load_study_file(out.parent_path() / "study.yaml");
+  return storage->trials(storage->open_study(name, file.direction, file.spec()));
+}
+
+/// Every number 0..n-1 once; COMPLETE and PRUNED make the budget; every FAIL
+/// was retried exactly once by a later trial.
+void expect_whole_study(const std::vector<StoredTrial>& trials, int budget) {
+  int counted = 0;
+  std::map<int, int> retries;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    EXPECT_EQ(trials[i].trial.number, static_cast<int>(i)) << "a number lost or repeated";
+    const auto state = trials[i].trial.state;
+    EXPECT_NE(state, TrialState::kRunning) << "trial " << i << " left running";
+    counted += state == TrialState::kComplete || state == TrialState::kPruned;
+    if (trials[i].retry_of) ++retries[*trials[i].retry_of];
+  }
+  EXPECT_EQ(counted, budget);
+  for (const auto& t : trials) {
+    if (t.trial.state == TrialState::kFail) {
+      EXPECT_EQ(retries[t.trial.number], 1)
+          << "failed trial " << t.trial.number << " not retried once";
+    }
+  }
+}
+
+TEST(StudyMode_App, TwoWorkersRunAStudyToItsBudgetAndItsBestConfigReproducesIt) {
+  const auto dir = fresh_dir("budget");
+  auto options = options_for(dir, lake_study("budget", "deterministic", 10));
+  options.workers = 2;
+  const auto summary = run_study_mode(options);
+  EXPECT_EQ(summary["n_trials"], 10);
+  EXPECT_EQ(summary["n_failed"], 0);
+  EXPECT_EQ(summary["n_complete"].get<int>() + summary["n_pruned"].get<int>(), 10);
+  expect_whole_study(stored_trials(options.out, "budget"), 10);
+  const auto csv = read_text_file(options.out / "trials.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 11) << csv;
+
+  // best_config.yaml is the app's whole config: it runs as it is, with the
+  // best trial's seed, to the same value.
+  ASSERT_TRUE(fs::exists(options.out / "best_config.yaml"));
+  RunRequest again;
+  again.options.config = (options.out / "best_config.yaml").string();
+  again.options.seed = summary["best_trial"].get<std::uint64_t>();  // one seed per trial
+  again.options.out = (dir / "again").string();
+  again.quiet = true;
+  EXPECT_EQ(find_app_run("frozen_lake")(again)["success_rate"], summary["best_value"]);
+
+  // Run again: the budget is reached, nothing more runs.
+  EXPECT_EQ(run_study_mode(options)["n_trials"], 10);
+}
+
+TEST(StudyMode_App, BadStudyFilesAreRefusedBeforeAnyTrial) {
+  const auto dir = fresh_dir("bad");
+  const std::string good = lake_study("bad", "deterministic", 3);
+  auto refusal = [&](const std::string& text) {
+    try {
+      run_study_mode(options_for(dir, text));
+    } catch (const std::exception& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  EXPECT_NE(refusal(replaced("tie_break:", "no_such_key:")).find("no_such_key"), std::string::npos);
+  EXPECT_NE(refusal(replaced("objective: success_rate", "objective: happiness")).find("happiness"),
+            std::string::npos);
+  EXPECT_NE(refusal(replaced("app: frozen_lake", "app: chess")).find("cartpole_dqn"),
+            std::string::npos)
+      << "names the apps there are";
+  EXPECT_NE(refusal(replaced("check.every=200", "check.every=0")).find("periodic greedy checks"),
+            std::string::npos);
+  EXPECT_NE(refusal(replaced("choices: [first, random]", "choices: [first, sideways]"))
+                .find("frozen_lake refuses"),
+            std::string::npos)
+      << "the last choice is checked too";
+  EXPECT_FALSE(fs::exists(dir / "out" / "study.db")) << "a refused study started";
+}
+
+#ifdef HYPERPARAMETER_STUDY_BIN
+/// Starts the study command in a process group of its own.
+pid_t start_command(const StudyOptions& options, int workers) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    const std::string study = options.study_file.string(), out = options.out.string(),
+                      count = std::to_string(workers);
+    std::freopen("/dev/null", "w", stdout);
+    execl(HYPERPARAMETER_STUDY_BIN, HYPERPARAMETER_STUDY_BIN, "--study", study.c_str(), "--out",
+          out.c_str(), "--workers", count.c_str(), "--stale-after", "2",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  return pid;
+}
+
+/// Waits until a trial is running with at least `finished` trials done; the running one.
+std::optional<StoredTrial> wait_for_running(const fs::path& out, const std::string& name,
+                                            int finished) {
+  for (int tries = 0; tries < 6000; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (!fs::exists(out / "study.db")) continue;
+    try {
+      const auto trials = stored_trials(out, name);
+      int done = 0;
+      const StoredTrial* running = nullptr;
+      for (const auto& t : trials) {
+        done += t.trial.state != TrialState::kRunning;
+        if (t.trial.state == TrialState::kRunning) running = &t;
+      }
+      if (running && done >= finished) return *running;
+    } catch (const std::exception&) {  // the study not created yet
+    }
+  }
+  return std::nullopt;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(StudyMode_App, SurvivesAKilledWorkerAndAKilledCommand) {
+  const auto dir = fresh_dir("kill");
+  // Slippery 8x8 trials take about half a second: long enough to be killed in.
+  auto options = options_for(dir, lake_study("kill", "slippery_8x8", 8));
+
+  // 1. A worker killed mid-trial: the other fails its trial as stale, retries
+  //    it and reaches the budget; the command reports the lost worker.
+  const pid_t command = start_command(options, 2);
+  const auto victim = wait_for_running(options.out, "kill", 1);
+  ASSERT_TRUE(victim) << "no trial started";
+  const pid_t worker = std::stoi(victim->worker.substr(victim->worker.rfind(':') + 1));
+  ASSERT_EQ(kill(worker, SIGKILL), 0);
+  EXPECT_NE(wait_exit(command), 0) << "the lost worker is reported";
+  const auto after_worker = stored_trials(options.out, "kill");
+  expect_whole_study(after_worker, 8);
+
+  // 2. The whole command killed mid-study, then run again to a larger budget.
+  write_file_atomically(options.study_file, lake_study("kill2", "slippery_8x8", 8));
+  const pid_t second = start_command(options, 2);
+  ASSERT_TRUE(wait_for_running(options.out, "kill2", 2)) << "no trial started";
+  kill(-second, SIGKILL);
+  wait_exit(second);
+  const pid_t resumed = start_command(options, 2);
+  EXPECT_EQ(wait_exit(resumed), 0);
+  expect_whole_study(stored_trials(options.out, "kill2"), 8);
+  const auto summary = nlohmann::json::parse(read_text_file(options.out / "summary.json"));
+  EXPECT_EQ(summary["study"], "kill2");
+}
+#endif
+
+}  // namespace
+}  // namespace rl::app::study
