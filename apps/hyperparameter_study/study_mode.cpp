@@ -218,6 +218,75 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
   }
 }
 
+/// Seeds no trial used: a trial's runs take number * seeds_per_trial + k.
+constexpr std::uint64_t kFreshSeedBase = 1'000'000;
+
+/// The study's final word: its best configuration (best_config.yaml) and its
+/// starting point (the study file's config and sets, without the parameters)
+/// re-run on seeds no trial used. A study only wins if its best holds there.
+nlohmann::json fresh_seed_verdict(const StudyFile& file, const StudyOptions& options) {
+  const int seeds = file.fresh_seeds;
+  const auto dir = options.out / "fresh_seeds";
+  auto run_dir = [&](bool is_best, int i) {
+    return dir / (is_best ? "best" : "baseline") / fmt::format("seed_{}", kFreshSeedBase + i);
+  };
+  run_in_workers(options.workers, 2 * seeds, [&](int job) {
+    const bool is_best = job % 2 == 0;
+    const int i = job / 2;
+    if (std::filesystem::exists(run_dir(is_best, i) / "summary.json")) return;  // a resumed study
+    RunRequest request = request_for(file, {});
+    if (is_best) {
+      request.options.config = (options.out / "best_config.yaml").string();
+      request.options.sets.clear();  // best_config.yaml holds them
+      request.options.kw.clear();
+    }
+    request.options.seed = kFreshSeedBase + static_cast<std::uint64_t>(i);
+    request.options.out = run_dir(is_best, i).string();
+    find_app_run(file.app)(request);
+  });
+  std::vector<double> best_values, baseline_values;
+  for (int i = 0; i < seeds; ++i) {
+    for (bool is_best : {true, false}) {
+      const auto summary =
+          nlohmann::json::parse(read_text_file(run_dir(is_best, i) / "summary.json"));
+      (is_best ? best_values : baseline_values).push_back(number_at(summary, file.objective));
+    }
+  }
+  // "Better" as the direction says: a minimised objective is compared negated.
+  const double sign = file.direction == Direction::kMaximize ? 1.0 : -1.0;
+  std::vector<double> best_signed, baseline_signed;
+  for (double v : best_values) best_signed.push_back(sign * v);
+  for (double v : baseline_values) baseline_signed.push_back(sign * v);
+  Rng rng(derive_seed(file.seed, "fresh seeds bootstrap"));
+  const Interval best_iqm = iqm_interval({best_values}, rng);
+  const Interval baseline_iqm = iqm_interval({baseline_values}, rng);
+  const Interval beats = probability_of_improvement_interval({best_signed}, {baseline_signed}, rng);
+  const bool holds = beats.low > 0.5;
+  const std::string words = fmt::format(
+      "On {} fresh seeds, {} IQM: the study's best {:.4g} [{:.4g}, {:.4g}], its starting config "
+      "{:.4g} [{:.4g}, {:.4g}]; the probability that the best does better on a fresh seed is "
+      "{:.2f} [{:.2f}, {:.2f}]: {}",
+      seeds, file.objective, best_iqm.estimate, best_iqm.low, best_iqm.high, baseline_iqm.estimate,
+      baseline_iqm.low, baseline_iqm.high, beats.estimate, beats.low, beats.high,
+      holds              ? "the study's best holds."
+      : beats.high < 0.5 ? "the study's best does NOT hold: its starting config is better, and the "
+                           "study's value was luck on its own seeds."
+                         : "the study's best does not clearly beat its starting config (the "
+                           "interval covers 0.5): it may be luck on its own seeds.");
+  return {{"seeds", seeds},
+          {"first_seed", kFreshSeedBase},
+          {"best_values", best_values},
+          {"baseline_values", baseline_values},
+          {"best_iqm", best_iqm.estimate},
+          {"best_iqm_ci", {best_iqm.low, best_iqm.high}},
+          {"baseline_iqm", baseline_iqm.estimate},
+          {"baseline_iqm_ci", {baseline_iqm.low, baseline_iqm.high}},
+          {"probability_best_is_better", beats.estimate},
+          {"probability_best_is_better_ci", {beats.low, beats.high}},
+          {"holds", holds},
+          {"finding", words}};
+}
+
 }  // namespace
 
 void check_study(const StudyFile& file) {
@@ -318,6 +387,9 @@ nlohmann::json run_study_mode(const StudyOptions& options) {
     summary["best_trial"] = best->trial.number;
     write_file_atomically(options.out / "best_config.yaml",
                           dry_run(file, best->trial.params).at("config").get<std::string>());
+    if (file.fresh_seeds > 0 && lost_workers.empty()) {
+      summary["fresh_seeds"] = fresh_seed_verdict(file, options);
+    }
   } else {
     summary["best_value"] = nullptr;
     summary["best_params"] = nullptr;
@@ -331,6 +403,9 @@ nlohmann::json run_study_mode(const StudyOptions& options) {
                  file.objective, *best->trial.value, best->trial.number,
                  fmt::join(rl::study::set_arguments(best->trial.params), " "), file.app,
                  (options.out / "best_config.yaml").string());
+    }
+    if (summary.contains("fresh_seeds")) {
+      fmt::print("  {}\n", summary["fresh_seeds"]["finding"].get<std::string>());
     }
     fmt::print("  results in {}\n", options.out.string());
   }

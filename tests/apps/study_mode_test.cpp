@@ -37,6 +37,7 @@ std::string lake_study(const std::string& name, const std::string& config, int t
          "\n"
          "sampler: tpe\n"
          "pruner: median\n"
+         "fresh_seeds: 4\n"
          "params:\n"
          "  alpha.start: {type: float, low: 0.01, high: 0.5, log: true}\n"
          "  tie_break: {type: categorical, choices: [first, random]}\n";
@@ -107,6 +108,17 @@ TEST(StudyMode_App, TwoWorkersRunAStudyToItsBudgetAndItsBestConfigReproducesIt) 
   again.options.out = (dir / "again").string();
   again.quiet = true;
   EXPECT_EQ(find_app_run("frozen_lake")(again)["success_rate"], summary["best_value"]);
+
+  // The final word: best and starting config on seeds no trial used.
+  const auto& fresh = summary["fresh_seeds"];
+  ASSERT_EQ(fresh["best_values"].size(), 4u);
+  ASSERT_EQ(fresh["baseline_values"].size(), 4u);
+  EXPECT_GE(fresh["first_seed"].get<std::uint64_t>(), 10u) << "a trial's seed reused";
+  const double p = fresh["probability_best_is_better"].get<double>();
+  EXPECT_LE(fresh["probability_best_is_better_ci"][0].get<double>(), p);
+  EXPECT_GE(fresh["probability_best_is_better_ci"][1].get<double>(), p);
+  EXPECT_EQ(fresh["holds"].get<bool>(),
+            fresh["probability_best_is_better_ci"][0].get<double>() > 0.5);
 
   // Run again: the budget is reached, nothing more runs.
   EXPECT_EQ(run_study_mode(options)["n_trials"], 10);
