@@ -210,8 +210,21 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
     }
     storage->finish(started->id, state, value);
     if (!options.quiet) {
-      fmt::print("worker {}: trial {} {}{} {}\n", worker, started->trial.number,
-                 rl::study::to_string(state), value ? fmt::format(" {:.4g}", *value) : "",
+      // The study's progress as every worker sees it: done of the budget, pruned, best.
+      int done = 0, pruned = 0;
+      std::optional<double> best;
+      for (const auto& t : storage->trials(study_id)) {
+        done += t.trial.state == TrialState::kComplete || t.trial.state == TrialState::kPruned;
+        pruned += t.trial.state == TrialState::kPruned;
+        if (t.trial.state == TrialState::kComplete && t.trial.value &&
+            (!best || rl::study::is_better(*t.trial.value, *best, file.direction))) {
+          best = t.trial.value;
+        }
+      }
+      fmt::print("worker {}: trial {} {}{} [{}/{} done, {} pruned, best {}] {}\n", worker,
+                 started->trial.number, rl::study::to_string(state),
+                 value ? fmt::format(" {:.4g}", *value) : "", done, file.trials, pruned,
+                 best ? fmt::format("{:.4g}", *best) : "none yet",
                  fmt::join(rl::study::set_arguments(started->trial.params), " "));
       std::fflush(stdout);
     }
