@@ -136,7 +136,8 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
   graph.Grid("xy", "h:");
   graph.Box();
   graph.Label('x', plain(plot.x_label).c_str(), 0);
-  graph.Label('y', plain(plot.y_label).c_str(), 0);
+  // Shifted left, clear of tick labels as wide as "-0.06", which it crossed.
+  graph.Label('y', plain(plot.y_label).c_str(), 0, "value 0.12");
   bool any_entry = false;
   for (const auto& s : plot.series) {
     if (s.x.empty()) continue;
@@ -257,7 +258,7 @@ void save_action_map(const std::filesystem::path& path, const ActionMap& map) {
   graph.Axis();
   graph.Box();
   graph.Label('x', plain(map.x_label).c_str(), 0);
-  graph.Label('y', plain(map.y_label).c_str(), 0);
+  graph.Label('y', plain(map.y_label).c_str(), 0, "value 0.12");
   for (std::size_t a = 0; a < map.action_names.size(); ++a) {
     graph.AddLegend(plain(map.action_names[a]).c_str(),
                     fmt::format("{}s", kColours[a % kNumColours]).c_str());
