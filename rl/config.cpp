@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "rl/files.hpp"
+#include "rl/yaml_internal.hpp"
 
 namespace rl {
 namespace {
@@ -225,13 +226,7 @@ void Config::apply_node(const YAML::Node& node, const std::string& prefix,
 }
 
 void Config::load_string(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& error) {
-    throw ConfigError(
-        fmt::format("{}:{}: malformed YAML: {}", source, error.mark.line + 1, error.msg));
-  }
+  const YAML::Node root = parse_yaml<ConfigError>(yaml, source);
   if (root.IsNull()) return;
   if (!root.IsMap()) throw ConfigError(source + ": a config file must be a map of keys to values");
   try {

@@ -12,6 +12,7 @@
 #include "rl/files.hpp"
 #include "rl/parse.hpp"
 #include "rl/study/search_space_internal.hpp"
+#include "rl/yaml_internal.hpp"
 
 namespace rl::study {
 namespace {
@@ -361,13 +362,7 @@ class Parser {
 }  // namespace
 
 SearchSpace parse_search_space(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& error) {
-    throw SearchSpaceError(
-        fmt::format("{}:{}: malformed YAML: {}", source, error.mark.line + 1, error.msg));
-  }
+  const YAML::Node root = parse_yaml<SearchSpaceError>(yaml, source);
   return parse_search_space_node(root, source);
 }
 

@@ -10,6 +10,7 @@
 #include "rl/config.hpp"
 #include "rl/files.hpp"
 #include "rl/study/search_space_internal.hpp"
+#include "rl/yaml_internal.hpp"
 
 namespace rl::study {
 namespace {
@@ -156,13 +157,7 @@ nlohmann::json StudyFile::spec() const {
 }
 
 StudyFile parse_study_file(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& error) {
-    throw ConfigError(
-        fmt::format("{}:{}: malformed YAML: {}", source, error.mark.line + 1, error.msg));
-  }
+  const YAML::Node root = parse_yaml<ConfigError>(yaml, source);
   if (!root.IsMap()) throw ConfigError(source + ": a study file is a map of fields");
   try {
     return StudyFileParser(root, source).parse();
