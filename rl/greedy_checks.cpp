@@ -60,16 +60,17 @@ std::uint64_t GreedyChecks::next_seed(std::uint64_t run_seed) const {
          static_cast<std::uint64_t>(count_) * static_cast<std::uint64_t>(config_.episodes);
 }
 
-bool GreedyChecks::record(const Evaluation& check, std::int64_t env_steps) {
+bool GreedyChecks::record(const Evaluation& check, std::int64_t env_steps, double train_seconds) {
   if (check.returns.empty()) throw std::invalid_argument("GreedyChecks: a check without episodes");
   const double mean = std::accumulate(check.returns.begin(), check.returns.end(), 0.0) /
                       static_cast<double>(check.returns.size());
   const double worst = *std::min_element(check.returns.begin(), check.returns.end());
   ++count_;
   last_step_ = env_steps;
-  if ((config_.criterion == "mean" ? mean : worst) >= config_.solved_return) {
+  if (!solved_ && (config_.criterion == "mean" ? mean : worst) >= config_.solved_return) {
     solved_ = true;
     solved_step_ = env_steps;
+    solved_seconds_ = train_seconds;
   }
   const double goal_share =
       static_cast<double>(std::count(check.terminated.begin(), check.terminated.end(), 1)) /
@@ -95,7 +96,8 @@ nlohmann::json GreedyChecks::to_json() const {
           {"best_goal_share", best_goal_share_},
           {"best_step", best_step_},
           {"solved", solved_},
-          {"solved_step", solved_step_}};
+          {"solved_step", solved_step_},
+          {"solved_seconds", solved_seconds_}};
 }
 
 void GreedyChecks::load_json(const nlohmann::json& state) {
@@ -106,6 +108,7 @@ void GreedyChecks::load_json(const nlohmann::json& state) {
   best_step_ = state.at("best_step").get<std::int64_t>();
   solved_ = state.at("solved").get<bool>();
   solved_step_ = state.at("solved_step").get<std::int64_t>();
+  solved_seconds_ = state.value("solved_seconds", -1.0);  // absent in older checkpoints
 }
 
 }  // namespace rl

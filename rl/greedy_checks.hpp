@@ -58,9 +58,10 @@ class GreedyChecks {
   bool due(double training_return, std::int64_t env_steps) const;
   /// The seed of the next check's first episode: each check plays fresh episodes.
   std::uint64_t next_seed(std::uint64_t run_seed) const;
-  /// Records a check; returns whether it is the best so far (by `rank`; ties go
-  /// to the later one), whose parameters the caller should keep.
-  bool record(const Evaluation& check, std::int64_t env_steps);
+  /// Records a check made at `env_steps`, after `train_seconds` of training;
+  /// returns whether it is the best so far (by `rank`; ties go to the later
+  /// one), whose parameters the caller should keep.
+  bool record(const Evaluation& check, std::int64_t env_steps, double train_seconds = 0);
 
   bool solved() const { return solved_; }
   /// Whether a check passed and training should stop there.
@@ -70,6 +71,8 @@ class GreedyChecks {
   std::int64_t best_step() const { return best_step_; }
   /// Env steps at the first check that passed; -1 if none has.
   std::int64_t solved_step() const { return solved_step_; }
+  /// Training seconds at the first check that passed; -1 if none has.
+  double solved_seconds() const { return solved_seconds_; }
 
   nlohmann::json to_json() const;
   void load_json(const nlohmann::json& state);
@@ -83,6 +86,7 @@ class GreedyChecks {
   std::int64_t best_step_ = -1;
   bool solved_ = false;
   std::int64_t solved_step_ = -1;
+  double solved_seconds_ = -1;
 };
 
 }  // namespace rl

@@ -1,7 +1,10 @@
 #include "rl/stats.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace rl {
 
@@ -12,6 +15,18 @@ MeanStd mean_std(const std::vector<double>& values) {
   double squares = 0.0;
   for (double v : values) squares += (v - mean) * (v - mean);
   return {mean, std::sqrt(squares / n)};
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) throw std::invalid_argument("percentile of no values");
+  if (!(q >= 0.0 && q <= 100.0)) {
+    throw std::invalid_argument("percentile: q must be in [0, 100], got " + std::to_string(q));
+  }
+  std::sort(values.begin(), values.end());
+  const double position = q / 100.0 * static_cast<double>(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  return values[below] + (position - static_cast<double>(below)) * (values[above] - values[below]);
 }
 
 double trailing_mean(const std::vector<double>& values, std::size_t window) {

@@ -1,6 +1,7 @@
 #pragma once
 // Small statistics used by evaluation and reports.
 
+#include <utility>
 #include <vector>
 
 namespace rl {
@@ -11,6 +12,12 @@ struct MeanStd {
 };
 
 MeanStd mean_std(const std::vector<double>& values);
+
+/// numpy.percentile with its default (linear) interpolation, q in [0, 100];
+/// throws std::invalid_argument for no values or q outside [0, 100].
+double percentile(std::vector<double> values, double q);
+/// The 50th percentile: the middle value, or the mean of the middle two.
+inline double median(std::vector<double> values) { return percentile(std::move(values), 50.0); }
 
 /// Mean of the last `window` values (all of them if fewer); 0 for none.
 double trailing_mean(const std::vector<double>& values, std::size_t window);

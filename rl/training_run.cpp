@@ -90,7 +90,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   auto run_check = [&] {
     checked_at = trainee.budget_used();
     const auto check = trainee.greedy_check(config_.check.episodes, checks.next_seed(seed));
-    if (checks.record(check, trainee.env_steps())) trainee.keep_best();
+    if (checks.record(check, trainee.env_steps(), elapsed())) trainee.keep_best();
     if (callbacks_.on_check &&
         !callbacks_.on_check(mean_std(check.returns).mean, trainee.env_steps())) {
       pruned_ = true;
@@ -199,6 +199,10 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   stopped_early_ = trainee.budget_used() < trainee.budget();
   stopped_at_mean_ = stop_mean_reached;
   checks_ = checks.to_json();
+  // What a study minimises: the cost of the first passing check. A run that
+  // never passed counts all it spent, a lower bound of its true cost (censored).
+  checks_["steps_to_solve"] = checks.solved() ? checks.solved_step() : trainee.env_steps();
+  checks_["seconds_to_solve"] = checks.solved() ? checks.solved_seconds() : train_seconds_;
   if (line) line->finish(trainee.budget_used(), trainee.env_steps(), trailing_mean(returns_, 100));
   progress.flush();
   tensorboard.flush();
@@ -208,11 +212,20 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
 }
 
 std::vector<std::string> TrainingRun::summary_keys() {
-  return {"eval_mean_return",  "eval_std_return",  "eval_terminated_share",
-          "env_steps",         "updates",          "train_seconds",
-          "steps_per_s",       "episodes",         "train_mean_return_100",
-          "checks.count",      "checks.best_mean", "checks.best_step",
-          "checks.solved_step"};
+  return {"eval_mean_return",
+          "eval_std_return",
+          "eval_terminated_share",
+          "env_steps",
+          "updates",
+          "train_seconds",
+          "steps_per_s",
+          "episodes",
+          "train_mean_return_100",
+          "checks.count",
+          "checks.best_mean",
+          "checks.best_step",
+          "checks.steps_to_solve",
+          "checks.seconds_to_solve"};
 }
 
 nlohmann::json TrainingRun::evaluate_only(Trainee& trainee, const std::filesystem::path& policy) {

@@ -100,7 +100,9 @@ class TrainingRun {
   /// more than the last checkpoint.
   nlohmann::json train(Trainee& trainee);
   /// The numeric keys of every summary train() returns (nested ones dotted:
-  /// "checks.solved_step"), for a study's objective.
+  /// "checks.steps_to_solve"), for a study's objective. checks.solved_step
+  /// (-1 when no check passed) is left out: minimised, it would favour runs
+  /// that never solve; checks.steps_to_solve counts those at what they spent.
   static std::vector<std::string> summary_keys();
   /// Evaluates a policy file without training; writes and returns the summary.
   nlohmann::json evaluate_only(Trainee& trainee, const std::filesystem::path& policy);

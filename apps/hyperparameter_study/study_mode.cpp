@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -69,7 +70,7 @@ nlohmann::json dry_run(const StudyFile& file, const Params& params) {
   }
 }
 
-/// The number at a summary key, dotted for nested ones ("checks.solved_step").
+/// The number at a summary key, dotted for nested ones ("checks.steps_to_solve").
 double number_at(const nlohmann::json& summary, const std::string& key) {
   const nlohmann::json* node = &summary;
   std::size_t start = 0;
@@ -83,10 +84,16 @@ double number_at(const nlohmann::json& summary, const std::string& key) {
   return node->get<double>();
 }
 
+/// Intermediate values are greedy-check mean returns, better higher whatever
+/// the objective's direction (a study may minimise checks.steps_to_solve).
+constexpr Direction kCheckDirection = Direction::kMaximize;
+
 std::unique_ptr<rl::study::Sampler> make_sampler(const std::string& name) {
   if (name == "grid") return std::make_unique<rl::study::GridSampler>();
   if (name == "random") return std::make_unique<rl::study::RandomSampler>();
-  return std::make_unique<rl::study::TpeSampler>();
+  rl::study::TpeOptions options;
+  options.intermediate_direction = kCheckDirection;
+  return std::make_unique<rl::study::TpeSampler>(options);
 }
 
 std::unique_ptr<rl::study::Pruner> make_pruner(const std::string& name) {
@@ -157,16 +164,53 @@ std::pair<TrialState, std::optional<double>> run_trial(const StudyFile& file,
         ++step;
         storage.report(stored.id, step, mean);
         trial.intermediate_values.emplace(step, mean);
-        return !pruner->should_prune(trial, plain(storage.trials(study_id)), file.direction);
+        return !pruner->should_prune(trial, plain(storage.trials(study_id)), kCheckDirection);
       };
     }
     const nlohmann::json summary = find_app_run(file.app)(request);
-    if (summary.value("pruned", false)) return {TrialState::kPruned, std::nullopt};
+    if (summary.value("pruned", false)) {
+      // A pruned trial's value is its last check's return (Optuna's rule) only
+      // when that is in the objective's terms; else it has none (NaN is stored
+      // as no value).
+      return {TrialState::kPruned, file.direction == kCheckDirection
+                                       ? std::nullopt
+                                       : std::optional<double>(std::nan(""))};
+    }
     values.push_back(number_at(summary, file.objective));
   }
   const double value = values.size() >= 4 ? interquartile_mean(values) : mean_std(values).mean;
   if (!std::isfinite(value)) return {TrialState::kFail, std::nullopt};
   return {TrialState::kComplete, value};
+}
+
+/// The study's progress as every worker sees it: "[12/50 done, 4 pruned, best
+/// 0.74, ~3m10s left]". Time left is the study's pace so far (the workers
+/// together) applied to the trials still to run.
+std::string progress_line(const StudyFile& file, const std::vector<StoredTrial>& trials) {
+  int done = 0, pruned = 0;
+  std::optional<double> best;
+  double first_start = 0, last_finish = 0;
+  for (const auto& t : trials) {
+    const bool finished =
+        t.trial.state == TrialState::kComplete || t.trial.state == TrialState::kPruned;
+    done += finished;
+    pruned += t.trial.state == TrialState::kPruned;
+    if (t.trial.state == TrialState::kComplete && t.trial.value &&
+        (!best || rl::study::is_better(*t.trial.value, *best, file.direction))) {
+      best = t.trial.value;
+    }
+    if (first_start == 0 || t.started < first_start) first_start = t.started;
+    if (finished) last_finish = std::max(last_finish, t.finished);
+  }
+  std::string left;
+  if (done > 0 && done < file.trials && last_finish > first_start) {
+    const double seconds = (last_finish - first_start) / done * (file.trials - done);
+    left = seconds >= 60 ? fmt::format(", ~{}m{:02}s left", static_cast<int>(seconds) / 60,
+                                       static_cast<int>(seconds) % 60)
+                         : fmt::format(", ~{}s left", static_cast<int>(std::ceil(seconds)));
+  }
+  return fmt::format("[{}/{} done, {} pruned, best {}{}]", done, file.trials, pruned,
+                     best ? fmt::format("{:.4g}", *best) : "none yet", left);
 }
 
 /// One worker: takes trials until the budget is reached.
@@ -210,21 +254,10 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
     }
     storage->finish(started->id, state, value);
     if (!options.quiet) {
-      // The study's progress as every worker sees it: done of the budget, pruned, best.
-      int done = 0, pruned = 0;
-      std::optional<double> best;
-      for (const auto& t : storage->trials(study_id)) {
-        done += t.trial.state == TrialState::kComplete || t.trial.state == TrialState::kPruned;
-        pruned += t.trial.state == TrialState::kPruned;
-        if (t.trial.state == TrialState::kComplete && t.trial.value &&
-            (!best || rl::study::is_better(*t.trial.value, *best, file.direction))) {
-          best = t.trial.value;
-        }
-      }
-      fmt::print("worker {}: trial {} {}{} [{}/{} done, {} pruned, best {}] {}\n", worker,
-                 started->trial.number, rl::study::to_string(state),
-                 value ? fmt::format(" {:.4g}", *value) : "", done, file.trials, pruned,
-                 best ? fmt::format("{:.4g}", *best) : "none yet",
+      fmt::print("worker {}: trial {} {}{} {} {}\n", worker, started->trial.number,
+                 rl::study::to_string(state),
+                 value && !std::isnan(*value) ? fmt::format(" {:.4g}", *value) : "",
+                 progress_line(file, storage->trials(study_id)),
                  fmt::join(rl::study::set_arguments(started->trial.params), " "));
       std::fflush(stdout);
     }
@@ -257,14 +290,20 @@ nlohmann::json fresh_seed_verdict(const StudyFile& file, const StudyOptions& opt
     request.options.out = run_dir(is_best, i).string();
     find_app_run(file.app)(request);
   });
-  std::vector<double> best_values, baseline_values;
+  std::vector<nlohmann::json> best_summaries, baseline_summaries;
   for (int i = 0; i < seeds; ++i) {
     for (bool is_best : {true, false}) {
-      const auto summary =
-          nlohmann::json::parse(read_text_file(run_dir(is_best, i) / "summary.json"));
-      (is_best ? best_values : baseline_values).push_back(number_at(summary, file.objective));
+      (is_best ? best_summaries : baseline_summaries)
+          .push_back(nlohmann::json::parse(read_text_file(run_dir(is_best, i) / "summary.json")));
     }
   }
+  auto values_of = [](const std::vector<nlohmann::json>& summaries, const std::string& key) {
+    std::vector<double> values;
+    for (const auto& summary : summaries) values.push_back(number_at(summary, key));
+    return values;
+  };
+  const auto best_values = values_of(best_summaries, file.objective);
+  const auto baseline_values = values_of(baseline_summaries, file.objective);
   // "Better" as the direction says: a minimised objective is compared negated.
   const double sign = file.direction == Direction::kMaximize ? 1.0 : -1.0;
   std::vector<double> best_signed, baseline_signed;
@@ -274,6 +313,22 @@ nlohmann::json fresh_seed_verdict(const StudyFile& file, const StudyOptions& opt
   const Interval best_iqm = iqm_interval({best_values}, rng);
   const Interval baseline_iqm = iqm_interval({baseline_values}, rng);
   const Interval beats = probability_of_improvement_interval({best_signed}, {baseline_signed}, rng);
+  // The other keys the study file asks for, side by side (no verdict: the
+  // objective alone decides).
+  nlohmann::json reported = nlohmann::json::object();
+  for (const auto& key : file.report) {
+    nlohmann::json sides;
+    for (const auto& [side, summaries] :
+         {std::pair{"best", &best_summaries}, std::pair{"baseline", &baseline_summaries}}) {
+      const auto values = values_of(*summaries, key);
+      const Interval iqm = iqm_interval({values}, rng);
+      sides[side] = {{"values", values},
+                     {"median", median(values)},
+                     {"iqm", iqm.estimate},
+                     {"iqm_ci", {iqm.low, iqm.high}}};
+    }
+    reported[key] = sides;
+  }
   const bool holds = beats.low > 0.5;
   const std::string words = fmt::format(
       "On {} fresh seeds, {} IQM: the study's best {:.4g} [{:.4g}, {:.4g}], its starting config "
@@ -296,8 +351,11 @@ nlohmann::json fresh_seed_verdict(const StudyFile& file, const StudyOptions& opt
           {"baseline_iqm_ci", {baseline_iqm.low, baseline_iqm.high}},
           {"probability_best_is_better", beats.estimate},
           {"probability_best_is_better_ci", {beats.low, beats.high}},
+          {"best_median", median(best_values)},
+          {"baseline_median", median(baseline_values)},
           {"holds", holds},
-          {"finding", words}};
+          {"finding", words},
+          {"report", reported}};
 }
 
 }  // namespace
@@ -307,10 +365,16 @@ void check_study(const StudyFile& file) {
   const auto low = dry_run(file, corner(file, false));
   dry_run(file, corner(file, true));
   const auto objectives = low.at("objectives").get<std::vector<std::string>>();
-  if (std::find(objectives.begin(), objectives.end(), file.objective) == objectives.end()) {
-    throw std::invalid_argument(
-        fmt::format("{}: objective: {}'s summary has no number '{}'; it has {}", file.source,
-                    file.app, file.objective, fmt::join(objectives, ", ")));
+  for (const auto& [field, key] : [&] {
+         std::vector<std::pair<std::string, std::string>> keys{{"objective", file.objective}};
+         for (const auto& k : file.report) keys.emplace_back("report", k);
+         return keys;
+       }()) {
+    if (std::find(objectives.begin(), objectives.end(), key) == objectives.end()) {
+      throw std::invalid_argument(fmt::format("{}: {}: {}'s summary has no number '{}'; it has {}",
+                                              file.source, field, file.app, key,
+                                              fmt::join(objectives, ", ")));
+    }
   }
   if (file.pruner != "none") {
     const YAML::Node config = YAML::Load(low.at("config").get<std::string>());

@@ -6,18 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "rl/stats.hpp"
+
 namespace rl::study {
 namespace {
 
 constexpr std::int64_t kMaxStep = std::numeric_limits<std::int64_t>::max();
-
-// numpy.percentile's default (linear) interpolation of sorted values, q in [0, 100].
-double percentile_of_sorted(const std::vector<double>& sorted, double q) {
-  const double position = q / 100.0 * static_cast<double>(sorted.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, sorted.size() - 1);
-  return sorted[below] + (position - static_cast<double>(below)) * (sorted[above] - sorted[below]);
-}
 
 // Optuna's _is_first_in_interval_step: whether no earlier report of the trial
 // already took the check that falls on or before `step`.
@@ -88,9 +82,7 @@ bool PercentilePruner::should_prune(const Trial& trial, const std::vector<Trial>
     if (!std::isnan(found->second)) values.push_back(found->second);
   }
   if (reported < static_cast<std::size_t>(options_.n_min_trials) || values.empty()) return false;
-  std::sort(values.begin(), values.end());
-  const double threshold =
-      percentile_of_sorted(values, maximize ? 100.0 - percentile_ : percentile_);
+  const double threshold = rl::percentile(values, maximize ? 100.0 - percentile_ : percentile_);
   return maximize ? best < threshold : best > threshold;
 }
 

@@ -7,6 +7,7 @@
 //   TpeSampler sampler;
 //   Params params = sampler.sample(space, history, Direction::kMaximize, rng);
 
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -85,6 +86,10 @@ struct TpeOptions {
   /// l(x) / g(x) wins.
   int n_ei_candidates = 24;
   ParzenOptions parzen;
+  /// Which way the intermediate values that rank PRUNED trials are better, if
+  /// not the study's: a study that minimises steps to solve can prune on
+  /// greedy-check returns, which are better higher.
+  std::optional<Direction> intermediate_direction;
 
   /// Throws std::invalid_argument naming the bad value.
   void validate() const;
@@ -113,10 +118,12 @@ class TpeSampler : public Sampler {
   Params sample(const SearchSpace& space, const std::vector<Trial>& history, Direction direction,
                 Rng& rng) const override;
 
-  /// The good and bad groups of `history` for a study going in `direction`, each
-  /// in trial order (the rule above; exposed for tests and reports).
+  /// The good and bad groups of `history` for a study going in `direction`
+  /// (pruned trials ranked by `intermediate_direction`, if given), each in trial
+  /// order (the rule above; exposed for tests and reports).
   static std::pair<std::vector<const Trial*>, std::vector<const Trial*>> split(
-      const std::vector<Trial>& history, Direction direction);
+      const std::vector<Trial>& history, Direction direction,
+      std::optional<Direction> intermediate_direction = std::nullopt);
 
   const TpeOptions& options() const { return options_; }
 

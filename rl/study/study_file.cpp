@@ -28,7 +28,7 @@ class StudyFileParser {
     static const std::set<std::string> known{
         "name",      "app",       "config",          "env_kwargs", "sets",
         "objective", "direction", "seeds_per_trial", "trials",     "sampler",
-        "pruner",    "seed",      "fresh_seeds",     "params"};
+        "pruner",    "seed",      "fresh_seeds",     "report",     "params"};
     for (const auto& item : root_) {
       const auto key = item.first.as<std::string>();
       if (!known.count(key)) {
@@ -67,6 +67,15 @@ class StudyFileParser {
     if (root_["pruner"]) file.pruner = choice("pruner", kPruners);
     if (const auto seed = root_["seed"]) file.seed = number<std::uint64_t>(seed, "seed");
     file.fresh_seeds = count("fresh_seeds", 10, 0);
+    if (const auto report = root_["report"]) {
+      if (!report.IsSequence()) fail(report, "report", "must be a list of summary keys");
+      for (const auto& key : report) {
+        if (!key.IsScalar() || key.Scalar().empty()) {
+          fail(key, "report", "each entry must be a summary key");
+        }
+        file.report.push_back(key.Scalar());
+      }
+    }
     const auto params = root_["params"];
     if (!params) fail(root_, "params", "missing: the search space to tune");
     file.params = parse_search_space_node(params, source_);

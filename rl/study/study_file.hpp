@@ -16,6 +16,7 @@
 //   pruner: median                  # none | median | successive_halving
 //   seed: 0                         # the sampler's seed
 //   fresh_seeds: 10                 # the best config re-run on seeds never tried
+//   report: [train_seconds]         # optional: more summary keys the final word compares
 //   params:
 //     alpha.start: {type: float, low: 0.01, high: 0.5, log: true}
 //
@@ -48,11 +49,14 @@ struct StudyFile {
   std::string pruner = "none";
   std::uint64_t seed = 0;
   int fresh_seeds = 10;
+  /// Summary keys the fresh-seed comparison reports beside the objective.
+  std::vector<std::string> report;
   SearchSpace params;
   std::string source;  ///< the file it came from, for messages
 
-  /// Everything above but the source, as stored with the study: workers join
-  /// a study only with the same file.
+  /// Everything above but `report` (what the study prints does not change its
+  /// trials) and the source, as stored with the study: workers join a study
+  /// only with the same file.
   nlohmann::json spec() const;
 };
 

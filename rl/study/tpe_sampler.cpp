@@ -58,7 +58,8 @@ void TpeOptions::validate() const {
 TpeSampler::TpeSampler(TpeOptions options) : options_(options) { options_.validate(); }
 
 std::pair<std::vector<const Trial*>, std::vector<const Trial*>> TpeSampler::split(
-    const std::vector<Trial>& history, Direction direction) {
+    const std::vector<Trial>& history, Direction direction,
+    std::optional<Direction> intermediate_direction) {
   std::vector<const Trial*> complete;
   std::vector<const Trial*> pruned;
   for (const auto& trial : history) {
@@ -75,7 +76,8 @@ std::pair<std::vector<const Trial*>, std::vector<const Trial*>> TpeSampler::spli
     return is_better(*a->value, *b->value, direction);
   });
   std::stable_sort(pruned.begin(), pruned.end(), [&](const Trial* a, const Trial* b) {
-    return pruned_rank(*a, direction) < pruned_rank(*b, direction);
+    const Direction by = intermediate_direction.value_or(direction);
+    return pruned_rank(*a, by) < pruned_rank(*b, by);
   });
   std::vector<const Trial*> below;
   std::vector<const Trial*> above;
@@ -94,7 +96,7 @@ std::pair<std::vector<const Trial*>, std::vector<const Trial*>> TpeSampler::spli
 Params TpeSampler::sample(const SearchSpace& space, const std::vector<Trial>& history,
                           Direction direction, Rng& rng) const {
   if (space.empty()) throw std::invalid_argument("TpeSampler: the search space is empty");
-  const auto [below, above] = split(history, direction);
+  const auto [below, above] = split(history, direction, options_.intermediate_direction);
   if (below.size() + above.size() < static_cast<std::size_t>(options_.n_startup_trials)) {
     return RandomSampler().sample(space, history, direction, rng);
   }

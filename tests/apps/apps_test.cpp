@@ -237,10 +237,16 @@ TEST(CartPoleDqn_App, ResumeAfterAKillEndsWithTheSameNumbers) {
   EXPECT_FALSE(fs::exists(killed / "summary.json"));
   const auto resumed = run(kCartPoleDqn + " --resume " + killed.string());
   ASSERT_EQ(resumed.status, 0) << resumed.output;
-  const auto a = read_json(whole / "summary.json");
-  const auto b = read_json(killed / "summary.json");
+  auto a = read_json(whole / "summary.json");
+  auto b = read_json(killed / "summary.json");
   EXPECT_TRUE(a["checks"]["solved"]) << "the greedy checks stop this run, after the kill point";
   EXPECT_GT(a["checks"]["solved_step"].get<int>(), 4400);
+  EXPECT_EQ(a["checks"]["steps_to_solve"], a["checks"]["solved_step"]);
+  EXPECT_GT(a["checks"]["seconds_to_solve"].get<double>(), 0.0);
+  for (auto* summary : {&a, &b}) {  // timings differ from run to run
+    (*summary)["checks"].erase("solved_seconds");
+    (*summary)["checks"].erase("seconds_to_solve");
+  }
   for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates", "episodes",
                           "train_mean_return_100", "checks"}) {
     EXPECT_EQ(a[key], b[key]) << key;

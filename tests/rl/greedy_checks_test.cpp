@@ -122,9 +122,12 @@ TEST(GreedyChecks_Unit, EveryReplacesTheTriggerAndSolvedNeedNotStop) {
   config.stop_when_solved = false;
   GreedyChecks checks(config);
   EXPECT_FALSE(checks.due(1e9, 1000)) << "the run schedules checks itself with every";
-  checks.record(returns_of({20}), 50);
+  checks.record(returns_of({20}), 50, 1.5);
   EXPECT_TRUE(checks.solved());
   EXPECT_FALSE(checks.stops_training());
+  checks.record(returns_of({30}), 100, 3.0);
+  EXPECT_EQ(checks.solved_step(), 50) << "the first pass, not the latest";
+  EXPECT_DOUBLE_EQ(checks.solved_seconds(), 1.5);
   config.stop_when_solved = true;
   GreedyChecks stopping(config);
   stopping.record(returns_of({20}), 50);

@@ -233,6 +233,10 @@ TEST(TrainingRun_Unit, CheckEveryChecksAtMultiplesOfTheBudgetAndOnceAtTheEnd) {
   EXPECT_EQ(checked_at, (std::vector<std::int64_t>{30, 60, 90, 100}));
   EXPECT_EQ(summary["env_steps"], 100) << "a passing check did not stop the run";
   EXPECT_TRUE(summary["checks"]["solved"].get<bool>());
+  EXPECT_EQ(summary["checks"]["solved_step"], 60) << "the first passing check, not the last";
+  EXPECT_EQ(summary["checks"]["steps_to_solve"], 60);
+  EXPECT_LE(summary["checks"]["seconds_to_solve"].get<double>(),
+            summary["train_seconds"].get<double>());
 }
 
 TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
@@ -243,7 +247,7 @@ TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   config.check.trigger_margin = 990;
   config.check.min_gap = 30;
   ScriptedTrainee whole_trainee(300);
-  const auto whole = TrainingRun(setup_in("whole"), config).train(whole_trainee);
+  auto whole = TrainingRun(setup_in("whole"), config).train(whole_trainee);
 
   auto setup = setup_in("killed");
   setup.stop_after = 170;
@@ -253,9 +257,15 @@ TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   setup.stop_after = 0;
   setup.resuming = true;
   ScriptedTrainee second(300);
-  const auto resumed = TrainingRun(setup, config).train(second);
+  auto resumed = TrainingRun(setup, config).train(second);
   EXPECT_EQ(resumed["env_steps"], whole["env_steps"]);
   EXPECT_EQ(resumed["episodes"], whole["episodes"]);
+  EXPECT_EQ(whole["checks"]["steps_to_solve"], whole["env_steps"])
+      << "never solved: a run counts every step it spent";
+  for (auto* summary : {&whole, &resumed}) {
+    EXPECT_EQ((*summary)["checks"]["seconds_to_solve"], (*summary)["train_seconds"]);
+    (*summary)["checks"].erase("seconds_to_solve");  // a timing
+  }
   EXPECT_EQ(resumed["checks"], whole["checks"]);
   EXPECT_EQ(resumed["eval_mean_return"], whole["eval_mean_return"]);
   EXPECT_TRUE(resumed["resumed"].get<bool>());

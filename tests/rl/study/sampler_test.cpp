@@ -183,6 +183,12 @@ TEST(TpeSampler_Unit, SplitRanksCompleteThenPrunedTrials) {
   mostly_pruned[4].intermediate_values = {{3, 35.0}};
   std::tie(below, above) = TpeSampler::split(mostly_pruned, Direction::kMaximize);
   EXPECT_EQ(numbers(below), (std::vector<int>{0, 3, 4}));  // 40 and 35
+  std::tie(below, above) = TpeSampler::split(mostly_pruned, Direction::kMinimize);
+  EXPECT_EQ(numbers(below), (std::vector<int>{0, 2, 4}));  // 30 and 35
+  // A minimised objective whose pruned trials rank by returns, better higher.
+  std::tie(below, above) =
+      TpeSampler::split(mostly_pruned, Direction::kMinimize, Direction::kMaximize);
+  EXPECT_EQ(numbers(below), (std::vector<int>{0, 3, 4}));
   mostly_pruned[3].intermediate_values = {{3, std::nan("")}};
   mostly_pruned[4].intermediate_values = {{3, 20.0}};
   std::tie(below, above) = TpeSampler::split(mostly_pruned, Direction::kMinimize);

@@ -47,6 +47,12 @@ TEST(StudyFile_Unit, ParsesEveryField) {
   EXPECT_EQ(file.spec()["params"].size(), 4u);
   EXPECT_EQ(file.spec(), parse_study_file(kFrozenLake, "elsewhere.yaml").spec())
       << "the spec does not depend on where the file is";
+  EXPECT_TRUE(file.report.empty());
+  const auto reporting = kFrozenLake + "report: [train_seconds, checks.steps_to_solve]\n";
+  EXPECT_EQ(parse_study_file(reporting, "frozen.yaml").report,
+            (std::vector<std::string>{"train_seconds", "checks.steps_to_solve"}));
+  EXPECT_EQ(parse_study_file(reporting, "frozen.yaml").spec(), file.spec())
+      << "what the final word reports does not change the study";
 }
 
 /// The message parsing `text` throws, or "" if it parses.
@@ -85,6 +91,8 @@ TEST(StudyFile_Unit, RefusesBadFilesNamingTheLineAndTheReason) {
       {with("type: int", "type: integer"), "study.yaml:15"},
       {with("sampler: tpe", "sampler: grid"), "alpha.start: the grid sampler needs"},
       {"name: [unclosed", "study.yaml:1: malformed YAML"},
+      {with("pruner: median\n", "pruner: median\nreport: train_seconds\n"),
+       "study.yaml:12: report: must be a list"},
   };
   for (const auto& c : cases) {
     const std::string message = refusal(c.text);
