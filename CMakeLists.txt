@@ -32,6 +32,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(MathGL REQUIRED)
 find_package(box2d 2.4 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(Libpqxx REQUIRED)
 find_package(OpenMP REQUIRED)  # MathGL draws with OpenMP; a forked child must say "one thread"
 
 add_subdirectory(rl)

@@ -27,7 +27,10 @@ add_library(rl_core
   study/pruner.cpp
   study/random_sampler.cpp
   study/search_space.cpp
-  study/sqlite_storage.cpp
+  study/open_storage.cpp
+  study/postgres_connection.cpp
+  study/sql_storage.cpp
+  study/sqlite_connection.cpp
   study/study_file.cpp
   study/tpe_sampler.cpp
   study/trial.cpp
@@ -38,7 +41,7 @@ target_include_directories(rl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR
                                           $<INSTALL_INTERFACE:${RL_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rl_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp MathGL::mgl SQLite::SQLite3 OpenMP::OpenMP_CXX)
+  PRIVATE yaml-cpp MathGL::mgl SQLite::SQLite3 Libpqxx::pqxx OpenMP::OpenMP_CXX)
 target_compile_features(rl_core PUBLIC cxx_std_17)
 rl_target_warnings(rl_core)
 

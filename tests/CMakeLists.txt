@@ -16,10 +16,11 @@ include(GoogleTest)
 # suite has no tier. install is find_package_consumer below, labelled by hand.
 set(RL_TEST_TIERS Unit Reference Learning App)
 
-# rl_add_test(NAME SOURCES... LIBS...): one GoogleTest program, its tests
-# discovered into CTest labelled by tier (no LABELS: the suite names say it).
+# rl_add_test(NAME SOURCES... LIBS... [PROPERTIES...]): one GoogleTest program,
+# its tests discovered into CTest labelled by tier (no LABELS: the suite names
+# say it), with any more test PROPERTIES (a fixture, an environment).
 function(rl_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
   if(DEFINED ARG_LABELS OR "LABELS" IN_LIST ARG_KEYWORDS_MISSING_VALUES)
     message(FATAL_ERROR "rl_add_test(${name}): no LABELS; a test's tier ends its suite "
                         "name (see the top of ${CMAKE_CURRENT_LIST_FILE})")
@@ -36,7 +37,7 @@ function(rl_add_test name)
   foreach(tier IN LISTS RL_TEST_TIERS)
     string(TOLOWER ${tier} label)
     gtest_discover_tests(${name} TEST_FILTER "*_${tier}.*"
-                         PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+                         PROPERTIES LABELS ${label} ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
 
@@ -47,11 +48,23 @@ rl_add_test(rl_core_tests
           rl/normalize_test.cpp
           rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp
   LIBS rl::envs)
+# A real PostgreSQL server for the storage tests: started before the first test
+# that needs it (the fixture postgres), stopped after the last; its URL is in
+# $RL_TEST_POSTGRES/url.
+set(RL_POSTGRES_STATE ${CMAKE_CURRENT_BINARY_DIR}/postgres)
+set(RL_POSTGRES_SERVER ${CMAKE_CURRENT_SOURCE_DIR}/support/postgres_server.sh)
+add_test(NAME postgres_server_start COMMAND ${RL_POSTGRES_SERVER} start ${RL_POSTGRES_STATE})
+add_test(NAME postgres_server_stop COMMAND ${RL_POSTGRES_SERVER} stop ${RL_POSTGRES_STATE})
+set_tests_properties(postgres_server_start PROPERTIES FIXTURES_SETUP postgres LABELS unit)
+set_tests_properties(postgres_server_stop PROPERTIES FIXTURES_CLEANUP postgres LABELS unit)
+set(RL_WITH_POSTGRES FIXTURES_REQUIRED postgres ENVIRONMENT RL_TEST_POSTGRES=${RL_POSTGRES_STATE})
+
 rl_add_test(rl_study_tests
   SOURCES rl/study/search_space_test.cpp rl/study/parzen_estimator_test.cpp
           rl/study/sampler_test.cpp rl/study/pruner_test.cpp rl/study/storage_test.cpp
           rl/study/study_file_test.cpp rl/robust_stats_test.cpp
-  LIBS rl::core SQLite::SQLite3)
+  LIBS rl::core SQLite::SQLite3 Libpqxx::pqxx
+  PROPERTIES ${RL_WITH_POSTGRES})
 rl_add_test(rl_envs_tests
   SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp
           envs/box2d/lunar_lander_test.cpp envs/classic_control/mountain_car_test.cpp
@@ -84,7 +97,8 @@ if(RL_BUILD_APPS)
   rl_target_torch_pch(rl_app_runs_tests)
   rl_add_test(rl_hyperparameter_study_tests
     SOURCES apps/hyperparameter_study_test.cpp apps/study_mode_test.cpp
-    LIBS rl_app_hyperparameter_study)
+    LIBS rl_app_hyperparameter_study Libpqxx::pqxx
+    PROPERTIES ${RL_WITH_POSTGRES})
   target_compile_definitions(rl_hyperparameter_study_tests PRIVATE
     HYPERPARAMETER_STUDY_BIN="$<TARGET_FILE:hyperparameter_study>")
   add_dependencies(rl_hyperparameter_study_tests hyperparameter_study)

@@ -1,13 +1,12 @@
 #pragma once
 // Where a study keeps its trials, so that several workers (processes on one
-// machine, with SQLite; PostgreSQL, for several machines, is not built yet)
-// share one study, and a killed study continues where it stopped. Every state
-// change is one transaction; a worker that dies leaves a RUNNING trial whose
-// heartbeat goes stale, which the next worker fails and puts back in the queue
+// machine, with SQLite; on several machines, with PostgreSQL) share one study, and a killed study
+// continues where it stopped. Every state change is one transaction; a worker that dies leaves a
+// RUNNING trial whose heartbeat goes stale, which the next worker fails and puts back in the queue
 // with the same parameters, so no trial is lost or counted twice (Optuna's
 // heartbeat_interval / fail_stale_trials with RetryFailedTrialCallback).
 //
-//   auto storage = open_storage("sqlite:///runs/study.db");   // or a file path
+//   auto storage = open_storage("sqlite:///runs/study.db");   // or a file path, or postgresql://
 //   const int study = storage->open_study("frozen-lake-alpha", Direction::kMaximize, spec);
 //   storage->fail_stale_trials(study, /*stale_after_seconds=*/60);
 //   auto trial = storage->start_trial(study, worker, budget, [&](const std::vector<Trial>& h) {
@@ -17,9 +16,10 @@
 //   storage->finish(trial->id, TrialState::kComplete, value);
 //
 // Values: doubles are stored exactly (params and specs as JSON, whose numbers
-// round-trip), save that a value or intermediate value of -0.0 reads back 0.0
-// (SQLite keeps an integral REAL as an integer). SQLite cannot store NaN (it becomes NULL), so the
-// state says what a missing value means: a COMPLETE trial always has one, and reads back NaN if it
+// round-trip), save that with SQLite a value or intermediate value of -0.0 reads
+// back 0.0 (SQLite keeps an integral REAL as an integer). SQLite cannot store NaN
+// (it becomes NULL), and PostgreSQL is made to do the same, so the state says
+// what a missing value means: a COMPLETE trial always has one, and reads back NaN if it
 // was given NaN (samplers leave such trials out); a PRUNED trial given NaN, and a PRUNED or FAIL
 // trial given no value, read back nullopt. An intermediate value of NaN reads back NaN. Turning a
 // NaN objective into FAIL, as Optuna's tell() does, is the caller's choice, not the storage's.
@@ -124,13 +124,22 @@ inline constexpr double kSqliteBusyTimeoutSeconds = 60;
 /// written by a newer schema.
 std::unique_ptr<StudyStorage> open_sqlite_storage(const std::string& path);
 
+/// PostgreSQL storage in the database `url` names, in libpq's forms
+/// ("postgresql://user:password@host:port/database?sslmode=...", or
+/// "host=... dbname=..."); the database must exist (createdb), the schema is
+/// created in it if it has no tables. Each call is one transaction; writers take
+/// one advisory lock, readers a REPEATABLE READ snapshot. Throws
+/// std::runtime_error naming the URL (its password hidden) and the server's
+/// message, also for a database that holds other tables or a newer schema.
+std::unique_ptr<StudyStorage> open_postgres_storage(const std::string& url);
+
 /// Opens the storage a URL names, with SQLAlchemy's (and so Optuna's) rules:
 /// "sqlite:///rel/path.db" (three slashes) is relative to the working folder,
 /// "sqlite:////abs/path.db" (four) absolute, and a plain file path opens
-/// SQLite too. PostgreSQL storage is not built yet: "postgresql://..." and
-/// "postgres://..." throw std::invalid_argument saying so. Throws
-/// std::invalid_argument naming the URL for any other scheme, a host
-/// ("sqlite://host/x"), no path, ":memory:" or a query ("?...").
+/// SQLite too; "postgresql://...", "postgres://..." and SQLAlchemy's
+/// "postgresql+driver://..." open PostgreSQL. Throws std::invalid_argument
+/// naming the URL for any other scheme, a host ("sqlite://host/x"), no path,
+/// ":memory:" or a query ("?...") in a SQLite URL.
 std::unique_ptr<StudyStorage> open_storage(const std::string& url);
 
 }  // namespace rl::study

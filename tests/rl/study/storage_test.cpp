@@ -10,10 +10,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <pqxx/pqxx>
 #include <set>
 #include <thread>
 
@@ -66,11 +68,77 @@ std::string raw_sql(const std::string& path, const std::string& sql) {
   return text;
 }
 
-/// Moves a trial's heartbeat an hour back, as if its worker had died then.
-void age_heartbeat(const std::string& path, std::int64_t trial_id) {
-  raw_sql(path, "UPDATE trials SET heartbeat = heartbeat - 3600 WHERE trial_id = " +
-                    std::to_string(trial_id));
+/// The test server's URL without a database ("postgresql://rl@127.0.0.1:port"),
+/// which tests/postgres_server.sh writes to $RL_TEST_POSTGRES/url when ctest
+/// starts it for these tests; "" when they run outside ctest.
+std::string postgres_server() {
+  const char* folder = std::getenv("RL_TEST_POSTGRES");
+  if (!folder || !*folder) return "";
+  std::ifstream file(fs::path(folder) / "url");
+  std::string url;
+  std::getline(file, url);
+  return url;
 }
+
+/// As raw_sql, on a PostgreSQL database, through a connection of its own.
+std::string raw_postgres(const std::string& url, const std::string& sql) {
+  pqxx::connection connection(url);
+  pqxx::nontransaction work(connection);
+  const auto result = work.exec(sql);
+  if (result.empty() || result[0].empty() || result[0][0].is_null()) return "";
+  return result[0][0].c_str();
+}
+
+/// A new, empty database on the test server, named after the test and this process.
+std::string fresh_postgres(const std::string& name) {
+  const std::string database = "rl_" + name + "_" + std::to_string(getpid());
+  const std::string maintenance = postgres_server() + "/postgres";
+  raw_postgres(maintenance, "DROP DATABASE IF EXISTS " + database);
+  raw_postgres(maintenance, "CREATE DATABASE " + database);
+  return postgres_server() + "/" + database;
+}
+
+enum class Backend { kSqlite, kPostgres };
+
+/// The storage's rules, checked on each database: every test here runs once on
+/// a SQLite file and once on a PostgreSQL database (skipped without a server).
+class StudyStorage_Unit : public ::testing::TestWithParam<Backend> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == Backend::kPostgres && postgres_server().empty()) {
+      GTEST_SKIP() << "no PostgreSQL server: ctest starts one and sets RL_TEST_POSTGRES";
+    }
+  }
+  bool postgres() const { return GetParam() == Backend::kPostgres; }
+  /// The URL of a new, empty storage.
+  std::string fresh(const std::string& name) const {
+    return postgres() ? fresh_postgres(name) : fresh_db(name + ".db");
+  }
+  std::string raw(const std::string& url, const std::string& sql) const {
+    return postgres() ? raw_postgres(url, sql) : raw_sql(url, sql);
+  }
+  /// Moves a trial's heartbeat an hour back, as if its worker had died then.
+  void age_heartbeat(const std::string& url, std::int64_t trial_id) const {
+    raw(url, "UPDATE trials SET heartbeat = heartbeat - 3600 WHERE trial_id = " +
+                 std::to_string(trial_id));
+  }
+  /// SQLite's integrity check; PostgreSQL checks its own pages, so there: no
+  /// trial or value without its study or trial.
+  bool intact(const std::string& url) const {
+    if (!postgres()) return raw_sql(url, "PRAGMA integrity_check") == "ok";
+    return raw_postgres(url,
+                        "SELECT (SELECT COUNT(*) FROM trials WHERE study_id NOT IN "
+                        "(SELECT study_id FROM studies)) + (SELECT COUNT(*) FROM "
+                        "intermediate_values WHERE trial_id NOT IN (SELECT trial_id FROM "
+                        "trials))") == "0";
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Databases, StudyStorage_Unit,
+                         ::testing::Values(Backend::kSqlite, Backend::kPostgres),
+                         [](const ::testing::TestParamInfo<Backend>& param) {
+                           return param.param == Backend::kSqlite ? "sqlite" : "postgres";
+                         });
 
 /// Proposes {"seen": how many trials the history holds}: a trial started
 /// under the study's lock sees exactly the trials numbered before it.
@@ -98,12 +166,12 @@ double now_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-TEST(SqliteStorage_Unit, OpenStudyCreatesReopensAndRefusesAnotherDirectionOrSpec) {
-  const auto path = fresh_db("open_study.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, OpenStudyCreatesReopensAndRefusesAnotherDirectionOrSpec) {
+  const auto path = fresh("open_study");
+  auto storage = open_storage(path);
   const int id = storage->open_study("alpha", Direction::kMaximize, study_spec());
   EXPECT_EQ(storage->open_study("alpha", Direction::kMaximize, study_spec()), id);
-  EXPECT_EQ(open_sqlite_storage(path)->open_study("alpha", Direction::kMaximize, study_spec()),
+  EXPECT_EQ(open_storage(path)->open_study("alpha", Direction::kMaximize, study_spec()),
             id);  // another connection, the same study
   const int beta = storage->open_study("beta", Direction::kMinimize, study_spec(0.2));
   EXPECT_NE(beta, id);
@@ -126,9 +194,9 @@ TEST(SqliteStorage_Unit, OpenStudyCreatesReopensAndRefusesAnotherDirectionOrSpec
   EXPECT_THROW(storage->trials(beta + 100), std::invalid_argument);
 }
 
-TEST(SqliteStorage_Unit, StartTrialNumbersTrialsAndSamplesFromTheHistory) {
-  const auto path = fresh_db("numbers.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, StartTrialNumbersTrialsAndSamplesFromTheHistory) {
+  const auto path = fresh("numbers");
+  auto storage = open_storage(path);
   const int study = storage->open_study("s", Direction::kMinimize, study_spec());
   const int other = storage->open_study("other", Direction::kMinimize, study_spec());
   for (int i = 0; i < 3; ++i) {
@@ -153,9 +221,9 @@ TEST(SqliteStorage_Unit, StartTrialNumbersTrialsAndSamplesFromTheHistory) {
   EXPECT_EQ(storage->trials(study).size(), 3u);
 }
 
-TEST(SqliteStorage_Unit, BudgetCountsCompletePrunedAndRunningButNotFail) {
-  const auto path = fresh_db("budget.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, BudgetCountsCompletePrunedAndRunningButNotFail) {
+  const auto path = fresh("budget");
+  auto storage = open_storage(path);
   const int study = storage->open_study("s", Direction::kMaximize, study_spec());
   const auto t0 = storage->start_trial(study, "w", 3, sample_seen);
   const auto t1 = storage->start_trial(study, "w", 3, sample_seen);
@@ -174,9 +242,9 @@ TEST(SqliteStorage_Unit, BudgetCountsCompletePrunedAndRunningButNotFail) {
   EXPECT_EQ(storage->trials(study).size(), 5u);
 }
 
-TEST(SqliteStorage_Unit, ASamplerThatThrowsStartsNothing) {
-  const auto path = fresh_db("sampler_throws.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, ASamplerThatThrowsStartsNothing) {
+  const auto path = fresh("sampler_throws");
+  auto storage = open_storage(path);
   const int study = storage->open_study("s", Direction::kMaximize, study_spec());
   storage->start_trial(study, "w", 10, sample_seen);
   EXPECT_THROW(storage->start_trial(study, "w", 10,
@@ -188,8 +256,8 @@ TEST(SqliteStorage_Unit, ASamplerThatThrowsStartsNothing) {
   EXPECT_EQ(storage->start_trial(study, "w", 10, sample_seen)->trial.number, 1);
 }
 
-TEST(SqliteStorage_Unit, ParamsValuesAndTimesRoundTripExactly) {
-  const auto path = fresh_db("round_trip.db");
+TEST_P(StudyStorage_Unit, ParamsValuesAndTimesRoundTripExactly) {
+  const auto path = fresh("round_trip");
   const Params params = {
       {"lr", 0.1 + 0.2},
       {"third", 1.0 / 3.0},
@@ -206,7 +274,7 @@ TEST(SqliteStorage_Unit, ParamsValuesAndTimesRoundTripExactly) {
   const double before = now_seconds();
   std::int64_t id = 0;
   {
-    auto storage = open_sqlite_storage(path);
+    auto storage = open_storage(path);
     const int study = storage->open_study("s", Direction::kMaximize, study_spec());
     const auto trial = storage->start_trial(study, "host:42", 10,
                                             [&](const std::vector<Trial>&) { return params; });
@@ -222,7 +290,7 @@ TEST(SqliteStorage_Unit, ParamsValuesAndTimesRoundTripExactly) {
     storage->finish(id, TrialState::kComplete, 0.1 + 0.2);
   }
   const double after = now_seconds();
-  auto storage = open_sqlite_storage(path);  // read back through a new connection
+  auto storage = open_storage(path);  // read back through a new connection
   const auto trials = storage->trials(storage->open_study("s", Direction::kMaximize, study_spec()));
   ASSERT_EQ(trials.size(), 1u);
   const auto& stored = trials[0];
@@ -252,7 +320,8 @@ TEST(SqliteStorage_Unit, ParamsValuesAndTimesRoundTripExactly) {
   EXPECT_EQ(iv.at(3), kInf);
   EXPECT_EQ(iv.at(std::int64_t{1} << 40), 4.9e-324);
   EXPECT_EQ(iv.at(4), 0.0);
-  EXPECT_FALSE(std::signbit(iv.at(4)));  // a REAL column loses the sign of zero (documented)
+  // SQLite's REAL column loses the sign of zero (documented); PostgreSQL keeps it.
+  EXPECT_EQ(std::signbit(iv.at(4)), postgres());
 
   EXPECT_EQ(stored.worker, "host:42");
   EXPECT_EQ(stored.run_dir, "trials/0000");
@@ -263,9 +332,9 @@ TEST(SqliteStorage_Unit, ParamsValuesAndTimesRoundTripExactly) {
   EXPECT_LE(stored.finished, after);
 }
 
-TEST(SqliteStorage_Unit, ReportingAStepTwiceKeepsTheFirstAndReportsAreHeartbeats) {
-  const auto path = fresh_db("report_twice.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, ReportingAStepTwiceKeepsTheFirstAndReportsAreHeartbeats) {
+  const auto path = fresh("report_twice");
+  auto storage = open_storage(path);
   const int study = storage->open_study("s", Direction::kMaximize, study_spec());
   const auto trial = storage->start_trial(study, "w", 10, sample_seen);
   storage->report(trial->id, 5, 1.5);
@@ -284,9 +353,9 @@ TEST(SqliteStorage_Unit, ReportingAStepTwiceKeepsTheFirstAndReportsAreHeartbeats
   EXPECT_GT(storage->trials(study)[0].heartbeat, reported.heartbeat);
 }
 
-TEST(SqliteStorage_Unit, AHeartbeatThreadMayShareTheStorageWithTheTrial) {
-  const auto path = fresh_db("threads.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, AHeartbeatThreadMayShareTheStorageWithTheTrial) {
+  const auto path = fresh("threads");
+  auto storage = open_storage(path);
   const int study = storage->open_study("s", Direction::kMaximize, study_spec());
   const auto trial = storage->start_trial(study, "w", 10, sample_seen);
   std::atomic<bool> done{false};
@@ -305,9 +374,9 @@ TEST(SqliteStorage_Unit, AHeartbeatThreadMayShareTheStorageWithTheTrial) {
   EXPECT_EQ(storage->trials(study)[0].trial.intermediate_values.size(), 200u);
 }
 
-TEST(SqliteStorage_Unit, FinishNeedsARunningTrialAndAValueThatFitsTheState) {
-  const auto path = fresh_db("finish.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, FinishNeedsARunningTrialAndAValueThatFitsTheState) {
+  const auto path = fresh("finish");
+  auto storage = open_storage(path);
   const int study = storage->open_study("s", Direction::kMaximize, study_spec());
   const auto complete = storage->start_trial(study, "w", 10, sample_seen);
   EXPECT_THROW(storage->finish(complete->id, TrialState::kComplete, std::nullopt),
@@ -354,9 +423,9 @@ TEST(SqliteStorage_Unit, FinishNeedsARunningTrialAndAValueThatFitsTheState) {
   EXPECT_GT(trials[4].finished, 0.0);
 }
 
-TEST(SqliteStorage_Unit, AStaleTrialFailsAndItsParamsAreRetriedOnce) {
-  const auto path = fresh_db("stale.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, AStaleTrialFailsAndItsParamsAreRetriedOnce) {
+  const auto path = fresh("stale");
+  auto storage = open_storage(path);
   const int study = storage->open_study("s", Direction::kMaximize, study_spec());
   const auto dead = storage->start_trial(study, "dead", 10, [](const std::vector<Trial>&) {
     return Params{{"lr", 0.1 + 0.2}};
@@ -401,9 +470,9 @@ TEST(SqliteStorage_Unit, AStaleTrialFailsAndItsParamsAreRetriedOnce) {
   EXPECT_EQ(trials[2].retry_of, 0);  // read back, not just returned
 }
 
-TEST(SqliteStorage_Unit, ARetryCountsTowardTheBudgetAndItsFailDoesNot) {
-  const auto path = fresh_db("retry_budget.db");
-  auto storage = open_sqlite_storage(path);
+TEST_P(StudyStorage_Unit, ARetryCountsTowardTheBudgetAndItsFailDoesNot) {
+  const auto path = fresh("retry_budget");
+  auto storage = open_storage(path);
   const int study = storage->open_study("s", Direction::kMaximize, study_spec());
   const auto dead = storage->start_trial(study, "dead", 2, sample_seen);
   age_heartbeat(path, dead->id);
@@ -479,7 +548,7 @@ constexpr const char* kStudy = "shared";
 /// budget is reached. 0 on success; 1, with the error on stderr, otherwise.
 int run_worker(const std::string& path, const std::string& worker) {
   try {
-    auto storage = open_sqlite_storage(path);
+    auto storage = open_storage(path);
     const int study = storage->open_study(kStudy, Direction::kMaximize, study_spec());
     while (const auto trial = storage->start_trial(study, worker, kBudget, sample_seen)) {
       const double value = 0.5 * trial->trial.number + 0.1;
@@ -508,8 +577,8 @@ void expect_numbers_once(const std::vector<StoredTrial>& trials, int count) {
   EXPECT_EQ(*numbers.rbegin(), count - 1);
 }
 
-TEST(SqliteStorage_Unit, FourProcessesShareOneStudyWithoutLosingOrRepeatingATrial) {
-  const auto path = fresh_db("four_workers.db");
+TEST_P(StudyStorage_Unit, FourProcessesShareOneStudyWithoutLosingOrRepeatingATrial) {
+  const auto path = fresh("four_workers");
   // The children create the database and the study themselves, all at once:
   // each waits on the pipe until the parent closes it.
   int gate[2];
@@ -527,7 +596,7 @@ TEST(SqliteStorage_Unit, FourProcessesShareOneStudyWithoutLosingOrRepeatingATria
   close(gate[1]);
   for (const pid_t child : children) EXPECT_EQ(wait_for(child), 0);
 
-  auto storage = open_sqlite_storage(path);
+  auto storage = open_storage(path);
   const auto trials =
       storage->trials(storage->open_study(kStudy, Direction::kMaximize, study_spec()));
   expect_numbers_once(trials, kBudget);
@@ -538,13 +607,13 @@ TEST(SqliteStorage_Unit, FourProcessesShareOneStudyWithoutLosingOrRepeatingATria
     // Sampled under the lock: each trial saw exactly the ones before it.
     EXPECT_EQ(trial.trial.params.at("seen"), trial.trial.number);
   }
-  EXPECT_EQ(raw_sql(path, "SELECT COUNT(*) FROM studies"), "1");
-  EXPECT_EQ(raw_sql(path, "PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(raw(path, "SELECT COUNT(*) FROM studies"), "1");
+  EXPECT_EQ(intact(path), true);
 }
 
-TEST(SqliteStorage_Unit, AWorkerKilledMidTrialLosesNothingAndCountsNothingTwice) {
-  const auto path = fresh_db("killed_worker.db");
-  open_sqlite_storage(path)->open_study(kStudy, Direction::kMaximize, study_spec());
+TEST_P(StudyStorage_Unit, AWorkerKilledMidTrialLosesNothingAndCountsNothingTwice) {
+  const auto path = fresh("killed_worker");
+  open_storage(path)->open_study(kStudy, Direction::kMaximize, study_spec());
 
   // The victim starts a trial, says so through the pipe, and waits to be killed.
   int started[2];
@@ -552,7 +621,7 @@ TEST(SqliteStorage_Unit, AWorkerKilledMidTrialLosesNothingAndCountsNothingTwice)
   const pid_t victim = spawn([&] {
     close(started[0]);
     try {
-      auto storage = open_sqlite_storage(path);
+      auto storage = open_storage(path);
       const int study = storage->open_study(kStudy, Direction::kMaximize, study_spec());
       const auto trial = storage->start_trial(study, "victim", kBudget, sample_seen);
       if (!trial) return 2;
@@ -581,7 +650,7 @@ TEST(SqliteStorage_Unit, AWorkerKilledMidTrialLosesNothingAndCountsNothingTwice)
 
   int study = 0;
   {
-    auto storage = open_sqlite_storage(path);
+    auto storage = open_storage(path);
     study = storage->open_study(kStudy, Direction::kMaximize, study_spec());
     const auto trials = storage->trials(study);
     expect_numbers_once(trials, kBudget);  // the victim's RUNNING trial holds its place
@@ -598,7 +667,7 @@ TEST(SqliteStorage_Unit, AWorkerKilledMidTrialLosesNothingAndCountsNothingTwice)
   }
   for (const pid_t finisher : finishers) EXPECT_EQ(wait_for(finisher), 0);
 
-  const auto trials = open_sqlite_storage(path)->trials(study);
+  const auto trials = open_storage(path)->trials(study);
   expect_numbers_once(trials, kBudget + 1);
   int complete = 0;
   for (const auto& trial : trials) complete += trial.trial.state == TrialState::kComplete;
@@ -609,8 +678,66 @@ TEST(SqliteStorage_Unit, AWorkerKilledMidTrialLosesNothingAndCountsNothingTwice)
   EXPECT_EQ(retry.retry_of, 0);
   EXPECT_EQ(retry.trial.state, TrialState::kComplete);
   EXPECT_EQ(retry.trial.params, trials[0].trial.params);
-  EXPECT_EQ(raw_sql(path, "SELECT COUNT(*) FROM retry_queue WHERE taken = 1"), "1");
-  EXPECT_EQ(raw_sql(path, "PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(raw(path, "SELECT COUNT(*) FROM retry_queue WHERE taken = 1"), "1");
+  EXPECT_EQ(intact(path), true);
+}
+
+// --- PostgreSQL only.
+
+TEST(PostgresStorage_Unit, VersionsItsSchemaAndRefusesOtherDatabases) {
+  if (postgres_server().empty()) GTEST_SKIP() << "no PostgreSQL server (RL_TEST_POSTGRES)";
+  const auto url = fresh_postgres("schema");
+  open_storage(url)->open_study("s", Direction::kMaximize, study_spec());
+  EXPECT_EQ(raw_postgres(url, "SELECT version FROM rl_schema"), "1");
+  EXPECT_EQ(raw_postgres(url,
+                         "SELECT string_agg(table_name, ',' ORDER BY table_name) FROM "
+                         "information_schema.tables WHERE table_schema = current_schema()"),
+            "intermediate_values,retry_queue,rl_schema,studies,trials");
+  EXPECT_EQ(raw_postgres(url,
+                         "SELECT data_type FROM information_schema.columns WHERE table_name = "
+                         "'trials' AND column_name = 'value'"),
+            "double precision");
+  open_storage(url);  // an existing storage opens again
+
+  raw_postgres(url, "UPDATE rl_schema SET version = 2");
+  const auto newer = message_of<std::runtime_error>([&] { open_storage(url); });
+  EXPECT_NE(newer.find("schema version 2 is newer"), std::string::npos) << newer;
+
+  const auto foreign = fresh_postgres("foreign");
+  raw_postgres(foreign, "CREATE TABLE studies(study_id INTEGER PRIMARY KEY, study_name TEXT)");
+  const auto not_ours = message_of<std::runtime_error>([&] { open_storage(foreign); });
+  EXPECT_NE(not_ours.find("not a study storage"), std::string::npos) << not_ours;
+
+  const auto missing_db = postgres_server() + "/rl_no_such_database";
+  const auto missing = message_of<std::runtime_error>([&] { open_storage(missing_db); });
+  EXPECT_NE(missing.find("cannot connect"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("rl_no_such_database"), std::string::npos) << missing;
+}
+
+TEST(PostgresStorage_Unit, AWriterWaitsForAnotherWritersTransaction) {
+  if (postgres_server().empty()) GTEST_SKIP() << "no PostgreSQL server (RL_TEST_POSTGRES)";
+  const auto url = fresh_postgres("write_lock");
+  auto storage = open_storage(url);
+  const int study = storage->open_study("s", Direction::kMaximize, study_spec());
+  // Another session holds the writers' lock for half a second; a trial can
+  // start only after it lets go, and then sees the study as it left it.
+  std::atomic<bool> held{false};
+  std::atomic<bool> released{false};
+  std::thread holder([&] {
+    pqxx::connection connection(url);
+    pqxx::work work(connection);
+    work.exec("SELECT pg_advisory_xact_lock(" + std::to_string(0x726c5f7374756479LL) + ")");
+    held = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    released = true;  // just before the commit lets go of the lock
+    work.commit();
+  });
+  while (!held) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const auto trial = storage->start_trial(study, "w", 5, sample_seen);
+  EXPECT_TRUE(released) << "start_trial ran while another writer held the lock";
+  holder.join();
+  ASSERT_TRUE(trial);
+  EXPECT_EQ(trial->trial.number, 0);
 }
 
 // --- URLs.
@@ -633,14 +760,20 @@ TEST(OpenStorage_Unit, ReadsSqliteUrlsAsSqlAlchemyDoes) {
   EXPECT_TRUE(fs::exists(plain));
 }
 
-TEST(OpenStorage_Unit, RefusesPostgresOtherSchemesAndSqliteUrlsWithoutAFile) {
-  const auto postgres = message_of<std::invalid_argument>(
-      [] { open_storage("postgresql://optuna:secret@db.example:5432/studies"); });
-  EXPECT_NE(postgres.find("PostgreSQL storage is not built yet"), std::string::npos) << postgres;
-  EXPECT_EQ(postgres.find("secret"), std::string::npos) << postgres;
-  EXPECT_THROW(open_storage("postgres://db.example/studies"), std::invalid_argument);
-  EXPECT_THROW(open_storage("postgresql+psycopg2://db.example/studies"), std::invalid_argument);
+TEST(OpenStorage_Unit, OpensPostgresUrlsAndHidesTheirPasswords) {
+  // Nothing listens on port 1: the connection is refused at once.
+  for (const std::string url : {"postgresql://optuna:secret@127.0.0.1:1/studies",
+                                "postgres://127.0.0.1:1/studies?password=secret&connect_timeout=5",
+                                "postgresql+psycopg2://optuna:secret@127.0.0.1:1/studies"}) {
+    const auto message = message_of<std::runtime_error>([&] { open_storage(url); });
+    EXPECT_NE(message.find("PostgreSQL storage"), std::string::npos) << message;
+    EXPECT_NE(message.find("cannot connect"), std::string::npos) << message;
+    EXPECT_NE(message.find("127.0.0.1:1/studies"), std::string::npos) << message;
+    EXPECT_EQ(message.find("secret"), std::string::npos) << message;
+  }
+}
 
+TEST(OpenStorage_Unit, RefusesOtherSchemesAndSqliteUrlsWithoutAFile) {
   const auto mysql = message_of<std::invalid_argument>([] { open_storage("mysql://db/studies"); });
   EXPECT_NE(mysql.find("'mysql://db/studies'"), std::string::npos) << mysql;
 
