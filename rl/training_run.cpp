@@ -260,7 +260,7 @@ nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
                       setup_.evaluation_kind, eval_return.mean, recent));
     }
   }
-  if (trained && setup_.returns_plot) {
+  if (trained && setup_.returns_plot && setup_.plots) {
     const auto moving = moving_mean(returns_, static_cast<std::size_t>(setup_.plot_window));
     save_line_plot(setup_.run_dir / "returns.png",
                    {fmt::format("{}, seed {}", setup_.title, setup_.seed),

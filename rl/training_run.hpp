@@ -70,6 +70,7 @@ struct RunSetup {
   int threads = 1;                                ///< reported only: the app sets them
   std::string evaluation_kind = "deterministic";  ///< "greedy" for value-based agents
   bool quiet = false;  ///< no progress line and no printed report (in-process trials)
+  bool plots = true;   ///< returns.png (and the app's own plots, which check it too)
 };
 
 /// What the run has seen, for the callbacks.

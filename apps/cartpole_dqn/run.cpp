@@ -78,7 +78,7 @@ nlohmann::json run(const RunRequest& request) {
   RunCallbacks callbacks = request.callbacks;
   callbacks.on_finish = [&, app_finish = request.callbacks.on_finish](nlohmann::json& summary,
                                                                       const RunHistory* history) {
-    if (history) {
+    if (history && setup.plots) {
       save_line_plot(run_dir / "loss.png", {fmt::format("{} DQN TD loss, seed {}", config.env,
                                                         summary["seed"].get<std::uint64_t>()),
                                             "env steps",

@@ -138,6 +138,7 @@ RunSetup run_setup(const RunRequest& request, const std::string& app, std::strin
   setup.resuming = !request.resume_dir.empty();
   setup.stop_after = request.stop_after;
   setup.quiet = request.quiet;
+  setup.plots = request.plots;
   return setup;
 }
 

@@ -55,6 +55,9 @@ struct RunRequest {
   std::string resume_dir;       ///< continue the killed run in this folder
   std::int64_t stop_after = 0;  ///< stop as if killed after this many env steps
   bool quiet = false;           ///< no progress line and no printed report
+  /// The run's PNG plots; a study's trials go without them (the study plots
+  /// what it compares), which saves most of a short run's time.
+  bool plots = true;
   /// Apps with several algorithms (lunar_lander): the one to run; without
   /// --config, its shipped config is the default.
   std::string algo;

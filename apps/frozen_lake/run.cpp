@@ -124,10 +124,12 @@ nlohmann::json run(const RunRequest& request) {
     exact_success = horizon_return(*lake->model(),
                                    greedy_policy(q, config.agent.tie_break == "random"), horizon);
     const auto seeded_title = fmt::format("{}, seed {}", title, options.seed);
-    if (history)
-      plot_learning_curve(run_dir / "learning_curve.png", history->progress, seeded_title);
-    plot_q_table(run_dir / "q_table.png", q, lake->rows(), lake->cols(), seeded_title);
-    plot_policy(run_dir / "policy.png", lake->params().desc, q, seeded_title);
+    if (setup.plots) {
+      if (history)
+        plot_learning_curve(run_dir / "learning_curve.png", history->progress, seeded_title);
+      plot_q_table(run_dir / "q_table.png", q, lake->rows(), lake->cols(), seeded_title);
+      plot_policy(run_dir / "policy.png", lake->params().desc, q, seeded_title);
+    }
     const auto& first_reward = trainee.watch().first_reward_episode();
     summary.update({
         {"env", config.env},

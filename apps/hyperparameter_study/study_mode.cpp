@@ -40,6 +40,7 @@ RunRequest request_for(const StudyFile& file, const Params& params) {
   for (const auto& set : rl::study::set_arguments(params)) request.options.sets.push_back(set);
   for (const auto& [key, value] : file.env_kwargs) request.options.kw.push_back(key + "=" + value);
   request.quiet = true;
+  request.plots = false;  // the study plots what it compares; a trial's PNGs cost more than it
   return request;
 }
 

@@ -90,6 +90,9 @@ void run_trial(const WorkshopOptions& options, const WorkshopConfig& config, std
   request.options.seed = seed;
   request.options.out = dir.string();
   request.quiet = true;
+  // The single-seed runs keep their plots, the workshop's comparison; the
+  // other seeds' curves are in seeds.png.
+  request.plots = seed == options.first_seed;
   request.callbacks.on_finish = [](nlohmann::json& summary, const RunHistory* history) {
     if (history) summary["episode_returns"] = history->episode_returns;
   };

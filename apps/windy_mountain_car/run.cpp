@@ -199,7 +199,7 @@ nlohmann::json run_single(const WindyRunConfig& config, const RunRequest& reques
                           const std::filesystem::path& run_dir) {
   const Trained trained =
       train_and_score(config, config.env_kwargs, request, run_dir, request.quiet);
-  plot_policy(config, trained, request.options.seed, run_dir);
+  if (request.plots) plot_policy(config, trained, request.options.seed, run_dir);
   if (!request.quiet) std::printf("  %s\n", trained.summary["finding"].get<std::string>().c_str());
   return trained.summary;
 }
@@ -260,20 +260,22 @@ nlohmann::json run_sweep(const WindyRunConfig& config, const RunRequest& request
   table.flush();
   const std::string title =
       setting(config, config.env_kwargs) + ", seed " + std::to_string(options.seed);
-  save_line_plot(run_dir / "sweep.png",
-                 {"goal reached vs wind: " + title,
-                  "wind strength",
-                  "success rate",
-                  {{"learned (" + config.learner() + ")", strengths, success[0], "b2"},
-                   {"random", strengths, success[1], "r2"},
-                   {"heuristic (push with the motion)", strengths, success[2], "g2"}}});
-  save_line_plot(run_dir / "sweep_steps.png",
-                 {"steps to the goal vs wind: " + title,
-                  "wind strength",
-                  "mean steps to the goal (successful episodes)",
-                  {{"learned (" + config.learner() + ")", strengths, steps[0], "b2"},
-                   {"random", strengths, steps[1], "r2"},
-                   {"heuristic (push with the motion)", strengths, steps[2], "g2"}}});
+  if (request.plots) {
+    save_line_plot(run_dir / "sweep.png",
+                   {"goal reached vs wind: " + title,
+                    "wind strength",
+                    "success rate",
+                    {{"learned (" + config.learner() + ")", strengths, success[0], "b2"},
+                     {"random", strengths, success[1], "r2"},
+                     {"heuristic (push with the motion)", strengths, success[2], "g2"}}});
+    save_line_plot(run_dir / "sweep_steps.png",
+                   {"steps to the goal vs wind: " + title,
+                    "wind strength",
+                    "mean steps to the goal (successful episodes)",
+                    {{"learned (" + config.learner() + ")", strengths, steps[0], "b2"},
+                     {"random", strengths, steps[1], "r2"},
+                     {"heuristic (push with the motion)", strengths, steps[2], "g2"}}});
+  }
   Diagnostics diagnostics;
   if (!learned_matches_everywhere) {
     diagnostics.warn("below_baseline",

@@ -47,6 +47,31 @@ TEST(AppRuns_App, ACheckCallbackPrunesATrial) {
   EXPECT_LT(summary["env_steps"].get<int>(), 20000);
 }
 
+/// The PNG files in a run folder.
+std::vector<std::string> plots_in(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == ".png") names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(AppRuns_App, ARunWithoutPlotsWritesNoneAndTheSameNumbers) {
+  for (const std::string app : {"cartpole_dqn", "frozen_lake"}) {
+    RunRequest with = short_cartpole_dqn(app + "_plots");
+    RunRequest without = short_cartpole_dqn(app + "_no_plots");
+    if (app == "frozen_lake") with.options.sets = without.options.sets = {"episodes=300"};
+    without.plots = false;
+    const auto a = find_app_run(app)(with);
+    const auto b = find_app_run(app)(without);
+    EXPECT_FALSE(plots_in(with.options.out).empty()) << app;
+    EXPECT_EQ(plots_in(without.options.out), std::vector<std::string>{}) << app;
+    EXPECT_EQ(a["eval_mean_return"], b["eval_mean_return"]) << app;
+    EXPECT_EQ(a["env_steps"], b["env_steps"]) << app;
+  }
+}
+
 TEST(AppRuns_App, UnknownNamesListTheKnownOnes) {
   try {
     find_app_run("no_such_app");

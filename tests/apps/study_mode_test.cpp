@@ -1,7 +1,8 @@
 // Study mode end to end on frozen_lake (trials of well under a second): a
 // study run to its budget by two workers whose best config reproduces its
 // value, bad study files refused before any trial, and a study that survives a
-// worker killed mid-trial and the whole command killed mid-study.
+// worker killed mid-trial and the whole command killed mid-study (with SQLite
+// and with PostgreSQL storage), and two commands joining one study.
 #include "apps/hyperparameter_study/study_mode.hpp"
 
 #include <gtest/gtest.h>
@@ -12,11 +13,13 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "apps/common/app_runs.hpp"
 #include "rl/files.hpp"
 #include "rl/study/storage.hpp"
+#include "tests/support/postgres.hpp"
 #include "tests/support/scratch.hpp"
 
 namespace rl::app::study {
@@ -60,9 +63,12 @@ StudyOptions options_for(const fs::path& dir, const std::string& study_text) {
   return options;
 }
 
-std::vector<StoredTrial> stored_trials(const fs::path& out, const std::string& name) {
-  auto storage = rl::study::open_storage((out / "study.db").string());
-  const auto file = rl::study::load_study_file(out.parent_path() / "study.yaml");
+/// The trials of study `name` in the storage `options` name (its own study.db
+/// unless --storage says otherwise).
+std::vector<StoredTrial> stored_trials(const StudyOptions& options, const std::string& name) {
+  auto storage = rl::study::open_storage(
+      options.storage.empty() ? (options.out / "study.db").string() : options.storage);
+  const auto file = rl::study::load_study_file(options.study_file);
   return storage->trials(storage->open_study(name, file.direction, file.spec()));
 }
 
@@ -95,7 +101,7 @@ TEST(StudyMode_App, TwoWorkersRunAStudyToItsBudgetAndItsBestConfigReproducesIt) 
   EXPECT_EQ(summary["n_trials"], 10);
   EXPECT_EQ(summary["n_failed"], 0);
   EXPECT_EQ(summary["n_complete"].get<int>() + summary["n_pruned"].get<int>(), 10);
-  expect_whole_study(stored_trials(options.out, "budget"), 10);
+  expect_whole_study(stored_trials(options, "budget"), 10);
   const auto csv = read_text_file(options.out / "trials.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 11) << csv;
 
@@ -162,10 +168,22 @@ pid_t start_command(const StudyOptions& options, int workers) {
     setpgid(0, 0);
     const std::string study = options.study_file.string(), out = options.out.string(),
                       count = std::to_string(workers);
+    std::vector<const char*> arguments{HYPERPARAMETER_STUDY_BIN,
+                                       "--study",
+                                       study.c_str(),
+                                       "--out",
+                                       out.c_str(),
+                                       "--workers",
+                                       count.c_str(),
+                                       "--stale-after",
+                                       "2"};
+    if (!options.storage.empty()) {
+      arguments.push_back("--storage");
+      arguments.push_back(options.storage.c_str());
+    }
+    arguments.push_back(nullptr);
     std::freopen("/dev/null", "w", stdout);
-    execl(HYPERPARAMETER_STUDY_BIN, HYPERPARAMETER_STUDY_BIN, "--study", study.c_str(), "--out",
-          out.c_str(), "--workers", count.c_str(), "--stale-after", "2",
-          static_cast<char*>(nullptr));
+    execv(HYPERPARAMETER_STUDY_BIN, const_cast<char* const*>(arguments.data()));
     _exit(127);
   }
   setpgid(pid, pid);
@@ -173,13 +191,13 @@ pid_t start_command(const StudyOptions& options, int workers) {
 }
 
 /// Waits until a trial is running with at least `finished` trials done; the running one.
-std::optional<StoredTrial> wait_for_running(const fs::path& out, const std::string& name,
+std::optional<StoredTrial> wait_for_running(const StudyOptions& options, const std::string& name,
                                             int finished) {
   for (int tries = 0; tries < 6000; ++tries) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (!fs::exists(out / "study.db")) continue;
+    if (options.storage.empty() && !fs::exists(options.out / "study.db")) continue;
     try {
-      const auto trials = stored_trials(out, name);
+      const auto trials = stored_trials(options, name);
       int done = 0;
       const StoredTrial* running = nullptr;
       for (const auto& t : trials) {
@@ -199,33 +217,76 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-TEST(StudyMode_App, SurvivesAKilledWorkerAndAKilledCommand) {
-  const auto dir = fresh_dir("kill");
+/// Kills a worker mid-trial, then the whole command mid-study, in the study
+/// folder `dir` with the storage `storage` ("" for its own study.db).
+void expect_to_survive_kills(const fs::path& dir, const std::string& storage) {
   // Slippery 8x8 trials take about half a second: long enough to be killed in.
   auto options = options_for(dir, lake_study("kill", "slippery_8x8", 8));
+  options.storage = storage;
 
   // 1. A worker killed mid-trial: the other fails its trial as stale, retries
   //    it and reaches the budget; the command reports the lost worker.
   const pid_t command = start_command(options, 2);
-  const auto victim = wait_for_running(options.out, "kill", 1);
+  const auto victim = wait_for_running(options, "kill", 1);
   ASSERT_TRUE(victim) << "no trial started";
   const pid_t worker = std::stoi(victim->worker.substr(victim->worker.rfind(':') + 1));
   ASSERT_EQ(kill(worker, SIGKILL), 0);
   EXPECT_NE(wait_exit(command), 0) << "the lost worker is reported";
-  const auto after_worker = stored_trials(options.out, "kill");
-  expect_whole_study(after_worker, 8);
+  expect_whole_study(stored_trials(options, "kill"), 8);
 
-  // 2. The whole command killed mid-study, then run again to a larger budget.
+  // 2. The whole command killed mid-study, then run again to its budget.
   write_file_atomically(options.study_file, lake_study("kill2", "slippery_8x8", 8));
   const pid_t second = start_command(options, 2);
-  ASSERT_TRUE(wait_for_running(options.out, "kill2", 2)) << "no trial started";
+  ASSERT_TRUE(wait_for_running(options, "kill2", 2)) << "no trial started";
   kill(-second, SIGKILL);
   wait_exit(second);
   const pid_t resumed = start_command(options, 2);
   EXPECT_EQ(wait_exit(resumed), 0);
-  expect_whole_study(stored_trials(options.out, "kill2"), 8);
+  expect_whole_study(stored_trials(options, "kill2"), 8);
   const auto summary = nlohmann::json::parse(read_text_file(options.out / "summary.json"));
   EXPECT_EQ(summary["study"], "kill2");
+}
+
+TEST(StudyMode_App, SurvivesAKilledWorkerAndAKilledCommand) {
+  expect_to_survive_kills(fresh_dir("kill"), "");
+}
+
+TEST(StudyMode_App, SurvivesKillsWithPostgresStorage) {
+  if (testing::postgres_server().empty()) {
+    GTEST_SKIP() << "no PostgreSQL server: ctest starts one and sets RL_TEST_POSTGRES";
+  }
+  const auto dir = fresh_dir("kill_postgres");
+  expect_to_survive_kills(dir, testing::fresh_postgres("study_kill"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "study.db")) << "--storage was not used";
+}
+
+TEST(StudyMode_App, TwoCommandsJoinOneStudyThroughTheirStorage) {
+  // Two commands, each with its own folder and one worker, share the study
+  // through one SQLite file given as --storage, as commands on one machine
+  // would (several machines would name a PostgreSQL database).
+  const auto dir = fresh_dir("join");
+  const auto shared = (dir / "shared.db").string();
+  std::vector<StudyOptions> commands;
+  for (const char* name : {"first", "second"}) {
+    fs::create_directories(dir / name);
+    auto options = options_for(dir / name, lake_study("joined", "slippery_8x8", 10));
+    options.storage = "sqlite:///" + shared;  // an absolute path: four slashes in all
+    commands.push_back(options);
+  }
+  std::vector<pid_t> pids;
+  for (const auto& options : commands) pids.push_back(start_command(options, 1));
+  for (const pid_t pid : pids) EXPECT_EQ(wait_exit(pid), 0);
+
+  const auto trials = stored_trials(commands[0], "joined");
+  expect_whole_study(trials, 10);
+  std::set<std::string> workers;
+  for (const auto& t : trials) workers.insert(t.worker);
+  EXPECT_EQ(workers.size(), 2u) << "both commands took trials";
+  for (const auto& options : commands) {
+    EXPECT_FALSE(fs::exists(options.out / "study.db")) << "a command used its own storage";
+    const auto summary = nlohmann::json::parse(read_text_file(options.out / "summary.json"));
+    EXPECT_EQ(summary["n_trials"], 10) << "each command reports the whole study";
+  }
 }
 #endif
 

@@ -10,16 +10,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
-#include <pqxx/pqxx>
 #include <set>
 #include <thread>
 
 #include "rl/study/sampler.hpp"
+#include "tests/support/postgres.hpp"
 #include "tests/support/scratch.hpp"
 
 namespace rl::study {
@@ -68,35 +67,9 @@ std::string raw_sql(const std::string& path, const std::string& sql) {
   return text;
 }
 
-/// The test server's URL without a database ("postgresql://rl@127.0.0.1:port"),
-/// which tests/postgres_server.sh writes to $RL_TEST_POSTGRES/url when ctest
-/// starts it for these tests; "" when they run outside ctest.
-std::string postgres_server() {
-  const char* folder = std::getenv("RL_TEST_POSTGRES");
-  if (!folder || !*folder) return "";
-  std::ifstream file(fs::path(folder) / "url");
-  std::string url;
-  std::getline(file, url);
-  return url;
-}
-
-/// As raw_sql, on a PostgreSQL database, through a connection of its own.
-std::string raw_postgres(const std::string& url, const std::string& sql) {
-  pqxx::connection connection(url);
-  pqxx::nontransaction work(connection);
-  const auto result = work.exec(sql);
-  if (result.empty() || result[0].empty() || result[0][0].is_null()) return "";
-  return result[0][0].c_str();
-}
-
-/// A new, empty database on the test server, named after the test and this process.
-std::string fresh_postgres(const std::string& name) {
-  const std::string database = "rl_" + name + "_" + std::to_string(getpid());
-  const std::string maintenance = postgres_server() + "/postgres";
-  raw_postgres(maintenance, "DROP DATABASE IF EXISTS " + database);
-  raw_postgres(maintenance, "CREATE DATABASE " + database);
-  return postgres_server() + "/" + database;
-}
+using testing::fresh_postgres;
+using testing::postgres_server;
+using testing::raw_postgres;
 
 enum class Backend { kSqlite, kPostgres };
 
