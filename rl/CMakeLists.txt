@@ -23,6 +23,7 @@ add_library(rl_core
   stats.cpp
   tensorboard.cpp
   study/grid_sampler.cpp
+  study/importance.cpp
   study/parzen_estimator.cpp
   study/pruner.cpp
   study/random_sampler.cpp

@@ -126,6 +126,10 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
   if (x_max <= x_min) x_max = x_min + 1;
   if (y_max <= y_min) y_max = y_min + 1;
   const double pad = 0.05 * (y_max - y_min);
+  if (plot.pad_x) {
+    const double x_pad = 0.05 * (x_max - x_min);
+    x_min -= x_pad, x_max += x_pad;
+  }
 
   mglGraph graph(0, 900, 560);
   graph.SetFontSize(3);
@@ -147,6 +151,50 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
     any_entry = true;
   }
   if (any_entry) graph.Legend(emptiest_corner(plot, x_min, x_max, y_min - pad, y_max + pad), "#");
+  write_png(graph, path);
+}
+
+void save_bar_chart(const std::filesystem::path& path, const BarChart& chart) {
+  if (chart.labels.size() != chart.values.size() || chart.labels.empty()) {
+    throw std::invalid_argument("save_bar_chart: one value per label, and at least one");
+  }
+  const int n = static_cast<int>(chart.values.size());
+  double high = 0;
+  std::size_t widest = 0;
+  for (std::size_t i = 0; i < chart.values.size(); ++i) {
+    if (!(chart.values[i] >= 0)) throw std::invalid_argument("save_bar_chart: a negative value");
+    high = std::max(high, chart.values[i]);
+    widest = std::max(widest, chart.labels[i].size());
+  }
+  if (high <= 0) high = 1;
+  mglGraph graph(0, 900, 180 + 56 * n);
+  graph.SetFontSize(3);
+  graph.Title(fitted_title(chart.title).c_str(), "", 4.5);
+  // The labels go left of the bars, written horizontally (MathGL would turn
+  // y tick labels on their side): room for the longest, at about 1.1 % of
+  // the width a character.
+  const double left = std::min(0.55, 0.04 + 0.011 * static_cast<double>(widest));
+  graph.InPlot(left, 0.97, 0.0, 1.0, true);
+  graph.SetRanges(0, high * 1.15, -0.5, n - 0.5);
+  graph.SetOrigin(0, -0.5);
+  graph.SetTicks('y', 1e9);  // no y ticks: the labels name the bars
+  graph.Axis("x");
+  graph.Grid("x", "h:");
+  graph.Box();
+  mglData positions(n), values(n);
+  for (int i = 0; i < n; ++i) {
+    positions.a[i] = n - 1 - i;  // the first bar on top
+    values.a[i] = chart.values[static_cast<std::size_t>(i)];
+  }
+  graph.Barh(positions, values, "b");
+  graph.SetCut(false);
+  for (int i = 0; i < n; ++i) {
+    graph.Puts(mglPoint(-0.02 * high, positions.a[i]),
+               plain(chart.labels[static_cast<std::size_t>(i)]).c_str(), "k:R", 3);
+    graph.Puts(mglPoint(values.a[i] + 0.01 * high, positions.a[i]),
+               fmt::format("{:.3f}", values.a[i]).c_str(), "k:L", 3);
+  }
+  graph.Label('x', plain(chart.value_label).c_str(), 0);
   write_png(graph, path);
 }
 

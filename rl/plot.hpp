@@ -23,9 +23,22 @@ struct LinePlot {
   std::string x_label;
   std::string y_label;
   std::vector<Series> series;
+  /// Room on both sides of the x range (5 %), so markers at its ends are
+  /// drawn whole: for scatter plots.
+  bool pad_x = false;
 };
 
 void save_line_plot(const std::filesystem::path& path, const LinePlot& plot);
+
+/// Horizontal bars, one per label, the first at the top, each with its value
+/// written beside it (a ranking: parameter importances).
+struct BarChart {
+  std::string title;
+  std::string value_label;  ///< the x axis
+  std::vector<std::string> labels;
+  std::vector<double> values;  ///< >= 0
+};
+void save_bar_chart(const std::filesystem::path& path, const BarChart& chart);
 
 /// One panel of a heatmap figure: values[row][col], row 0 drawn at the top, each
 /// cell labelled with its value.

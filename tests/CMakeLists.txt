@@ -62,7 +62,7 @@ set(RL_WITH_POSTGRES FIXTURES_REQUIRED postgres ENVIRONMENT RL_TEST_POSTGRES=${R
 rl_add_test(rl_study_tests
   SOURCES rl/study/search_space_test.cpp rl/study/parzen_estimator_test.cpp
           rl/study/sampler_test.cpp rl/study/pruner_test.cpp rl/study/storage_test.cpp
-          rl/study/study_file_test.cpp rl/robust_stats_test.cpp
+          rl/study/study_file_test.cpp rl/study/importance_test.cpp rl/robust_stats_test.cpp
   LIBS rl::core SQLite::SQLite3 Libpqxx::pqxx
   PROPERTIES ${RL_WITH_POSTGRES})
 rl_add_test(rl_envs_tests

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "apps/common/app_runs.hpp"
+#include "apps/hyperparameter_study/study_report.hpp"
 #include "apps/hyperparameter_study/workers.hpp"
 #include "rl/csv_log.hpp"
 #include "rl/files.hpp"
@@ -473,6 +474,7 @@ nlohmann::json run_study_mode(const StudyOptions& options) {
     summary["best_params"] = nullptr;
   }
   write_json_file(options.out / "summary.json", summary);
+  write_study_report(file, trials, summary, options.out);
   if (!options.quiet) {
     fmt::print("hyperparameter_study: {} trials: {} complete, {} pruned, {} failed\n",
                trials.size(), complete, pruned, failed);

@@ -5,6 +5,7 @@
 // and with PostgreSQL storage), and two commands joining one study.
 #include "apps/hyperparameter_study/study_mode.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -104,6 +105,16 @@ TEST(StudyMode_App, TwoWorkersRunAStudyToItsBudgetAndItsBestConfigReproducesIt) 
   expect_whole_study(stored_trials(options, "budget"), 10);
   const auto csv = read_text_file(options.out / "trials.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 11) << csv;
+  for (const char* plot : {"history.png", "importances.png", "best_curves.png",
+                           "slice_alpha_start.png", "slice_tie_break.png"}) {
+    EXPECT_TRUE(fs::exists(options.out / plot)) << plot;
+  }
+  const auto report = read_text_file(options.out / "REPORT.md");
+  EXPECT_NE(report.find(fmt::format("Trial {}: success_rate = ", summary["best_trial"].get<int>())),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find(summary["fresh_seeds"]["finding"].get<std::string>()), std::string::npos)
+      << "the final word is in the report";
 
   // best_config.yaml is the app's whole config: it runs as it is, with the
   // best trial's seed, to the same value.
