@@ -9,6 +9,8 @@ add_library(rl_envs
   classic_control/mountain_car_registration.cpp
   registry.cpp
   classic_control/windy_mountain_car.cpp
+  finance/workshop_stock_trading.cpp
+  finance/workshop_stock_trading_registration.cpp
 )
 add_library(rl::envs ALIAS rl_envs)
 set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)

@@ -18,6 +18,7 @@ const std::vector<EnvSpec>& all_specs() {
     register_cart_pole(list);
     register_lunar_lander(list);
     register_mountain_car(list);
+    register_finance(list);
     std::sort(list.begin(), list.end(),
               [](const EnvSpec& a, const EnvSpec& b) { return a.id < b.id; });
     return list;

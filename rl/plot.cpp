@@ -25,19 +25,29 @@ std::string plain(const std::string& text) {
 }
 
 // A title too wide for the picture (about 60 characters at the titles' size)
-// goes on two lines, broken at the ", " nearest its middle.
+// goes on two lines, broken at the ", " nearest its middle, or else at the
+// space nearest it.
 std::string fitted_title(const std::string& title) {
   constexpr std::size_t kMaxChars = 60;
   if (title.size() <= kMaxChars) return plain(title);
-  std::size_t best = std::string::npos;
-  for (std::size_t at = title.find(", "); at != std::string::npos; at = title.find(", ", at + 1)) {
-    const auto distance = [&](std::size_t i) {
-      return i > title.size() / 2 ? i - title.size() / 2 : title.size() / 2 - i;
-    };
-    if (best == std::string::npos || distance(at) < distance(best)) best = at;
+  const auto nearest_middle = [&](const std::string& separator) {
+    std::size_t best = std::string::npos;
+    for (std::size_t at = title.find(separator); at != std::string::npos;
+         at = title.find(separator, at + 1)) {
+      const auto distance = [&](std::size_t i) {
+        return i > title.size() / 2 ? i - title.size() / 2 : title.size() / 2 - i;
+      };
+      if (best == std::string::npos || distance(at) < distance(best)) best = at;
+    }
+    return best;
+  };
+  if (const auto comma = nearest_middle(", "); comma != std::string::npos) {
+    return plain(title.substr(0, comma + 1)) + "\n" + plain(title.substr(comma + 2));
   }
-  if (best == std::string::npos) return plain(title);
-  return plain(title.substr(0, best + 1)) + "\n" + plain(title.substr(best + 2));
+  if (const auto space = nearest_middle(" "); space != std::string::npos) {
+    return plain(title.substr(0, space)) + "\n" + plain(title.substr(space + 1));
+  }
+  return plain(title);
 }
 
 void write_png(mglGraph& graph, const std::filesystem::path& path) {

@@ -45,7 +45,7 @@ rl_add_test(rl_core_tests
   SOURCES rl/config_test.cpp rl/files_test.cpp rl/random_test.cpp rl/schedule_test.cpp
           rl/spaces_test.cpp rl/wrappers_test.cpp rl/env_checker_test.cpp rl/custom_env_test.cpp
           rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
-          rl/normalize_test.cpp
+          rl/normalize_test.cpp rl/numpy/random_state_test.cpp
           rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp
   LIBS rl::envs)
 # A real PostgreSQL server for the storage tests: started before the first test
@@ -68,6 +68,7 @@ rl_add_test(rl_study_tests
 rl_add_test(rl_envs_tests
   SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp
           envs/box2d/lunar_lander_test.cpp envs/classic_control/mountain_car_test.cpp
+          envs/finance/workshop_stock_trading_test.cpp
   LIBS rl::envs)
 rl_add_test(rl_agents_tests
   SOURCES agents/tabular/planning_test.cpp agents/tabular/tabular_agents_test.cpp agents/tabular/q_table_file_test.cpp

@@ -55,18 +55,27 @@ void plot_history(const StudyFile& file, const std::vector<StoredTrial>& trials,
       continue;
     values.x.push_back(t.trial.number);
     values.y.push_back(*t.trial.value);
-    const double so_far =
-        best.y.empty() || rl::study::is_better(*t.trial.value, best.y.back(), file.direction)
-            ? *t.trial.value
-            : best.y.back();
-    best.x.push_back(t.trial.number);
-    best.y.push_back(so_far);
+    // The best so far as a staircase: it changes only at a better trial.
+    if (best.y.empty()) {
+      best.x.push_back(t.trial.number);
+      best.y.push_back(*t.trial.value);
+    } else if (rl::study::is_better(*t.trial.value, best.y.back(), file.direction)) {
+      best.x.push_back(t.trial.number);
+      best.y.push_back(best.y.back());
+      best.x.push_back(t.trial.number);
+      best.y.push_back(*t.trial.value);
+    }
+  }
+  if (!values.x.empty() && best.x.back() < trials.back().trial.number) {
+    best.x.push_back(trials.back().trial.number);  // level to the last trial
+    best.y.push_back(best.y.back());
   }
   save_line_plot(out / "history.png", {fmt::format("{}: {} by trial ({} pruned trials have none)",
                                                    file.name, file.objective, pruned),
                                        "trial number",
                                        file.objective,
-                                       {values, best}});
+                                       {values, best},
+                                       /*pad_x=*/true});
 }
 
 /// A parameter's value on a slice plot's x axis: log10 for a log-scaled one,
@@ -110,14 +119,15 @@ void plot_slices(const StudyFile& file, const std::vector<StoredTrial>& trials,
                    {fmt::format("{}: {} against {}", file.name, file.objective, name),
                     slice_axis(name, param),
                     file.objective,
-                    {points}});
+                    {points},
+                    /*pad_x=*/true});
   }
 }
 
 void plot_importances(const StudyFile& file, const std::vector<rl::study::ParamImportance>& ranks,
                       std::size_t complete, const std::filesystem::path& out) {
   BarChart chart{fmt::format("{}: parameter importances ({} complete trials)", file.name, complete),
-                 "share of the spread of the values each explains alone (omega^2, normalised)",
+                 "share of the spread it explains alone (omega^2, normalised)",
                  {},
                  {}};
   for (const auto& rank : ranks) {
@@ -170,7 +180,7 @@ bool plot_best_curves(const StudyFile& file, const std::vector<const StoredTrial
     auto [x, y] = training_curve(dir / "seed_0" / "progress.csv");
     if (x.empty()) continue;
     if (x.back() >= 2e6) scale = std::max(scale, 1e6);
-    if (x.back() >= 2e4) scale = std::max(scale, 1e3);
+    if (x.back() >= 1e4) scale = std::max(scale, 1e3);
     plot.series.push_back({fmt::format("trial {} ({:.4g})", t.trial.number, *t.trial.value),
                            std::move(x), std::move(y), kPens[i]});
   }

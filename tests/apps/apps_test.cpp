@@ -224,6 +224,16 @@ std::string progress_without_times(const fs::path& file) {
   return text;
 }
 
+/// A summary without the timings that differ from run to run (the greedy
+/// checks' seconds), to compare a resumed run with a whole one.
+nlohmann::json without_timings(nlohmann::json summary) {
+  if (summary.contains("checks")) {
+    summary["checks"].erase("solved_seconds");
+    summary["checks"].erase("seconds_to_solve");
+  }
+  return summary;
+}
+
 TEST(CartPoleDqn_App, ResumeAfterAKillEndsWithTheSameNumbers) {
   const std::string settings =
       " --seed 5 --set total_steps=8000 --set checkpoint_every=3000 --set eval_episodes=10"
@@ -237,16 +247,14 @@ TEST(CartPoleDqn_App, ResumeAfterAKillEndsWithTheSameNumbers) {
   EXPECT_FALSE(fs::exists(killed / "summary.json"));
   const auto resumed = run(kCartPoleDqn + " --resume " + killed.string());
   ASSERT_EQ(resumed.status, 0) << resumed.output;
-  auto a = read_json(whole / "summary.json");
-  auto b = read_json(killed / "summary.json");
-  EXPECT_TRUE(a["checks"]["solved"]) << "the greedy checks stop this run, after the kill point";
-  EXPECT_GT(a["checks"]["solved_step"].get<int>(), 4400);
-  EXPECT_EQ(a["checks"]["steps_to_solve"], a["checks"]["solved_step"]);
-  EXPECT_GT(a["checks"]["seconds_to_solve"].get<double>(), 0.0);
-  for (auto* summary : {&a, &b}) {  // timings differ from run to run
-    (*summary)["checks"].erase("solved_seconds");
-    (*summary)["checks"].erase("seconds_to_solve");
-  }
+  const auto a_timed = read_json(whole / "summary.json");
+  EXPECT_TRUE(a_timed["checks"]["solved"])
+      << "the greedy checks stop this run, after the kill point";
+  EXPECT_GT(a_timed["checks"]["solved_step"].get<int>(), 4400);
+  EXPECT_EQ(a_timed["checks"]["steps_to_solve"], a_timed["checks"]["solved_step"]);
+  EXPECT_GT(a_timed["checks"]["seconds_to_solve"].get<double>(), 0.0);
+  const auto a = without_timings(a_timed);
+  const auto b = without_timings(read_json(killed / "summary.json"));
   for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates", "episodes",
                           "train_mean_return_100", "checks"}) {
     EXPECT_EQ(a[key], b[key]) << key;
@@ -367,8 +375,8 @@ TEST(LunarLander_App, ResumeAfterAKillEndsWithTheSameNumbers) {
     ASSERT_TRUE(fs::exists(killed / "checkpoint" / "learner.pt")) << name;
     const auto resumed = run(kLunarLander + " --resume " + killed.string());
     ASSERT_EQ(resumed.status, 0) << resumed.output;
-    const auto a = read_json(whole / "summary.json");
-    const auto b = read_json(killed / "summary.json");
+    const auto a = without_timings(read_json(whole / "summary.json"));
+    const auto b = without_timings(read_json(killed / "summary.json"));
     for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates",
                             "episodes", "train_mean_return_100", "checks"}) {
       EXPECT_EQ(a[key], b[key]) << name << ": " << key;

@@ -92,5 +92,26 @@ TEST(WorkshopMode_App, ComparesTheFourConfigurationsOverSeeds) {
   EXPECT_EQ(again["configs"], summary["configs"]);
 }
 
+TEST(WorkshopMode_App, TheFirstSeedIsTheSingleSeedRunAndKeepsItsPlots) {
+  WorkshopOptions options;
+  options.seeds = 2;
+  options.first_seed = 7;
+  options.episodes = 10;
+  options.eval_episodes = 2;
+  options.resamples = 100;
+  options.quiet = true;
+  options.out = testing::scratch_path("hyperparameter_study_test", "first_seed");
+  fs::remove_all(options.out);
+  const auto summary = run_workshop_mode(options);
+  const auto trials = options.out / "trials" / "balanced";
+  EXPECT_FALSE(fs::exists(trials / "seed_0")) << "seeds start at --seed";
+  ASSERT_TRUE(fs::exists(trials / "seed_8" / "summary.json"));
+  const auto single = nlohmann::json::parse(read_text_file(trials / "seed_7" / "summary.json"));
+  EXPECT_EQ(summary["configs"][2]["single_seed_eval"], single["eval_mean_return"]);
+  EXPECT_EQ(single["seed"], 7);
+  EXPECT_TRUE(fs::exists(trials / "seed_7" / "returns.png")) << "the single-seed run's plots";
+  EXPECT_FALSE(fs::exists(trials / "seed_8" / "returns.png")) << "other seeds go without";
+}
+
 }  // namespace
 }  // namespace rl::app::study
