@@ -9,6 +9,7 @@ add_library(rl_envs
   classic_control/mountain_car_registration.cpp
   registry.cpp
   classic_control/windy_mountain_car.cpp
+  finance/market_data.cpp
   finance/workshop_stock_trading.cpp
   finance/workshop_stock_trading_registration.cpp
 )
