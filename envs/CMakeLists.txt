@@ -11,10 +11,13 @@ add_library(rl_envs
   classic_control/windy_mountain_car.cpp
   finance/market_data.cpp
   finance/workshop_stock_trading.cpp
-  finance/workshop_stock_trading_registration.cpp
+  finance/finance_registration.cpp
+  finance/stock_trading.cpp
 )
 add_library(rl::envs ALIAS rl_envs)
 set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)
 # Envs are plain C++: they see only the torch-free core.
 target_link_libraries(rl_envs PUBLIC rl::core PRIVATE box2d::box2d)
 rl_target_warnings(rl_envs)
+# StockTrading-v0's default data: the S&P 500 monthly file shipped in data/.
+target_compile_definitions(rl_envs PRIVATE RL_MARKET_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
