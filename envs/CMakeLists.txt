@@ -13,6 +13,7 @@ add_library(rl_envs
   finance/workshop_stock_trading.cpp
   finance/finance_registration.cpp
   finance/stock_trading.cpp
+  finance/performance.cpp
 )
 add_library(rl::envs ALIAS rl_envs)
 set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)
