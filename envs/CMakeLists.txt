@@ -14,6 +14,7 @@ add_library(rl_envs
   finance/finance_registration.cpp
   finance/stock_trading.cpp
   finance/performance.cpp
+  finance/backtest.cpp
 )
 add_library(rl::envs ALIAS rl_envs)
 set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)

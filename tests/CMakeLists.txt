@@ -70,6 +70,7 @@ rl_add_test(rl_envs_tests
           envs/box2d/lunar_lander_test.cpp envs/classic_control/mountain_car_test.cpp
           envs/finance/workshop_stock_trading_test.cpp envs/finance/market_data_test.cpp
           envs/finance/stock_trading_test.cpp envs/finance/performance_test.cpp
+          envs/finance/backtest_test.cpp
   LIBS rl::envs)
 target_compile_definitions(rl_envs_tests PRIVATE RL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 rl_add_test(rl_agents_tests

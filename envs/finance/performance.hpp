@@ -13,7 +13,9 @@
 //   max_drawdown  min_t E_t / max_{s <= t} E_s - 1 (zero or negative)
 //   calmar        cagr / |max_drawdown|
 //   turnover      sum_t |position_t - position_{t-1}| / years: the share of
-//                 the portfolio traded in a year (1 = all of it once)
+//                 the portfolio traded in a year (1 = all of it once), from the
+//                 chosen positions (the rebalancing a held fraction such as 0.5
+//                 needs as prices move is paid by the env but not counted here)
 //   time_in_market the share of periods with a position above zero
 // A statistic without a meaning (a Sharpe ratio of a constant series, a Calmar
 // ratio without a drawdown) is NaN, which summary.json writes as null.
