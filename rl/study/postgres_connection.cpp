@@ -43,13 +43,8 @@ std::string as_text(double value) {
 class PostgresConnection : public sql::Connection {
  public:
   PostgresConnection(const std::string& url, const std::string& shown_url)
-      : where_("PostgreSQL storage " + shown_url) {
-    try {
-      connection_ = std::make_unique<pqxx::connection>(url);
-    } catch (const std::exception& error) {
-      throw std::runtime_error(
-          fmt::format("{}: cannot connect: {}", where_, trimmed(error.what())));
-    }
+      : url_(url), where_("PostgreSQL storage " + shown_url) {
+    connect();
   }
 
   const std::string& where() const override { return where_; }
@@ -98,7 +93,22 @@ class PostgresConnection : public sql::Connection {
 
   void begin(sql::TransactionKind kind) override {
     if (transaction_) throw std::logic_error(where_ + ": a transaction is already open");
-    guarded("BEGIN", [&] {
+    // A connection lost between transactions (a server restart, a network
+    // hiccup, an idle timeout) is opened again: nothing was in flight.
+    if (!connection_->is_open()) connect();
+    try {
+      open_transaction(kind);
+    } catch (const pqxx::broken_connection&) {
+      connect();  // once: a server that stays away is reported
+      guarded("BEGIN", [&] { open_transaction(kind); });
+    } catch (...) {
+      guarded("BEGIN", [] { throw; });  // the error, in the storage's words
+    }
+  }
+
+ private:
+  void open_transaction(sql::TransactionKind kind) {
+    {
       std::unique_ptr<pqxx::dbtransaction> opened;
       if (kind == sql::TransactionKind::kWrite) {
         opened = std::make_unique<pqxx::work>(*connection_);
@@ -109,9 +119,10 @@ class PostgresConnection : public sql::Connection {
             *connection_);
       }
       transaction_ = std::move(opened);  // only once it holds what it should
-    });
+    }
   }
 
+ public:
   void commit() override {
     guarded("COMMIT", [&] { transaction().commit(); });
     transaction_.reset();
@@ -152,6 +163,15 @@ class PostgresConnection : public sql::Connection {
   }
 
  private:
+  void connect() {
+    try {
+      connection_ = std::make_unique<pqxx::connection>(url_);
+    } catch (const std::exception& error) {
+      throw std::runtime_error(
+          fmt::format("{}: cannot connect: {}", where_, trimmed(error.what())));
+    }
+  }
+
   static std::string trimmed(std::string text) {
     while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
     return text;
@@ -180,6 +200,7 @@ class PostgresConnection : public sql::Connection {
     }
   }
 
+  std::string url_;
   std::string where_;
   std::unique_ptr<pqxx::connection> connection_;
   std::unique_ptr<pqxx::dbtransaction> transaction_;

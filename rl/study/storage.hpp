@@ -128,7 +128,9 @@ std::unique_ptr<StudyStorage> open_sqlite_storage(const std::string& path);
 /// ("postgresql://user:password@host:port/database?sslmode=...", or
 /// "host=... dbname=..."); the database must exist (createdb), the schema is
 /// created in it if it has no tables. Each call is one transaction; writers take
-/// one advisory lock, readers a REPEATABLE READ snapshot. Throws
+/// one advisory lock, readers a REPEATABLE READ snapshot. A connection lost
+/// between calls (a server restart, a network break) is opened again by the
+/// next call; a call it breaks in the middle fails, and changes nothing. Throws
 /// std::runtime_error naming the URL (its password hidden) and the server's
 /// message, also for a database that holds other tables or a newer schema.
 std::unique_ptr<StudyStorage> open_postgres_storage(const std::string& url);

@@ -713,6 +713,22 @@ TEST(PostgresStorage_Unit, AWriterWaitsForAnotherWritersTransaction) {
   EXPECT_EQ(trial->trial.number, 0);
 }
 
+TEST(PostgresStorage_Unit, ALostConnectionIsOpenedAgainBetweenCalls) {
+  if (postgres_server().empty()) GTEST_SKIP() << "no PostgreSQL server (RL_TEST_POSTGRES)";
+  const auto url = fresh_postgres("reconnect");
+  auto storage = open_storage(url);
+  const int study = storage->open_study("s", Direction::kMaximize, study_spec());
+  // The server ends every other session on the database, the storage's among them.
+  EXPECT_EQ(raw_postgres(url,
+                         "SELECT COUNT(pg_terminate_backend(pid)) FROM pg_stat_activity WHERE "
+                         "datname = current_database() AND pid <> pg_backend_pid()"),
+            "1");
+  const auto trial = storage->start_trial(study, "w", 5, sample_seen);
+  ASSERT_TRUE(trial) << "the next call reconnects";
+  storage->finish(trial->id, TrialState::kComplete, 1.0);
+  EXPECT_EQ(storage->trials(study).size(), 1u);
+}
+
 // --- URLs.
 
 TEST(OpenStorage_Unit, ReadsSqliteUrlsAsSqlAlchemyDoes) {
