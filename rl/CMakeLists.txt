@@ -16,6 +16,7 @@ add_library(rl_core
   schedule.cpp
   spaces.cpp
   normalize.cpp
+  numpy/generator.cpp
   numpy/random_state.cpp
   robust_stats.cpp
   running_stats.cpp

@@ -46,6 +46,7 @@ rl_add_test(rl_core_tests
           rl/spaces_test.cpp rl/wrappers_test.cpp rl/env_checker_test.cpp rl/custom_env_test.cpp
           rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
           rl/normalize_test.cpp rl/numpy/random_state_test.cpp
+          rl/numpy/generator_test.cpp
           rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp
   LIBS rl::envs)
 # A real PostgreSQL server for the storage tests: started before the first test

@@ -1,0 +1,79 @@
+#pragma once
+// numpy's modern generator, numpy.random.Generator(PCG64(SeedSequence(seed))),
+// bit for bit: what numpy.random.default_rng(seed) and Gymnasium's
+// gymnasium.utils.seeding.np_random(seed) give. After numpy 1.17+'s
+// bit_generator.pyx (SeedSequence), pcg64.h and distributions.c:
+//  - SeedSequence hashes the seed's 32-bit words (least significant first;
+//    any size) into a pool of four words, and generate_state() draws words
+//    from the pool by a second hash;
+//  - PCG64 is the 128-bit LCG (multiplier 0x2360ED051FC65DA44385DF649FCCF645)
+//    with the XSL-RR output, seeded by four 64-bit words of the sequence: the
+//    state from the first two, the increment from the last two;
+//  - random() is (next64 >> 11) / 2^53; uniform(a, b) is a + (b - a) random();
+//  - integers(low, high) draws from [low, high) with Lemire's method: on
+//    32-bit draws for ranges up to 2^32, on 64-bit draws above. A 32-bit draw
+//    is the low half of a 64-bit output, and the next one its high half, which
+//    the bit generator keeps between calls (pcg64_next32's has_uint32).
+
+#include <cstdint>
+#include <vector>
+
+namespace rl::numpy {
+
+/// GCC's and Clang's 128-bit integer (__extension__: -Wpedantic knows it is not ISO C++).
+__extension__ typedef unsigned __int128 Uint128;
+
+class SeedSequence {
+ public:
+  /// numpy.random.SeedSequence(seed).
+  explicit SeedSequence(std::uint64_t seed);
+  /// A seed of any size, as its 32-bit words, least significant first (the
+  /// integer 2^64 is {0, 0, 1}).
+  explicit SeedSequence(std::vector<std::uint32_t> entropy);
+
+  /// The mixed pool (SeedSequence.pool).
+  const std::vector<std::uint32_t>& pool() const { return pool_; }
+  /// generate_state(n, np.uint32).
+  std::vector<std::uint32_t> generate_state32(std::size_t n) const;
+  /// generate_state(n, np.uint64).
+  std::vector<std::uint64_t> generate_state64(std::size_t n) const;
+
+ private:
+  std::vector<std::uint32_t> pool_;
+};
+
+class Pcg64 {
+ public:
+  explicit Pcg64(const SeedSequence& seed);
+  /// PCG64(seed).random_raw(): the next 64-bit output.
+  std::uint64_t next64();
+  /// The low half of the next 64-bit output, then its high half.
+  std::uint32_t next32();
+
+ private:
+  Uint128 state_ = 0;
+  Uint128 increment_ = 0;
+  bool has_half_ = false;
+  std::uint32_t half_ = 0;
+};
+
+class Generator {
+ public:
+  /// numpy.random.default_rng(seed).
+  explicit Generator(std::uint64_t seed) : bits_(SeedSequence(seed)) {}
+  explicit Generator(const SeedSequence& seed) : bits_(seed) {}
+
+  /// Generator.random(): a double in [0, 1) with 53 random bits.
+  double random();
+  /// Generator.uniform(low, high).
+  double uniform(double low, double high) { return low + (high - low) * random(); }
+  /// Generator.integers(low, high): an int64 in [low, high); high > low.
+  std::int64_t integers(std::int64_t low, std::int64_t high);
+
+  Pcg64& bit_generator() { return bits_; }
+
+ private:
+  Pcg64 bits_;
+};
+
+}  // namespace rl::numpy
