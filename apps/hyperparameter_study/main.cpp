@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     cli.add_option("--storage", study_options.storage,
                    "the study's storage: a SQLite file or sqlite:/// URL (default "
-                   "<out>/study.db); several commands with one storage share the study");
+                   "<out>/study.db), or postgresql://user:password@host:port/database for "
+                   "workers on several machines; several commands with one storage share the "
+                   "study");
     cli.add_option("--seeds", options.seeds, "seeds per configuration, from --seed on")
         ->check(CLI::PositiveNumber);
     cli.add_option("--seed", options.first_seed,
