@@ -42,8 +42,8 @@ MountainCarBase<Act>::MountainCarBase(std::string name, Space action_space, doub
 template <class Act>
 void MountainCarBase<Act>::do_reset(std::optional<std::uint64_t> seed,
                                     Eigen::Ref<Eigen::VectorXf> out) {
-  if (seed || !seeded_) rng_.seed(seed ? *seed : entropy_seed()), seeded_ = true;
-  state_ = {-0.6 + 0.2 * uniform01(rng_), 0.0};
+  if (seed || !rng_) rng_.emplace(seed ? *seed : entropy_seed());
+  state_ = {rng_->uniform(-0.6, -0.4), 0.0};
   out << static_cast<float>(state_.position), static_cast<float>(state_.velocity);
 }
 
@@ -71,7 +71,9 @@ void MountainCarBase<Act>::save_state(std::ostream& out) const {
   out << "mountain_car ";
   write_exact(out, state_.position);
   write_exact(out, state_.velocity);
-  out << seeded_ << ' ' << rng_ << '\n';
+  out << rng_.has_value() << ' ';
+  if (rng_) rng_->save(out);
+  out << '\n';
 }
 
 template <class Act>
@@ -80,7 +82,14 @@ void MountainCarBase<Act>::load_state(std::istream& in) {
   in >> tag;
   state_.position = read_exact(in);
   state_.velocity = read_exact(in);
-  in >> seeded_ >> rng_;
+  bool seeded = false;
+  in >> seeded;
+  if (seeded) {
+    rng_.emplace(0);
+    rng_->load(in);
+  } else {
+    rng_.reset();
+  }
   if (tag != "mountain_car") in.setstate(std::ios::failbit);
 }
 

@@ -17,12 +17,17 @@
 // MountainCarContinuous-v0: action a in [-1, 1], u = 0.0015 a; reward -0.1 a^2
 // per step, +100 on the terminating one; the goal is position >= 0.45 (and
 // velocity >= goal_velocity); 999 steps (solved at 90).
-// Both start at position uniform in [-0.6, -0.4] with velocity 0. The physics
-// runs in double, as Gymnasium's; observations are float32.
+// Both start at position uniform in [-0.6, -0.4] with velocity 0, drawn as
+// Gymnasium draws it (np_random.uniform from numpy's default_rng(seed)), so
+// reset(seed) gives Gymnasium's first observation; a reset without a seed
+// continues the stream. The physics runs in double, as Gymnasium's;
+// observations are float32.
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "rl/env.hpp"
+#include "rl/numpy/generator.hpp"
 #include "rl/random.hpp"
 
 namespace rl {
@@ -69,8 +74,8 @@ class MountainCarBase : public Env<Eigen::VectorXf, Act> {
   mountain_car::State state_;
   double goal_position_;
   double goal_velocity_;
-  Rng rng_;
-  bool seeded_ = false;
+  /// Gymnasium's np_random: numpy's Generator(PCG64(SeedSequence(seed))).
+  std::optional<numpy::Generator> rng_;
 };
 
 class MountainCar final : public MountainCarBase<int> {

@@ -116,6 +116,22 @@ std::uint32_t Pcg64::next32() {
   return static_cast<std::uint32_t>(next);
 }
 
+void Pcg64::save(std::ostream& out) const {
+  out << static_cast<std::uint64_t>(state_ >> 64) << ' ' << static_cast<std::uint64_t>(state_)
+      << ' ' << static_cast<std::uint64_t>(increment_ >> 64) << ' '
+      << static_cast<std::uint64_t>(increment_) << ' ' << has_half_ << ' ' << half_ << ' ';
+}
+
+void Pcg64::load(std::istream& in) {
+  std::uint64_t state_high = 0, state_low = 0, increment_high = 0, increment_low = 0;
+  in >> state_high >> state_low >> increment_high >> increment_low >> has_half_ >> half_;
+  if (!in || (increment_low & 1) == 0) {
+    throw std::runtime_error("numpy PCG64: malformed saved state");
+  }
+  state_ = (static_cast<Uint128>(state_high) << 64) | state_low;
+  increment_ = (static_cast<Uint128>(increment_high) << 64) | increment_low;
+}
+
 double Generator::random() {
   return static_cast<double>(bits_.next64() >> 11) * (1.0 / 9007199254740992.0);
 }

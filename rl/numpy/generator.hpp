@@ -16,6 +16,8 @@
 //    the bit generator keeps between calls (pcg64_next32's has_uint32).
 
 #include <cstdint>
+#include <istream>
+#include <ostream>
 #include <vector>
 
 namespace rl::numpy {
@@ -50,6 +52,11 @@ class Pcg64 {
   /// The low half of the next 64-bit output, then its high half.
   std::uint32_t next32();
 
+  /// The whole state as text, for checkpoints; load() continues it exactly.
+  void save(std::ostream& out) const;
+  /// Throws std::runtime_error if the text is malformed.
+  void load(std::istream& in);
+
  private:
   Uint128 state_ = 0;
   Uint128 increment_ = 0;
@@ -71,6 +78,8 @@ class Generator {
   std::int64_t integers(std::int64_t low, std::int64_t high);
 
   Pcg64& bit_generator() { return bits_; }
+  void save(std::ostream& out) const { bits_.save(out); }
+  void load(std::istream& in) { bits_.load(in); }
 
  private:
   Pcg64 bits_;

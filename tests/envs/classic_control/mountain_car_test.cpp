@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "envs/classic_control/windy_mountain_car.hpp"
 #include "envs/registry.hpp"
@@ -25,6 +26,32 @@ TEST(MountainCar_Reference, OneStepMatchesGymnasiumsEquations) {
   EXPECT_NEAR(step.observation[0], -0.499176843, 1e-7);
   EXPECT_EQ(step.reward, -1.0);
   EXPECT_FALSE(step.done());
+}
+
+TEST(MountainCar_Reference, ResetFromASeedIsGymnasiumsFirstObservation) {
+  // Gymnasium 1.2: np_random.uniform(low=-0.6, high=-0.4) from numpy's
+  // default_rng(seed), then float32; values from numpy 1.24 (Debian 12).
+  struct Case {
+    std::uint64_t seed;
+    double position;
+  };
+  for (const auto& [seed, position] : std::vector<Case>{{0, -0.4726076625357092},
+                                                        {1, -0.49763567505994866},
+                                                        {12345, -0.5545327955065661},
+                                                        {4294967296, -0.42205224174437317}}) {
+    MountainCar env;
+    const auto first = env.reset(seed);
+    EXPECT_EQ(env.state()[0], position) << seed;
+    EXPECT_EQ(first[0], static_cast<float>(position)) << seed;
+    EXPECT_EQ(first[1], 0.0f);
+    MountainCarContinuous continuous;
+    EXPECT_EQ(continuous.reset(seed)[0], static_cast<float>(position)) << seed;
+  }
+  // A reset without a seed continues the stream: default_rng(0)'s second draw.
+  MountainCar env;
+  env.reset(0);
+  env.reset();
+  EXPECT_EQ(env.state()[0], -0.5460426572472259);
 }
 
 TEST(MountainCar_Reference, LeftWallStopsTheCar) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <stdexcept>
 
 namespace rl::numpy {
@@ -110,6 +111,21 @@ TEST(NumpyGenerator_Reference, IntegersMatchNumpyOnBothPaths) {
   Generator generator(0);
   EXPECT_EQ(generator.integers(-5, -4), -5);
   EXPECT_THROW(generator.integers(3, 3), std::invalid_argument);
+}
+
+TEST(NumpyGenerator_Unit, ASavedGeneratorContinuesExactly) {
+  Generator generator(7);
+  generator.integers(0, 10);  // leaves a buffered half
+  std::stringstream saved;
+  generator.save(saved);
+  Generator copy(0);
+  copy.load(saved);
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_EQ(copy.integers(0, 1000), generator.integers(0, 1000)) << i;
+    EXPECT_EQ(copy.random(), generator.random()) << i;
+  }
+  std::stringstream broken("1 2 3");
+  EXPECT_THROW(copy.load(broken), std::runtime_error);
 }
 
 }  // namespace
