@@ -1,5 +1,8 @@
 #include "rl/numpy/generator.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -174,6 +177,53 @@ std::int64_t Generator::integers(std::int64_t low, std::int64_t high) {
     }
   }
   return offset(static_cast<std::uint64_t>(m >> 64));
+}
+
+std::uint64_t Generator::interval(std::uint64_t max) {
+  if (max == 0) return 0;
+  std::uint64_t mask = max;
+  for (int shift : {1, 2, 4, 8, 16, 32}) mask |= mask >> shift;
+  std::uint64_t value = 0;
+  if (max <= 0xFFFFFFFFULL) {
+    do {
+      value = bits_.next32() & mask;
+    } while (value > max);
+  } else {
+    do {
+      value = bits_.next64() & mask;
+    } while (value > max);
+  }
+  return value;
+}
+
+std::vector<std::int64_t> Generator::permutation(std::int64_t n) {
+  if (n < 0) throw std::invalid_argument("permutation: n must be >= 0, got " + std::to_string(n));
+  std::vector<std::int64_t> values(static_cast<std::size_t>(n));
+  for (std::int64_t i = 0; i < n; ++i) values[static_cast<std::size_t>(i)] = i;
+  shuffle(values);
+  return values;
+}
+
+std::int64_t Generator::choice(const std::vector<double>& p) {
+  if (p.empty()) throw std::invalid_argument("choice: p is empty");
+  double sum = 0;
+  for (double q : p) {
+    if (!(q >= 0) || !std::isfinite(q)) {
+      throw std::invalid_argument("choice: probabilities must be finite and >= 0");
+    }
+    sum += q;
+  }
+  if (std::abs(sum - 1.0) > std::sqrt(std::numeric_limits<double>::epsilon())) {
+    throw std::invalid_argument("choice: probabilities do not sum to 1 (they sum to " +
+                                std::to_string(sum) + ")");
+  }
+  std::vector<double> cdf(p.size());
+  double running = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) cdf[i] = running += p[i];
+  for (double& c : cdf) c /= cdf.back();
+  const double u = random();
+  const auto above = std::upper_bound(cdf.begin(), cdf.end(), u);  // searchsorted side="right"
+  return static_cast<std::int64_t>(above - cdf.begin());
 }
 
 }  // namespace rl::numpy

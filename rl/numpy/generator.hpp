@@ -13,11 +13,18 @@
 //  - integers(low, high) draws from [low, high) with Lemire's method: on
 //    32-bit draws for ranges up to 2^32, on 64-bit draws above. A 32-bit draw
 //    is the low half of a 64-bit output, and the next one its high half, which
-//    the bit generator keeps between calls (pcg64_next32's has_uint32).
+//    the bit generator keeps between calls (pcg64_next32's has_uint32);
+//  - shuffle() and permutation() swap from the last element down, each swap
+//    partner drawn by random_interval (masked rejection: the smallest all-ones
+//    mask covering the bound, 32-bit draws up to 2^32);
+//  - choice(n) is integers(0, n); choice(p) is the first index whose
+//    cumulative probability (cumsum, divided by its last value) is above a
+//    random() draw (searchsorted, side="right").
 
 #include <cstdint>
 #include <istream>
 #include <ostream>
+#include <utility>
 #include <vector>
 
 namespace rl::numpy {
@@ -76,6 +83,23 @@ class Generator {
   double uniform(double low, double high) { return low + (high - low) * random(); }
   /// Generator.integers(low, high): an int64 in [low, high); high > low.
   std::int64_t integers(std::int64_t low, std::int64_t high);
+  /// numpy's random_interval(max): uniform in [0, max].
+  std::uint64_t interval(std::uint64_t max);
+  /// Generator.shuffle(values), in place.
+  template <class T>
+  void shuffle(std::vector<T>& values) {
+    for (std::size_t i = values.size(); i-- > 1;) {
+      std::swap(values[i], values[static_cast<std::size_t>(interval(i))]);
+    }
+  }
+  /// Generator.permutation(n): 0 .. n - 1 shuffled.
+  std::vector<std::int64_t> permutation(std::int64_t n);
+  /// Generator.choice(n): uniform in [0, n).
+  std::int64_t choice(std::int64_t n) { return integers(0, n); }
+  /// Generator.choice(len(p), p=p). Throws std::invalid_argument, as numpy
+  /// raises ValueError, for an empty p, a negative or non-finite entry, or
+  /// entries that do not sum to 1 within sqrt(machine epsilon).
+  std::int64_t choice(const std::vector<double>& p);
 
   Pcg64& bit_generator() { return bits_; }
   void save(std::ostream& out) const { bits_.save(out); }

@@ -113,6 +113,55 @@ TEST(NumpyGenerator_Reference, IntegersMatchNumpyOnBothPaths) {
   EXPECT_THROW(generator.integers(3, 3), std::invalid_argument);
 }
 
+TEST(NumpyGenerator_Reference, PermutationShuffleAndChoiceMatchNumpy) {
+  struct Case {
+    std::uint64_t seed;
+    std::vector<std::int64_t> permutation10, permutation3;  ///< one generator, in turn
+    std::vector<int> shuffled7;                             ///< shuffle(list(range(7)))
+    std::vector<std::int64_t> weighted;  ///< choice(4, p=[.1, .2, .3, .4]) six times
+    std::vector<std::int64_t> uniform;   ///< choice(5) six times
+  };
+  const std::vector<Case> cases{
+      {0,
+       {4, 6, 2, 7, 3, 5, 9, 0, 8, 1},
+       {0, 2, 1},
+       {2, 4, 3, 6, 5, 0, 1},
+       {3, 1, 0, 0, 3, 3},
+       {4, 3, 2, 1, 1, 0}},
+      {1,
+       {8, 4, 7, 0, 1, 2, 5, 9, 6, 3},
+       {2, 1, 0},
+       {5, 0, 1, 4, 2, 6, 3},
+       {2, 3, 1, 3, 2, 2},
+       {2, 2, 3, 4, 0, 0}},
+      {12345,
+       {4, 8, 1, 3, 7, 9, 6, 0, 2, 5},
+       {2, 1, 0},
+       {4, 3, 0, 2, 1, 6, 5},
+       {1, 2, 3, 3, 2, 2},
+       {3, 1, 3, 1, 1, 3}},
+  };
+  for (const auto& c : cases) {
+    Generator permuting(c.seed);
+    EXPECT_EQ(permuting.permutation(10), c.permutation10) << c.seed;
+    EXPECT_EQ(permuting.permutation(3), c.permutation3) << c.seed;
+    Generator shuffling(c.seed);
+    std::vector<int> values{0, 1, 2, 3, 4, 5, 6};
+    shuffling.shuffle(values);
+    EXPECT_EQ(values, c.shuffled7) << c.seed;
+    Generator weighted(c.seed), uniform(c.seed);
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_EQ(weighted.choice({0.1, 0.2, 0.3, 0.4}), c.weighted[i]) << c.seed << " " << i;
+      EXPECT_EQ(uniform.choice(5), c.uniform[i]) << c.seed << " " << i;
+    }
+  }
+  Generator generator(0);
+  EXPECT_THROW(generator.choice(std::vector<double>{0.5, 0.4}), std::invalid_argument);
+  EXPECT_THROW(generator.choice(std::vector<double>{1.5, -0.5}), std::invalid_argument);
+  EXPECT_THROW(generator.choice(std::vector<double>{}), std::invalid_argument);
+  EXPECT_TRUE(generator.permutation(0).empty());
+}
+
 TEST(NumpyGenerator_Unit, ASavedGeneratorContinuesExactly) {
   Generator generator(7);
   generator.integers(0, 10);  // leaves a buffered half
