@@ -4,6 +4,7 @@
 //   rl_env info ID [--kw k=v]...
 //   rl_env check ID [--kw k=v]... [--seed N]
 //   rl_env bench ID [--kw k=v]... [--steps N] [--seed N]
+//   rl_env reset ID [--kw k=v]... --seed N [--times T]
 //   rl_env replay ID [--kw k=v]... [--seed N] [--state v1,v2,...] --actions a1,a2,...
 //   rl_env model ID [--kw k=v]...
 //
@@ -165,6 +166,18 @@ int run_replay(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t se
   return 0;
 }
 
+// The first reset with the seed, the next times - 1 without one: a line each,
+// so that the env's stream continuing (as Gymnasium's does) is visible.
+int run_reset(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed, int times) {
+  if (times < 1) throw std::invalid_argument("--times must be at least 1");
+  auto env = rl::make(id, kwargs);
+  for (int i = 0; i < times; ++i) {
+    const auto first = env->reset_flat(i == 0 ? std::optional<std::uint64_t>(seed) : std::nullopt);
+    std::cout << json{{"obs", float_list(first)}}.dump() << '\n';
+  }
+  return 0;
+}
+
 int run_model(const std::string& id, const rl::Kwargs& kwargs) {
   auto env = rl::make(id, kwargs);
   const rl::TabularModel* model = env->model();
@@ -195,6 +208,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0;
   long steps = 1000000;
   std::string state, actions;
+  int times = 1;
 
   auto with_env = [&](CLI::App* command) {
     command->add_option("id", id, "environment ID (see rl_env list)")->required();
@@ -208,6 +222,10 @@ int main(int argc, char** argv) {
   auto* bench = with_env(app.add_subcommand("bench", "raw steps/s with random actions"));
   bench->add_option("--steps", steps, "steps to time");
   bench->add_option("--seed", seed, "seed of the env and the actions");
+  auto* reset =
+      with_env(app.add_subcommand("reset", "first observations, as JSON: seeded, then not"));
+  reset->add_option("--seed", seed, "the first reset's seed")->required();
+  reset->add_option("--times", times, "resets: the first with the seed, the rest without");
   auto* replay = with_env(app.add_subcommand("replay", "apply actions, print each step as JSON"));
   replay->add_option("--seed", seed, "reset seed");
   replay->add_option("--state", state, "physical state to set after reset: v1,v2,...");
@@ -225,6 +243,7 @@ int main(int argc, char** argv) {
     if (*info) return run_info(id, kwargs);
     if (*check) return run_check(id, kwargs, seed);
     if (*bench) return run_bench(id, kwargs, steps, seed);
+    if (*reset) return run_reset(id, kwargs, seed, times);
     if (*replay) return run_replay(id, kwargs, seed, state, actions);
     if (*model) return run_model(id, kwargs);
   } catch (const std::exception& error) {

@@ -113,6 +113,19 @@ TEST(RlEnv_App, ReplayStopsAtTermination) {
   EXPECT_FALSE(std::getline(tl, third));
 }
 
+TEST(RlEnv_App, ResetPrintsGymnasiumsFirstObservationsAndTheStreamGoingOn) {
+  // MountainCar-v0 draws its start from numpy's default_rng(0): -0.4726077 then -0.5460427.
+  const auto reset = run(kRlEnv + " reset MountainCar-v0 --seed 0 --times 2");
+  ASSERT_EQ(reset.status, 0) << reset.output;
+  std::istringstream lines(reset.output);
+  std::string first, second;
+  std::getline(lines, first), std::getline(lines, second);
+  // Floats are printed in their shortest exact form: they read back as the same float.
+  EXPECT_EQ(json::parse(first)["obs"][0].get<float>(), static_cast<float>(-0.4726076625357092));
+  EXPECT_EQ(json::parse(second)["obs"][0].get<float>(), static_cast<float>(-0.5460426572472259));
+  EXPECT_NE(run(kRlEnv + " reset MountainCar-v0 --seed 0 --times 0").status, 0);
+}
+
 TEST(RlEnv_App, CheckAndBench) {
   const auto check = run(kRlEnv + " check FrozenLake8x8-v1");
   EXPECT_EQ(check.status, 0) << check.output;
