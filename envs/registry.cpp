@@ -19,6 +19,7 @@ const std::vector<EnvSpec>& all_specs() {
     register_lunar_lander(list);
     register_mountain_car(list);
     register_finance(list);
+    register_pendulum(list);
     std::sort(list.begin(), list.end(),
               [](const EnvSpec& a, const EnvSpec& b) { return a.id < b.id; });
     return list;
