@@ -7,6 +7,8 @@ add_library(rl_envs
   box2d/lunar_lander_registration.cpp
   classic_control/mountain_car.cpp
   classic_control/mountain_car_registration.cpp
+  classic_control/acrobot.cpp
+  classic_control/acrobot_registration.cpp
   classic_control/pendulum.cpp
   classic_control/pendulum_registration.cpp
   registry.cpp

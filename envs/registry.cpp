@@ -20,6 +20,7 @@ const std::vector<EnvSpec>& all_specs() {
     register_mountain_car(list);
     register_finance(list);
     register_pendulum(list);
+    register_acrobot(list);
     std::sort(list.begin(), list.end(),
               [](const EnvSpec& a, const EnvSpec& b) { return a.id < b.id; });
     return list;

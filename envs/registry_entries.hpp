@@ -24,5 +24,6 @@ void register_lunar_lander(std::vector<EnvSpec>& specs);
 void register_mountain_car(std::vector<EnvSpec>& specs);
 void register_finance(std::vector<EnvSpec>& specs);
 void register_pendulum(std::vector<EnvSpec>& specs);
+void register_acrobot(std::vector<EnvSpec>& specs);
 
 }  // namespace rl

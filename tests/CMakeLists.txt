@@ -69,7 +69,7 @@ rl_add_test(rl_study_tests
 rl_add_test(rl_envs_tests
   SOURCES envs/classic_control/cart_pole_test.cpp envs/toy_text/frozen_lake_test.cpp envs/registry_test.cpp
           envs/box2d/lunar_lander_test.cpp envs/classic_control/mountain_car_test.cpp
-          envs/classic_control/pendulum_test.cpp
+          envs/classic_control/pendulum_test.cpp envs/classic_control/acrobot_test.cpp
           envs/finance/workshop_stock_trading_test.cpp envs/finance/market_data_test.cpp
           envs/finance/stock_trading_test.cpp envs/finance/performance_test.cpp
           envs/finance/backtest_test.cpp
