@@ -77,17 +77,19 @@ TabularModel build_model(const FrozenLakeParams& params) {
   return model;
 }
 
-// Gymnasium's categorical_sample: the first index whose cumulative probability
-// exceeds one uniform draw (the last one if rounding left the sum a hair below 1).
+// Gymnasium's categorical_sample, np.argmax(np.cumsum(p) > np_random.random()):
+// one draw even for a single outcome, and the first index whose cumulative
+// probability exceeds it; 0 if none does (argmax of all False), which only a
+// sum rounded below 1 allows.
 template <class ProbabilityOf>
-int categorical(Rng& rng, int count, ProbabilityOf probability_of) {
-  const double u = uniform01(rng);
+int categorical(numpy::Generator& rng, int count, ProbabilityOf probability_of) {
+  const double u = rng.random();
   double cumulative = 0.0;
-  for (int i = 0; i < count - 1; ++i) {
+  for (int i = 0; i < count; ++i) {
     cumulative += probability_of(i);
     if (cumulative > u) return i;
   }
-  return count - 1;
+  return 0;
 }
 
 }  // namespace
@@ -143,29 +145,37 @@ FrozenLake::FrozenLake(FrozenLakeParams params)
       model_(build_model(params_)) {}
 
 void FrozenLake::do_reset(std::optional<std::uint64_t> seed, int& out) {
-  if (seed || !seeded_) rng_.seed(seed ? *seed : entropy_seed()), seeded_ = true;
+  if (seed || !rng_) rng_.emplace(seed ? *seed : entropy_seed());
   const auto& initial = model_.initial_distribution;
-  position_ = categorical(rng_, model_.num_states, [&](int s) { return initial[s]; });
+  position_ = categorical(*rng_, model_.num_states, [&](int s) { return initial[s]; });
   out = position_;
 }
 
 StepStatus FrozenLake::do_step(const int& action, int& out) {
   const auto& outcomes = model_.outcomes(position_, action);
   const int count = static_cast<int>(outcomes.size());
-  const Outcome& chosen = outcomes[count == 1 ? 0 : categorical(rng_, count, [&](int i) {
-    return outcomes[i].probability;
-  })];
+  const Outcome& chosen =
+      outcomes[categorical(*rng_, count, [&](int i) { return outcomes[i].probability; })];
   out = position_ = chosen.next_state;
   return {chosen.reward, chosen.terminated, false};
 }
 
 void FrozenLake::save_state(std::ostream& out) const {
-  out << "frozen_lake " << position_ << ' ' << seeded_ << ' ' << rng_ << '\n';
+  out << "frozen_lake " << position_ << ' ' << rng_.has_value() << ' ';
+  if (rng_) rng_->save(out);
+  out << '\n';
 }
 
 void FrozenLake::load_state(std::istream& in) {
   std::string tag;
-  in >> tag >> position_ >> seeded_ >> rng_;
+  bool seeded = false;
+  in >> tag >> position_ >> seeded;
+  if (seeded) {
+    rng_.emplace(0);
+    rng_->load(in);
+  } else {
+    rng_.reset();
+  }
   if (tag != "frozen_lake" || position_ < 0 || position_ >= model_.num_states) {
     in.setstate(std::ios::failbit);
   }
@@ -206,7 +216,7 @@ bool has_path_to_goal(const std::vector<std::string>& desc) {
   return false;
 }
 
-std::vector<std::string> generate_random_map(int size, double p, Rng& rng) {
+std::vector<std::string> generate_random_map(int size, double p, numpy::Generator& rng) {
   if (size < 2)
     throw std::invalid_argument(
         fmt::format("generate_random_map: size must be at least 2, got {}", size));
@@ -216,8 +226,9 @@ std::vector<std::string> generate_random_map(int size, double p, Rng& rng) {
   std::vector<std::string> board(static_cast<std::size_t>(size),
                                  std::string(static_cast<std::size_t>(size), 'F'));
   do {
+    // np_random.choice(["F", "H"], (size, size), p=[p, 1 - p]): a draw a tile, row by row.
     for (auto& row : board) {
-      for (char& tile : row) tile = uniform01(rng) < p ? 'F' : 'H';
+      for (char& tile : row) tile = rng.choice({p, 1 - p}) == 0 ? 'F' : 'H';
     }
     board.front().front() = 'S';
     board.back().back() = 'G';

@@ -10,12 +10,18 @@
 // Reward is reward_schedule[0] on entering G, [1] on entering H, [2] on entering a
 // frozen tile (S counts as frozen); Gymnasium's default (1, 0, 0).
 // Registered limits: FrozenLake-v1 100 steps (any map), FrozenLake8x8-v1 200 steps.
+// Randomness is drawn as Gymnasium draws it, from numpy's default_rng(seed): one
+// random() per reset and one per step (categorical_sample, even on ice that
+// does not slip), so reset(seed) and a seeded episode's slides equal
+// Gymnasium's; a reset without a seed continues the stream.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rl/env.hpp"
+#include "rl/numpy/generator.hpp"
 #include "rl/random.hpp"
 
 namespace rl {
@@ -64,15 +70,15 @@ class FrozenLake final : public DiscreteEnv {
  private:
   FrozenLakeParams params_;
   TabularModel model_;
-  Rng rng_;
-  bool seeded_ = false;
+  /// Gymnasium's np_random: numpy's Generator(PCG64(SeedSequence(seed))).
+  std::optional<numpy::Generator> rng_;
   int position_ = 0;
 };
 
 /// A random square map of side `size` whose tiles are frozen with probability `p`,
 /// redrawn until a path leads from S (top left) to G (bottom right), as Gymnasium's
-/// generate_random_map.
-std::vector<std::string> generate_random_map(int size, double p, Rng& rng);
+/// generate_random_map(size, p, seed) draws it from numpy's default_rng(seed).
+std::vector<std::string> generate_random_map(int size, double p, numpy::Generator& rng);
 
 /// True if G can be reached from the top-left tile through non-hole tiles.
 bool has_path_to_goal(const std::vector<std::string>& desc);

@@ -27,7 +27,7 @@ std::unique_ptr<AnyEnv> build_frozen_lake(const KwargReader& kw) {
     params.desc = FrozenLake::map_8x8();
   } else if (random_map) {
     const auto map_seed = kw.seed("map_seed");
-    Rng rng(map_seed ? *map_seed : entropy_seed());
+    numpy::Generator rng(map_seed ? *map_seed : entropy_seed());
     params.desc = generate_random_map(kw.integer("size", 8), kw.number("p", 0.8), rng);
   } else {
     kw.fail("map_name", "is not one of 4x4, 8x8, random");

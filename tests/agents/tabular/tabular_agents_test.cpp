@@ -61,21 +61,32 @@ TEST(QLearning_Learning, RandomTieBreakingAloneFixesTheWorkshopSettings) {
 }
 
 TEST(QLearning_Learning, TunedSlipperyPolicyMatchesValueIteration) {
-  // The shipped slippery_4x4 settings, on a shorter budget.
+  // The shipped slippery_4x4 settings, on a shorter budget, over five seeds. A
+  // single run's greedy policy can be trapped: with gamma near 1 the top row's
+  // actions end nearly tied, and "up" everywhere there never leaves it (the app's
+  // greedy checks keep the best table against this). Four seeds of five must
+  // reach the reference.
   TabularConfig config;
   const int episodes = 30000;
   config.gamma = 0.999;
   config.alpha = Schedule::linear(0.1, 0.001, episodes, "episode");
   config.epsilon = Schedule::linear(1.0, 0.1, episodes / 2, "episode");
-  auto env = make_env<int, int>("FrozenLake-v1");
-  QLearning agent(16, 4, config, /*seed=*/1);
-  for (int episode = 0; episode < episodes; ++episode) {
-    agent.train_episode(*env, episode == 0 ? std::optional<std::uint64_t>(1) : std::nullopt);
+  int reached = 0;
+  double reference = 0;
+  std::vector<double> learned;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    auto env = make_env<int, int>("FrozenLake-v1");
+    QLearning agent(16, 4, config, seed);
+    for (int episode = 0; episode < episodes; ++episode) {
+      agent.train_episode(*env, episode == 0 ? std::optional<std::uint64_t>(seed) : std::nullopt);
+    }
+    const TabularModel& model = *env->model();
+    reference = best_stationary_policy(model, 100).horizon_return;
+    learned.push_back(horizon_return(model, greedy_policy(agent.q_table(), true), 100));
+    reached += learned.back() > reference - 0.02;
   }
-  const TabularModel& model = *env->model();
-  const double reference = best_stationary_policy(model, 100).horizon_return;
-  const double learned = horizon_return(model, greedy_policy(agent.q_table(), true), 100);
-  EXPECT_GT(learned, reference - 0.02) << "reference " << reference;
+  EXPECT_GE(reached, 4) << "reference " << reference << ", learned "
+                        << ::testing::PrintToString(learned);
 }
 
 TEST(TabularAgent_Unit, TruncationBootstrapsTerminationDoesNot) {

@@ -159,8 +159,35 @@ TEST(FrozenLake_Unit, RejectsBadMaps) {
   EXPECT_THROW(FrozenLake{params}, std::invalid_argument);
 }
 
+TEST(RandomMap_Reference, IsGymnasiumsMapForTheSameSeed) {
+  // gymnasium.envs.toy_text.frozen_lake.generate_random_map(size, p, seed), run
+  // with Debian 12's numpy 1.24.
+  numpy::Generator three(3);
+  EXPECT_EQ(generate_random_map(8, 0.8, three),
+            (std::vector<std::string>{"SFHFFFFF", "FFFFFFFH", "FFFFFHFF", "HFFFFFFF", "FHFFFFFF",
+                                      "HFFHFFHF", "HFFFFFHF", "FFFFFFFG"}));
+  numpy::Generator eleven(11);
+  EXPECT_EQ(generate_random_map(5, 0.5, eleven),
+            (std::vector<std::string>{"SFHHF", "FFFHF", "FHFHF", "FFFFH", "HFFFG"}));
+}
+
+TEST(FrozenLake_Reference, ASeededSlipperyEpisodeSlidesAsGymnasiums) {
+  // Slippery 4x4, reset(seed=42), then these actions until the episode ends:
+  // Gymnasium's states, computed line by line with numpy 1.24.
+  FrozenLakeParams params;
+  params.desc = FrozenLake::map_4x4();
+  FrozenLake env(params);
+  std::vector<int> states{env.reset(42)};
+  for (int action : {1, 2, 2, 1, 1, 2, 1, 2, 0, 3, 2, 1, 1, 2, 2, 1}) {
+    const auto step = env.step(action);
+    states.push_back(step.observation);
+    if (step.done()) break;
+  }
+  EXPECT_EQ(states, (std::vector<int>{0, 4, 0, 0, 0, 1, 1, 2, 6, 5}));
+}
+
 TEST(RandomMap_Unit, AlwaysHasAPathAndFollowsP) {
-  Rng rng(9);
+  numpy::Generator rng(9);
   int holes = 0, tiles = 0;
   for (int i = 0; i < 200; ++i) {
     const auto map = generate_random_map(8, 0.7, rng);
