@@ -9,7 +9,6 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "rl/random.hpp"
 #include "rl/serialize.hpp"
 
 namespace rl {
@@ -78,9 +77,9 @@ bool Acrobot::tip_above_bar() const {
 }
 
 void Acrobot::do_reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXf> out) {
-  if (seed || !rng_) rng_.emplace(seed ? *seed : entropy_seed());
   // uniform(low=-0.1, high=0.1, size=(4,)).astype(np.float32)
-  for (double& value : state_) value = static_cast<float>(rng_->uniform(-0.1, 0.1));
+  auto& rng = rng_.reset(seed);
+  for (double& value : state_) value = static_cast<float>(rng.uniform(-0.1, 0.1));
   observe(out);
 }
 
@@ -125,8 +124,7 @@ void Acrobot::set_state(const std::vector<double>& state) {
 void Acrobot::save_state(std::ostream& out) const {
   out << "acrobot ";
   for (double v : state_) write_exact(out, v);
-  out << rng_.has_value() << ' ';
-  if (rng_) rng_->save(out);
+  rng_.save(out);
   out << '\n';
 }
 
@@ -134,14 +132,7 @@ void Acrobot::load_state(std::istream& in) {
   std::string tag;
   in >> tag;
   for (double& v : state_) v = read_exact(in);
-  bool seeded = false;
-  in >> seeded;
-  if (seeded) {
-    rng_.emplace(0);
-    rng_->load(in);
-  } else {
-    rng_.reset();
-  }
+  rng_.load(in);
   if (!in || tag != "acrobot") throw std::runtime_error(name() + ": malformed saved state");
 }
 

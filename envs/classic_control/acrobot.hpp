@@ -56,7 +56,7 @@ class Acrobot final : public Env<Eigen::VectorXf, int> {
 
   AcrobotParams params_;
   std::array<double, 4> state_{};
-  std::optional<numpy::Generator> rng_;
+  numpy::EnvRandom rng_;  ///< Gymnasium's np_random
 };
 
 /// The book dynamics: d/dt of [th1, th2, th1_dot, th2_dot] under `torque`.

@@ -42,8 +42,7 @@ MountainCarBase<Act>::MountainCarBase(std::string name, Space action_space, doub
 template <class Act>
 void MountainCarBase<Act>::do_reset(std::optional<std::uint64_t> seed,
                                     Eigen::Ref<Eigen::VectorXf> out) {
-  if (seed || !rng_) rng_.emplace(seed ? *seed : entropy_seed());
-  state_ = {rng_->uniform(-0.6, -0.4), 0.0};
+  state_ = {rng_.reset(seed).uniform(-0.6, -0.4), 0.0};
   out << static_cast<float>(state_.position), static_cast<float>(state_.velocity);
 }
 
@@ -71,8 +70,7 @@ void MountainCarBase<Act>::save_state(std::ostream& out) const {
   out << "mountain_car ";
   write_exact(out, state_.position);
   write_exact(out, state_.velocity);
-  out << rng_.has_value() << ' ';
-  if (rng_) rng_->save(out);
+  rng_.save(out);
   out << '\n';
 }
 
@@ -82,14 +80,7 @@ void MountainCarBase<Act>::load_state(std::istream& in) {
   in >> tag;
   state_.position = read_exact(in);
   state_.velocity = read_exact(in);
-  bool seeded = false;
-  in >> seeded;
-  if (seeded) {
-    rng_.emplace(0);
-    rng_->load(in);
-  } else {
-    rng_.reset();
-  }
+  rng_.load(in);
   if (tag != "mountain_car") in.setstate(std::ios::failbit);
 }
 

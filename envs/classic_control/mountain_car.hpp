@@ -74,8 +74,7 @@ class MountainCarBase : public Env<Eigen::VectorXf, Act> {
   mountain_car::State state_;
   double goal_position_;
   double goal_velocity_;
-  /// Gymnasium's np_random: numpy's Generator(PCG64(SeedSequence(seed))).
-  std::optional<numpy::Generator> rng_;
+  numpy::EnvRandom rng_;  ///< Gymnasium's np_random
 };
 
 class MountainCar final : public MountainCarBase<int> {

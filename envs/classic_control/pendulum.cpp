@@ -8,7 +8,6 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "rl/random.hpp"
 #include "rl/serialize.hpp"
 
 namespace rl {
@@ -45,10 +44,10 @@ void Pendulum::observe(Eigen::Ref<Eigen::VectorXf> out) const {
 }
 
 void Pendulum::do_reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXf> out) {
-  if (seed || !rng_) rng_.emplace(seed ? *seed : entropy_seed());
   // np_random.uniform(low=-high, high=high) with high = [pi, 1]: element by element.
-  theta_ = rng_->uniform(-kPi, kPi);
-  theta_dot_ = rng_->uniform(-1.0, 1.0);
+  auto& rng = rng_.reset(seed);
+  theta_ = rng.uniform(-kPi, kPi);
+  theta_dot_ = rng.uniform(-1.0, 1.0);
   observe(out);
 }
 
@@ -84,8 +83,7 @@ void Pendulum::save_state(std::ostream& out) const {
   out << "pendulum ";
   write_exact(out, theta_);
   write_exact(out, theta_dot_);
-  out << rng_.has_value() << ' ';
-  if (rng_) rng_->save(out);
+  rng_.save(out);
   out << '\n';
 }
 
@@ -94,14 +92,7 @@ void Pendulum::load_state(std::istream& in) {
   in >> tag;
   theta_ = read_exact(in);
   theta_dot_ = read_exact(in);
-  bool seeded = false;
-  in >> seeded;
-  if (seeded) {
-    rng_.emplace(0);
-    rng_->load(in);
-  } else {
-    rng_.reset();
-  }
+  rng_.load(in);
   if (!in || tag != "pendulum") throw std::runtime_error(name() + ": malformed saved state");
 }
 

@@ -57,7 +57,7 @@ class Pendulum final : public Env<Eigen::VectorXf, Eigen::VectorXf> {
 
   PendulumParams params_;
   double theta_ = 0, theta_dot_ = 0;
-  std::optional<numpy::Generator> rng_;
+  numpy::EnvRandom rng_;  ///< Gymnasium's np_random
 };
 
 /// ((x + pi) mod 2 pi) - pi, with Python's modulo (the result takes the

@@ -145,9 +145,8 @@ FrozenLake::FrozenLake(FrozenLakeParams params)
       model_(build_model(params_)) {}
 
 void FrozenLake::do_reset(std::optional<std::uint64_t> seed, int& out) {
-  if (seed || !rng_) rng_.emplace(seed ? *seed : entropy_seed());
   const auto& initial = model_.initial_distribution;
-  position_ = categorical(*rng_, model_.num_states, [&](int s) { return initial[s]; });
+  position_ = categorical(rng_.reset(seed), model_.num_states, [&](int s) { return initial[s]; });
   out = position_;
 }
 
@@ -161,21 +160,15 @@ StepStatus FrozenLake::do_step(const int& action, int& out) {
 }
 
 void FrozenLake::save_state(std::ostream& out) const {
-  out << "frozen_lake " << position_ << ' ' << rng_.has_value() << ' ';
-  if (rng_) rng_->save(out);
+  out << "frozen_lake " << position_ << ' ';
+  rng_.save(out);
   out << '\n';
 }
 
 void FrozenLake::load_state(std::istream& in) {
   std::string tag;
-  bool seeded = false;
-  in >> tag >> position_ >> seeded;
-  if (seeded) {
-    rng_.emplace(0);
-    rng_->load(in);
-  } else {
-    rng_.reset();
-  }
+  in >> tag >> position_;
+  rng_.load(in);
   if (tag != "frozen_lake" || position_ < 0 || position_ >= model_.num_states) {
     in.setstate(std::ios::failbit);
   }

@@ -70,8 +70,7 @@ class FrozenLake final : public DiscreteEnv {
  private:
   FrozenLakeParams params_;
   TabularModel model_;
-  /// Gymnasium's np_random: numpy's Generator(PCG64(SeedSequence(seed))).
-  std::optional<numpy::Generator> rng_;
+  numpy::EnvRandom rng_;  ///< Gymnasium's np_random
   int position_ = 0;
 };
 

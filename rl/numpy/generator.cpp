@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rl/random.hpp"
+
 namespace rl::numpy {
 namespace {
 
@@ -224,6 +226,33 @@ std::int64_t Generator::choice(const std::vector<double>& p) {
   const double u = random();
   const auto above = std::upper_bound(cdf.begin(), cdf.end(), u);  // searchsorted side="right"
   return static_cast<std::int64_t>(above - cdf.begin());
+}
+
+Generator& EnvRandom::reset(std::optional<std::uint64_t> seed) {
+  if (seed || !generator_) generator_.emplace(seed ? *seed : entropy_seed());
+  return *generator_;
+}
+
+Generator& EnvRandom::operator*() {
+  if (!generator_) throw std::logic_error("EnvRandom: a draw before the first reset");
+  return *generator_;
+}
+
+void EnvRandom::save(std::ostream& out) const {
+  out << generator_.has_value() << ' ';
+  if (generator_) generator_->save(out);
+}
+
+void EnvRandom::load(std::istream& in) {
+  bool made = false;
+  in >> made;
+  if (!in) throw std::runtime_error("EnvRandom: malformed saved state");
+  if (!made) {
+    generator_.reset();
+    return;
+  }
+  generator_.emplace(0);
+  generator_->load(in);
 }
 
 }  // namespace rl::numpy

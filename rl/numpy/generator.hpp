@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <istream>
+#include <optional>
 #include <ostream>
 #include <utility>
 #include <vector>
@@ -107,6 +108,26 @@ class Generator {
 
  private:
   Pcg64 bits_;
+};
+
+/// What a Gymnasium env holds as self.np_random: reset(seed) makes it anew
+/// from the seed (seeding.np_random), the first reset without a seed from the
+/// system's entropy, and any other reset continues it.
+class EnvRandom {
+ public:
+  /// The generator for a reset with `seed` (or none).
+  Generator& reset(std::optional<std::uint64_t> seed);
+  /// The generator of the episode; throws std::logic_error before the first reset.
+  Generator& operator*();
+  Generator* operator->() { return &**this; }
+
+  /// Whether a reset has made it, then its state; load() continues it exactly.
+  void save(std::ostream& out) const;
+  /// Throws std::runtime_error if the text is malformed.
+  void load(std::istream& in);
+
+ private:
+  std::optional<Generator> generator_;
 };
 
 }  // namespace rl::numpy

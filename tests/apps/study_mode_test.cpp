@@ -96,7 +96,8 @@ void expect_whole_study(const std::vector<StoredTrial>& trials, int budget) {
 
 TEST(StudyMode_App, TwoWorkersRunAStudyToItsBudgetAndItsBestConfigReproducesIt) {
   const auto dir = fresh_dir("budget");
-  auto options = options_for(dir, lake_study("budget", "deterministic", 10));
+  auto options = options_for(
+      dir, lake_study("budget", "deterministic", 10) + "report: [eval_mean_return, episodes]\n");
   options.workers = 2;
   const auto summary = run_study_mode(options);
   EXPECT_EQ(summary["n_trials"], 10);
@@ -136,6 +137,16 @@ TEST(StudyMode_App, TwoWorkersRunAStudyToItsBudgetAndItsBestConfigReproducesIt) 
   EXPECT_GE(fresh["probability_best_is_better_ci"][1].get<double>(), p);
   EXPECT_EQ(fresh["holds"].get<bool>(),
             fresh["probability_best_is_better_ci"][0].get<double>() > 0.5);
+  // The report keys, side by side for both configs on the same fresh seeds.
+  for (const char* key : {"eval_mean_return", "episodes"}) {
+    for (const char* side : {"best", "baseline"}) {
+      const auto& reported = fresh["report"][key][side];
+      ASSERT_EQ(reported["values"].size(), 4u) << key << " " << side;
+      EXPECT_LE(reported["iqm_ci"][0].get<double>(), reported["iqm"].get<double>());
+      EXPECT_GE(reported["iqm_ci"][1].get<double>(), reported["iqm"].get<double>());
+    }
+  }
+  EXPECT_NE(report.find("| eval_mean_return IQM |"), std::string::npos) << report;
 
   // Run again: the budget is reached, nothing more runs.
   EXPECT_EQ(run_study_mode(options)["n_trials"], 10);
@@ -162,6 +173,8 @@ TEST(StudyMode_App, BadStudyFilesAreRefusedBeforeAnyTrial) {
   EXPECT_NE(refusal(replaced("app: frozen_lake", "app: chess")).find("cartpole_dqn"),
             std::string::npos)
       << "names the apps there are";
+  EXPECT_NE(refusal(good + "report: [happiness]\n").find("report: frozen_lake's summary has no"),
+            std::string::npos);
   EXPECT_NE(refusal(replaced("check.every=200", "check.every=0")).find("periodic greedy checks"),
             std::string::npos);
   EXPECT_NE(refusal(replaced("choices: [first, random]", "choices: [first, sideways]"))

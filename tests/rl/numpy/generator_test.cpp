@@ -177,5 +177,21 @@ TEST(NumpyGenerator_Unit, ASavedGeneratorContinuesExactly) {
   EXPECT_THROW(copy.load(broken), std::runtime_error);
 }
 
+TEST(NumpyGenerator_Unit, EnvRandomReseedsOnASeedAndContinuesWithout) {
+  EnvRandom random;
+  EXPECT_THROW(*random, std::logic_error) << "no draw before the first reset";
+  const double first = random.reset(0).random();
+  const double second = random.reset(std::nullopt).random();
+  Generator reference(0);
+  EXPECT_EQ(first, reference.random());
+  EXPECT_EQ(second, reference.random()) << "a reset without a seed continues the stream";
+  EXPECT_EQ(random.reset(0).random(), first) << "a seed starts it again";
+  std::stringstream saved;
+  random.save(saved);
+  EnvRandom copy;
+  copy.load(saved);
+  EXPECT_EQ(copy->random(), random->random());
+}
+
 }  // namespace
 }  // namespace rl::numpy
