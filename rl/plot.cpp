@@ -119,7 +119,11 @@ int emptiest_corner(const LinePlot& plot, double x_min, double x_max, double y_m
 
 }  // namespace
 
-void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
+namespace {
+
+/// Draws `plot` into the current (sub)plot of `graph`: axes, grid, lines and
+/// legend; the title only if `with_title`, the x label only if `with_x_label`.
+void draw_line_plot(mglGraph& graph, const LinePlot& plot, bool with_title, bool with_x_label) {
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
   double y_min = x_min, y_max = -x_min;
   for (const auto& s : plot.series) {
@@ -129,27 +133,35 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
     }
     for (double v : s.x) x_min = std::min(x_min, v), x_max = std::max(x_max, v);
     for (double v : s.y) {
-      if (std::isfinite(v)) y_min = std::min(y_min, v), y_max = std::max(y_max, v);
+      if (std::isfinite(v) && (!plot.log_y || v > 0))
+        y_min = std::min(y_min, v), y_max = std::max(y_max, v);
     }
   }
-  if (!std::isfinite(x_min)) x_min = 0, x_max = 1, y_min = 0, y_max = 1;
+  if (!std::isfinite(x_min)) x_min = 0, x_max = 1, y_min = plot.log_y ? 1 : 0, y_max = y_min + 1;
   if (x_max <= x_min) x_max = x_min + 1;
-  if (y_max <= y_min) y_max = y_min + 1;
-  const double pad = 0.05 * (y_max - y_min);
+  if (y_max <= y_min) y_max = plot.log_y ? y_min * 10 : y_min + 1;
+  double y_low, y_high;
+  if (plot.log_y) {
+    // 5 % of the decades on either side.
+    const double decades = std::log10(y_max / y_min);
+    y_low = y_min / std::pow(10.0, 0.05 * decades);
+    y_high = y_max * std::pow(10.0, 0.05 * decades);
+  } else {
+    const double pad = 0.05 * (y_max - y_min);
+    y_low = y_min - pad, y_high = y_max + pad;
+  }
   if (plot.pad_x) {
     const double x_pad = 0.05 * (x_max - x_min);
     x_min -= x_pad, x_max += x_pad;
   }
-
-  mglGraph graph(0, 900, 560);
-  graph.SetFontSize(3);
-  graph.Title(fitted_title(plot.title).c_str(), "", 4.5);
-  graph.SetRanges(x_min, x_max, y_min - pad, y_max + pad);
-  graph.SetOrigin(x_min, y_min - pad);
+  if (with_title) graph.Title(fitted_title(plot.title).c_str(), "", 4.5);
+  graph.SetRanges(x_min, x_max, y_low, y_high);
+  graph.SetFunc("", plot.log_y ? "lg(y)" : "");
+  graph.SetOrigin(x_min, y_low);
   graph.Axis();
   graph.Grid("xy", "h:");
   graph.Box();
-  graph.Label('x', plain(plot.x_label).c_str(), 0);
+  if (with_x_label) graph.Label('x', plain(plot.x_label).c_str(), 0);
   // Shifted left, clear of tick labels as wide as "-0.06", which it crossed.
   graph.Label('y', plain(plot.y_label).c_str(), 0, "value 0.12");
   bool any_entry = false;
@@ -160,7 +172,66 @@ void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
     graph.AddLegend(plain(s.label).c_str(), s.style.c_str());
     any_entry = true;
   }
-  if (any_entry) graph.Legend(emptiest_corner(plot, x_min, x_max, y_min - pad, y_max + pad), "#");
+  if (any_entry) {
+    // The emptiest corner, judged where the lines are drawn (log scale included).
+    LinePlot drawn = plot;
+    if (plot.log_y) {
+      for (auto& s : drawn.series) {
+        for (double& v : s.y) v = v > 0 ? std::log10(v) : std::nan("");
+      }
+    }
+    const double low = plot.log_y ? std::log10(y_low) : y_low;
+    const double high = plot.log_y ? std::log10(y_high) : y_high;
+    graph.Legend(emptiest_corner(drawn, x_min, x_max, low, high), "#");
+  }
+  graph.ClearLegend();
+  graph.SetFunc("", "");
+}
+
+}  // namespace
+
+void save_line_plot(const std::filesystem::path& path, const LinePlot& plot) {
+  mglGraph graph(0, 900, 560);
+  graph.SetFontSize(3);
+  draw_line_plot(graph, plot, true, true);
+  write_png(graph, path);
+}
+
+void save_stacked_plot(const std::filesystem::path& path, const StackedPlot& plot) {
+  if (plot.panels.empty() || plot.heights.size() != plot.panels.size()) {
+    throw std::invalid_argument("save_stacked_plot: one height per panel, and at least one panel");
+  }
+  for (double h : plot.heights) {
+    if (!(h > 0)) throw std::invalid_argument("save_stacked_plot: a height is not positive");
+  }
+  // Panels in rows of a grid, panel i taking heights[i] rows (in quarters of
+  // the smallest), so that MathGL lays out the margins and the fonts itself;
+  // a spare row under the last panel holds its x label.
+  std::vector<int> rows;
+  const double smallest = *std::min_element(plot.heights.begin(), plot.heights.end());
+  int total_rows = 1;
+  for (double h : plot.heights) {
+    rows.push_back(std::max(4, static_cast<int>(std::lround(4 * h / smallest))));
+    total_rows += rows.back();
+  }
+  mglGraph graph(0, 900, 300 + 45 * total_rows);
+  graph.SetFontSize(3);
+  // Years read as years ("2000", not "2e3" or a "x10^3" factor).
+  graph.SetTuneTicks(0);
+  graph.SetTickTempl('x', "%.0f");
+  int row = 0;
+  for (std::size_t i = 0; i < plot.panels.size(); ++i) {
+    const bool last = i + 1 == plot.panels.size();
+    graph.MultiPlot(1, total_rows, row, 1, rows[i], i == 0 ? "<>^" : last ? "<>_" : "<>");
+    // MathGL scales fonts with the panel's size: undo it, so every panel's
+    // text is the size of a single plot's.
+    // (A single panel is a picture of the usual height, with the usual size.)
+    const double base = plot.panels.size() == 1 ? 3.0 : 2.2;
+    graph.SetFontSize(base * std::pow(static_cast<double>(total_rows - 1) / rows[i], 0.6));
+    if (i == 0) graph.Title(fitted_title(plot.title).c_str(), "", 4.5);
+    draw_line_plot(graph, plot.panels[i], false, last);
+    row += rows[i];
+  }
   write_png(graph, path);
 }
 
@@ -205,6 +276,70 @@ void save_bar_chart(const std::filesystem::path& path, const BarChart& chart) {
                fmt::format("{:.3f}", values.a[i]).c_str(), "k:L", 3);
   }
   graph.Label('x', plain(chart.value_label).c_str(), 0);
+  write_png(graph, path);
+}
+
+void save_grouped_bar_chart(const std::filesystem::path& path, const GroupedBarChart& chart) {
+  const auto n_series = static_cast<long>(chart.series.size());
+  const auto n_groups = static_cast<long>(chart.groups.size());
+  if (n_series == 0 || n_groups == 0 || chart.values.rows() != n_series ||
+      chart.values.cols() != n_groups) {
+    throw std::invalid_argument(
+        "save_grouped_bar_chart: values must have one row per series and one column per group");
+  }
+  static const char* kColours[] = {"b", "r", "G", "m", "c", "y", "k", "h", "q", "e"};
+  double low = 0, high = 0;
+  for (long s = 0; s < n_series; ++s) {
+    for (long g = 0; g < n_groups; ++g) {
+      const double v = chart.values(s, g);
+      if (std::isfinite(v)) low = std::min(low, v), high = std::max(high, v);
+    }
+  }
+  if (high - low < 1e-12) high = low + 1;
+  const double pad = 0.08 * (high - low);
+  mglGraph graph(0, 1000, 560);
+  graph.SetFontSize(3);
+  graph.Title(fitted_title(chart.title).c_str(), "", 4.5);
+  // The legend goes right of the bars, outside them, so it never hides one.
+  graph.InPlot(0.0, 0.76, 0.0, 1.0, true);
+  const double bottom = low < 0 ? low - pad : 0;
+  graph.SetRanges(-0.5, n_groups - 0.5, bottom, high + pad);
+  mglData ticks(n_groups);
+  std::string tick_labels;
+  for (long g = 0; g < n_groups; ++g) {
+    ticks.a[g] = g;
+    tick_labels += (g ? "\\n" : "") + plain(chart.groups[static_cast<std::size_t>(g)]);
+  }
+  graph.SetTicksVal('x', ticks, tick_labels.c_str());
+  graph.SetBarWidth(0.8);
+  // MathGL draws no bars for one x: a single group gets a second, empty one
+  // outside the range.
+  const long slots = std::max(n_groups, 2L);
+  mglData x(slots), y(slots, n_series);
+  std::string pens;
+  for (long g = 0; g < slots; ++g) x.a[g] = g;
+  for (long s = 0; s < n_series; ++s) {
+    const char* colour = kColours[s % 10];
+    pens += colour;
+    for (long g = 0; g < slots; ++g) {
+      const double v = g < n_groups ? chart.values(s, g) : 0.0;
+      y.a[g + slots * s] = std::isfinite(v) ? v : 0.0;
+    }
+    graph.AddLegend(plain(chart.series[static_cast<std::size_t>(s)]).c_str(),
+                    (std::string(colour) + "s").c_str());
+  }
+  // Bars rise and fall from zero; the axes with their labels sit at the
+  // bottom, clear of bars that fall.
+  graph.SetOrigin(-0.5, 0);
+  graph.Bars(x, y, pens.c_str());
+  graph.Line(mglPoint(-0.5, 0), mglPoint(n_groups - 0.5, 0), "k");
+  graph.SetOrigin(-0.5, bottom);
+  graph.Axis();
+  graph.Grid("y", "h:");
+  graph.Box();
+  graph.Label('y', plain(chart.y_label).c_str(), 0, "value 0.12");
+  graph.SetCut(false);
+  graph.Legend(1.38, 1.0, "#");
   write_png(graph, path);
 }
 

@@ -26,9 +26,32 @@ struct LinePlot {
   /// Room on both sides of the x range (5 %), so markers at its ends are
   /// drawn whole: for scatter plots.
   bool pad_x = false;
+  /// A logarithmic y axis (values <= 0 are left out): growth, such as equity.
+  bool log_y = false;
 };
 
 void save_line_plot(const std::filesystem::path& path, const LinePlot& plot);
+
+/// Line plots stacked in one picture over the same x range (an equity curve
+/// over its drawdown): panel i gets heights[i] of the height; the panels'
+/// own titles are not drawn, `title` is, and only the last panel's x label.
+struct StackedPlot {
+  std::string title;
+  std::vector<LinePlot> panels;
+  std::vector<double> heights;
+};
+void save_stacked_plot(const std::filesystem::path& path, const StackedPlot& plot);
+
+/// Vertical bars in groups (folds), one bar per series in each group, with
+/// a legend of the series beside the plot: values(series, group).
+struct GroupedBarChart {
+  std::string title;
+  std::string y_label;
+  std::vector<std::string> groups;
+  std::vector<std::string> series;
+  Eigen::MatrixXd values;
+};
+void save_grouped_bar_chart(const std::filesystem::path& path, const GroupedBarChart& chart);
 
 /// Horizontal bars, one per label, the first at the top, each with its value
 /// written beside it (a ranking: parameter importances).

@@ -1,7 +1,9 @@
 #pragma once
-// The standard wrappers: TimeLimit (Gymnasium's TimeLimit) and EpisodeStatistics
-// (Gymnasium's RecordEpisodeStatistics).
+// The standard wrappers: TimeLimit (Gymnasium's TimeLimit), EpisodeStatistics
+// (Gymnasium's RecordEpisodeStatistics) and ScaleObservation (a fixed
+// per-component factor, as Gymnasium's TransformObservation with a product).
 
+#include <Eigen/Core>
 #include <deque>
 #include <istream>
 #include <optional>
@@ -52,6 +54,49 @@ class TimeLimit : public Wrapper<Obs, Act> {
  private:
   int max_episode_steps_;
   int elapsed_steps_ = 0;
+};
+
+/// Multiplies each component of a Box observation by a fixed positive factor:
+/// inputs of very different magnitudes (a price near 100 beside a cash balance
+/// near 10,000) brought to order one for a network. A policy trained on the
+/// scaled observations needs the same factors when it is deployed.
+template <class Act>
+class ScaleObservation : public Wrapper<Eigen::VectorXf, Act> {
+ public:
+  ScaleObservation(std::unique_ptr<Env<Eigen::VectorXf, Act>> inner, Eigen::VectorXf scale)
+      : Wrapper<Eigen::VectorXf, Act>(std::move(inner), scaled_space(inner, scale)),
+        scale_(std::move(scale)) {}
+
+  const Eigen::VectorXf& scale() const { return scale_; }
+
+ protected:
+  void do_reset(std::optional<std::uint64_t> seed, ObservationRef<Eigen::VectorXf> out) override {
+    Wrapper<Eigen::VectorXf, Act>::do_reset(seed, out);
+    out.array() *= scale_.array();
+  }
+  StepStatus do_step(const Act& action, ObservationRef<Eigen::VectorXf> out) override {
+    const StepStatus status = Wrapper<Eigen::VectorXf, Act>::do_step(action, out);
+    out.array() *= scale_.array();
+    return status;
+  }
+
+ private:
+  static Space scaled_space(const std::unique_ptr<Env<Eigen::VectorXf, Act>>& inner,
+                            const Eigen::VectorXf& scale) {
+    if (!inner) throw std::invalid_argument("ScaleObservation: the wrapped env is null");
+    const auto* box = std::get_if<Box>(&inner->observation_space());
+    if (box == nullptr || box->size() != scale.size()) {
+      throw std::invalid_argument("ScaleObservation: " + inner->name() +
+                                  "'s observations are not a Box of " +
+                                  std::to_string(scale.size()) + " values");
+    }
+    if (!(scale.array() > 0).all() || !scale.allFinite()) {
+      throw std::invalid_argument("ScaleObservation: every factor must be positive and finite");
+    }
+    return Box(box->shape, box->low.cwiseProduct(scale), box->high.cwiseProduct(scale));
+  }
+
+  Eigen::VectorXf scale_;
 };
 
 /// Return and length of one finished episode.

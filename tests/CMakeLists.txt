@@ -90,13 +90,15 @@ find_program(RL_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 target_compile_definitions(rl_torch_tests PRIVATE RL_SYSTEM_PYTHON="${RL_SYSTEM_PYTHON}")
 if(RL_BUILD_APPS)
   rl_add_test(rl_apps_tests
-    SOURCES apps/apps_test.cpp
+    SOURCES apps/apps_test.cpp apps/stock_trading_test.cpp
     LIBS rl::envs)
   target_compile_definitions(rl_apps_tests PRIVATE
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
     CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>"
-    WINDY_MOUNTAIN_CAR_BIN="$<TARGET_FILE:windy_mountain_car>")
-  add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car)
+    WINDY_MOUNTAIN_CAR_BIN="$<TARGET_FILE:windy_mountain_car>"
+    STOCK_TRADING_BIN="$<TARGET_FILE:stock_trading>")
+  add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car
+                   stock_trading)
   rl_add_test(rl_app_runs_tests
     SOURCES apps/app_runs_test.cpp
     LIBS rl_app_runs)

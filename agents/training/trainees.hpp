@@ -60,15 +60,27 @@ class AgentTrainee : public Trainee {
   void load_checkpoint(const std::filesystem::path& dir) override {
     agent_.load_checkpoint(dir, envs_);
   }
+  /// Greedy checks and the evaluation of the saved policy play envs from
+  /// `make` instead of the training envs' maker: a validation period that
+  /// training never sees, so the best-checked policy is selected on it.
+  void evaluate_on(EnvMaker<Act> make) {
+    evaluation_env_ = std::move(make);
+    check_envs_.reset();
+  }
 
  protected:
   AgentTrainee(Agent& agent, EnvMaker<Act> make_env, VectorEnv<Act> envs)
       : agent_(agent), make_env_(std::move(make_env)), envs_(std::move(envs)) {}
   /// `episodes` envs for a greedy check, made again when the count changes.
   VectorEnv<Act>& check_envs(int episodes);
+  /// One env for evaluating a policy: evaluate_on()'s, else the training one's.
+  std::unique_ptr<Env<Eigen::VectorXf, Act>> make_evaluation_env() const {
+    return evaluation_env_ ? evaluation_env_() : make_env_();
+  }
 
   Agent& agent_;
   EnvMaker<Act> make_env_;
+  EnvMaker<Act> evaluation_env_;  ///< empty: make_env_
   VectorEnv<Act> envs_;
   std::optional<VectorEnv<Act>> check_envs_;
   BestParameters best_;

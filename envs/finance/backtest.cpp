@@ -1,5 +1,7 @@
 #include "envs/finance/backtest.hpp"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 
 namespace rl {
@@ -56,20 +58,29 @@ std::vector<double> risk_free_returns(const MarketSeries& series, std::size_t fi
 
 Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const PositionRule& rule,
                       std::uint64_t seed) {
-  env.reset(seed);
   Rng rng(derive_seed(seed, "backtest rule"));
+  return run_backtest(
+      env, [&](const Eigen::VectorXf&) { return rule(env.series(), env.period(), rng); }, seed);
+}
+
+Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const ObservationPolicy& policy,
+                      std::uint64_t seed) {
+  Eigen::VectorXf observation = env.reset(seed);
   Backtest result;
   const auto& series = env.series();
   result.dates.push_back(series.dates[env.period()]);
   result.equity.push_back(env.equity());
   Eigen::VectorXf action(1);
   for (;;) {
-    const double position = rule(series, env.period(), rng);
+    const double position = policy(observation);
     if (!(position >= 0 && position <= 1)) {
-      throw std::invalid_argument("run_backtest: a rule chose a position outside [0, 1]");
+      throw std::invalid_argument(
+          fmt::format("run_backtest: a strategy chose the position {} at {}, outside [0, 1]",
+                      position, series.dates[env.period()].text()));
     }
     action[0] = static_cast<float>(position);
     const auto step = env.step(action);
+    observation = step.observation;
     result.positions.push_back(static_cast<double>(action[0]));
     result.dates.push_back(series.dates[env.period()]);
     result.equity.push_back(env.equity());

@@ -55,4 +55,12 @@ std::vector<double> risk_free_returns(const MarketSeries& series, std::size_t fi
 Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const PositionRule& rule,
                       std::uint64_t seed);
 
+/// A policy: the position to hold, given the env's observation (which holds
+/// the past only).
+using ObservationPolicy = std::function<double(const Eigen::VectorXf& observation)>;
+
+/// Resets `env` with `seed` and plays `policy` to the episode's end.
+Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const ObservationPolicy& policy,
+                      std::uint64_t seed);
+
 }  // namespace rl

@@ -58,6 +58,9 @@ nlohmann::json Performance::to_json() const {
 
 double sharpe_ratio(const std::vector<double>& returns, const std::vector<double>& risk_free,
                     int periods_per_year) {
+  // A riskless strategy (all cash) has no Sharpe ratio: its excess return
+  // varies only with the rate, and the ratio would be noise over noise.
+  if (!(sample_std(returns) > 0)) return kNan;
   const auto over = excess(returns, risk_free);
   const double spread = sample_std(over);
   if (!(spread > 0)) return kNan;
@@ -92,7 +95,9 @@ Performance performance(const std::vector<double>& equity, const std::vector<dou
   double downside = 0;
   for (double r : over) downside += std::min(r, 0.0) * std::min(r, 0.0);
   downside = std::sqrt(downside / static_cast<double>(n));
-  p.sortino = downside > 0 ? mean_of(over) / downside * std::sqrt(periods_per_year) : kNan;
+  p.sortino = downside > 0 && std::isfinite(p.sharpe)
+                  ? mean_of(over) / downside * std::sqrt(periods_per_year)
+                  : kNan;
   double peak = equity.front();
   for (double e : equity) {
     peak = std::max(peak, e);

@@ -17,8 +17,9 @@
 //                 chosen positions (the rebalancing a held fraction such as 0.5
 //                 needs as prices move is paid by the env but not counted here)
 //   time_in_market the share of periods with a position above zero
-// A statistic without a meaning (a Sharpe ratio of a constant series, a Calmar
-// ratio without a drawdown) is NaN, which summary.json writes as null.
+// A statistic without a meaning (a Sharpe or Sortino ratio of a strategy whose
+// returns are constant, such as all cash; a Calmar ratio without a drawdown)
+// is NaN, which summary.json writes as null.
 
 #include <nlohmann/json.hpp>
 #include <vector>

@@ -12,26 +12,15 @@
 
 #include "envs/registry.hpp"
 #include "rl/tensorboard.hpp"
+#include "tests/support/app_process.hpp"
 #include "tests/support/scratch.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Run {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-Run run(const std::string& command) {
-  Run result{0, ""};
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using Run = rl::testing::CommandResult;
+Run run(const std::string& command) { return rl::testing::run_command(command); }
 
 // A fresh (removed) path per name: the apps create their run folders themselves.
 fs::path scratch(const std::string& name) {
@@ -40,10 +29,7 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
+using rl::testing::read_json;
 
 const std::string kRlEnv = RL_ENV_BIN;
 const std::string kFrozenLake = FROZEN_LAKE_BIN;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "envs/classic_control/cart_pole.hpp"
 #include "envs/toy_text/frozen_lake.hpp"
 
 namespace rl {
@@ -12,6 +13,27 @@ std::unique_ptr<DiscreteEnv> deterministic_lake() {
   params.desc = FrozenLake::map_4x4();
   params.is_slippery = false;
   return std::make_unique<FrozenLake>(params);
+}
+
+TEST(ScaleObservation_Unit, ScalesObservationsAndTheirSpace) {
+  Eigen::VectorXf scale(4);
+  scale << 2.0f, 0.5f, 10.0f, 1.0f;
+  CartPole plain;
+  ScaleObservation<int> scaled(std::make_unique<CartPole>(), scale);
+  const Eigen::VectorXf first = plain.reset(3);
+  EXPECT_TRUE(scaled.reset(3).isApprox(first.cwiseProduct(scale)));
+  const auto a = plain.step(1), b = scaled.step(1);
+  EXPECT_TRUE(b.observation.isApprox(a.observation.cwiseProduct(scale)));
+  EXPECT_EQ(a.reward, b.reward);
+  const auto& box = std::get<Box>(scaled.observation_space());
+  const auto& inner = std::get<Box>(plain.observation_space());
+  EXPECT_FLOAT_EQ(box.high[0], inner.high[0] * 2.0f);
+  EXPECT_FLOAT_EQ(box.low[2], inner.low[2] * 10.0f);
+  Eigen::VectorXf bad = scale;
+  bad[1] = 0.0f;
+  EXPECT_THROW(ScaleObservation<int>(std::make_unique<CartPole>(), bad), std::invalid_argument);
+  EXPECT_THROW(ScaleObservation<int>(std::make_unique<CartPole>(), Eigen::VectorXf::Ones(3)),
+               std::invalid_argument);
 }
 
 TEST(TimeLimit_Unit, TruncatesWithoutTerminating) {

@@ -16,6 +16,7 @@
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"
 #include "rl/torchscript_policy.hpp"
+#include "rl/wrappers.hpp"
 #include "tests/support/python_policy.hpp"
 #include "tests/support/scratch.hpp"
 
@@ -294,6 +295,28 @@ TEST(Dqn_Unit, AnOverriddenExportIsTheOneTheTrainingRunCalls) {
   const auto obs = fixed_batch();
   EXPECT_TRUE(torch::allclose(loaded.get_method("q_values")({obs}).toTensor(), agent.q_values(obs),
                               1e-4, 1e-4));
+}
+
+TEST(Dqn_Unit, ChecksAndTheEvaluationPlayTheEnvsEvaluateOnNames) {
+  // A CartPole cut at 3 steps: no CartPole episode ends that early on its own
+  // (the pole takes about 8 steps to fall), so lengths of at most 3 show that
+  // the checks and the evaluation played it rather than the training env.
+  Dqn agent(4, 2, short_config(), 1);
+  DqnTrainee trainee(
+      agent, [] { return make_env<Eigen::VectorXf, int>("CartPole-v1"); }, 1);
+  const auto policy = scratch("evaluate_on.pt");
+  trainee.export_policy(policy);
+  const auto untouched = trainee.greedy_check(4, 0);
+  for (int length : untouched.lengths) EXPECT_GT(length, 3);
+  trainee.evaluate_on([]() -> std::unique_ptr<Env<Eigen::VectorXf, int>> {
+    return std::make_unique<TimeLimit<Eigen::VectorXf, int>>(
+        make_env<Eigen::VectorXf, int>("CartPole-v1"), 3);
+  });
+  for (const auto& evaluation :
+       {trainee.greedy_check(4, 0), trainee.evaluate_policy_file(policy, 4, 0)}) {
+    ASSERT_EQ(evaluation.lengths.size(), 4u);
+    for (int length : evaluation.lengths) EXPECT_EQ(length, 3);
+  }
 }
 
 TEST(Dqn_Unit, WeightsComeFromTheAgentsOwnGenerator) {

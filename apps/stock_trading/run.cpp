@@ -1,0 +1,297 @@
+// stock_trading: exercise 6 and final challenge 4, trading with RL.
+//
+// By default, the walk-forward on the S&P 500 since 1871 (walk_forward.hpp):
+// DQN and PPO, five seeds each, trained per fold, selected on validation, and
+// tested with every baseline on decades they never saw. The run folder gets
+// config.yaml, folds/<fold>/<algo>/seed-<k>/ (each training run's own files),
+// metrics.csv, trades.csv, equity.png, position.png, folds.png, policy.pt (the
+// last fold's selected policy: observations [B, 7] -> positions [B]) and
+// summary.json with the verdict.
+//
+// --eval-only --policy FILE backtests a position policy on any price file
+// (--kw data=FILE start=DATE end=DATE); --env WorkshopStockTrading-v0 trains
+// DQN on the workshop's own env (workshop_env.hpp).
+
+#include "apps/stock_trading/run.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "agents/torch_runtime.hpp"
+#include "apps/stock_trading/position_policy.hpp"
+#include "apps/stock_trading/run_config.hpp"
+#include "apps/stock_trading/trading_report.hpp"
+#include "apps/stock_trading/walk_forward.hpp"
+#include "apps/stock_trading/workshop_env.hpp"
+#include "rl/files.hpp"
+#include "rl/stats.hpp"
+
+namespace rl::app::stock_trading {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::vector<std::string> baseline_names() {
+  std::vector<std::string> names;
+  for (const auto& baseline : trading_baselines()) names.push_back(baseline.name);
+  return names;
+}
+
+/// What the series says about its own gaps, in words for summary.json.
+json data_notes(const MarketSeries& series) {
+  json notes = json::array();
+  const auto price_only = series.price_only_periods();
+  if (!price_only.empty()) {
+    notes.push_back(fmt::format(
+        "{} has no dividend for {} periods (from {}): their total return is the price return "
+        "alone, which understates it by about the dividend yield.",
+        series.source, price_only.size(), series.dates[price_only.front()].text()));
+  }
+  notes.push_back(series.layout == MarketSeries::Layout::kShillerMonthly
+                      ? "Sharpe and Sortino ratios are over the Long Interest Rate column / 12, "
+                        "the last known rate carried into months without one."
+                      : "The file has no interest rate: Sharpe and Sortino ratios are over a "
+                        "risk-free return of 0.");
+  return notes;
+}
+
+void print_table(const json& summary, const std::vector<std::string>& names) {
+  std::printf("\n%-16s %9s %8s %8s %9s %9s\n", "strategy", "CAGR %", "Sharpe", "Sortino",
+              "max DD %", "turnover");
+  auto number = [](const json& v, double scale) {
+    return v.is_number() ? v.get<double>() * scale : std::nan("");
+  };
+  for (const auto& name : names) {
+    if (!summary.contains(name)) continue;
+    const json& m = summary.at(name);
+    std::printf("%-16s %9.2f %8.2f %8.2f %9.1f %9.2f\n", name.c_str(), number(m["cagr"], 100),
+                number(m["sharpe"], 1), number(m["sortino"], 1), number(m["max_drawdown"], 100),
+                number(m["turnover"], 1));
+  }
+  std::printf("\n%s\n", summary.at("verdict").get<std::string>().c_str());
+}
+
+/// The walk-forward's strategies per fold: "agent" (the best validation score
+/// of every algorithm and seed), each algorithm's best seed, each seed.
+std::vector<PeriodBacktests> fold_backtests(const WalkForward& walk, json& selection) {
+  std::vector<PeriodBacktests> periods;
+  selection = json::array();
+  for (const auto& result : walk.results()) {
+    PeriodBacktests period{result.fold.label, result.baselines};
+    const TrainedPolicy* best = nullptr;
+    json chosen = {{"fold", result.fold.label}};
+    for (const auto& [algo, runs] : result.runs) {
+      const TrainedPolicy* best_seed = nullptr;
+      for (const auto& run : runs) {
+        period.strategies[fmt::format("{}_seed_{}", algo, run.seed)] = run.test;
+        if (!best_seed || run.validation_log_growth > best_seed->validation_log_growth) {
+          best_seed = &run;
+        }
+      }
+      period.strategies[algo] = best_seed->test;
+      chosen[algo] = {{"seed", best_seed->seed},
+                      {"validation_log_growth", best_seed->validation_log_growth}};
+      if (!best || best_seed->validation_log_growth > best->validation_log_growth) best = best_seed;
+    }
+    period.strategies["agent"] = best->test;
+    chosen["agent"] = {{"algo", best->algo},
+                       {"seed", best->seed},
+                       {"validation_log_growth", best->validation_log_growth},
+                       {"policy", best->positions_file.string()}};
+    selection.push_back(chosen);
+    periods.push_back(std::move(period));
+  }
+  return periods;
+}
+
+/// Each algorithm's seeds over all test periods: their statistics and spread.
+json seed_spread(const WalkForward& walk, const RunConfig& config, const json& market) {
+  json spread = json::object();
+  for (const auto& algo : config.algo_list()) {
+    json seeds = json::array();
+    std::vector<double> sharpes, cagrs;
+    int beats = 0;
+    for (int k = 0; k < config.seeds; ++k) {
+      std::vector<const Backtest*> parts;
+      for (const auto& result : walk.results()) parts.push_back(&result.runs.at(algo)[k].test);
+      const auto joined = join_backtests(parts, walk.series().periods_per_year());
+      json entry = joined.performance.to_json();
+      entry["seed"] = walk.results().front().runs.at(algo)[k].seed;
+      seeds.push_back(entry);
+      sharpes.push_back(joined.performance.sharpe);
+      cagrs.push_back(joined.performance.cagr);
+      beats += market["sharpe"].is_number() &&
+               joined.performance.sharpe > market["sharpe"].get<double>();
+    }
+    const auto range = [](const std::vector<double>& v) {
+      return json{{"mean", mean_std(v).mean},
+                  {"min", *std::min_element(v.begin(), v.end())},
+                  {"max", *std::max_element(v.begin(), v.end())}};
+    };
+    spread[algo] = {{"seeds", seeds},
+                    {"sharpe", range(sharpes)},
+                    {"cagr", range(cagrs)},
+                    {"seeds_above_buy_and_hold_sharpe", beats}};
+  }
+  return spread;
+}
+
+/// The walk-forward's seed: the request's, kept in the run folder, from which
+/// a resumed run reads it back (its training runs' checkpoints each hold
+/// their own, but the folds' seeds and the bootstrap's come from this one).
+std::uint64_t walk_forward_seed(const RunRequest& request, const fs::path& run_dir) {
+  const fs::path file = run_dir / "walk_forward.json";
+  if (request.resume_dir.empty()) {
+    write_json_file(file, {{"seed", request.options.seed}});
+    return request.options.seed;
+  }
+  if (!fs::exists(file)) {
+    throw std::invalid_argument(run_dir.string() +
+                                " has no walk_forward.json: not a stock_trading walk-forward");
+  }
+  return json::parse(read_text_file(file)).at("seed").get<std::uint64_t>();
+}
+
+json walk_forward(const RunConfig& config, RunRequest request, const fs::path& run_dir) {
+  request.options.seed = walk_forward_seed(request, run_dir);
+  WalkForward walk(config, run_dir, request.options.seed, request.quiet);
+  if (!walk.run(request.stop_after)) return {{"stopped", true}};
+
+  json selection;
+  const auto periods = fold_backtests(walk, selection);
+  ReportOptions options;
+  options.title = "S&P 500 walk-forward";
+  options.headline = {"agent"};
+  for (const auto& algo : config.algo_list()) options.headline.push_back(algo);
+  for (const auto& name : baseline_names()) options.headline.push_back(name);
+  options.equity_lines = {"agent", "buy_and_hold", "ma_10", "momentum_12_1"};
+  options.fold_bars = {"agent"};
+  for (const auto& algo : config.algo_list()) options.fold_bars.push_back(algo);
+  for (const char* name : {"buy_and_hold", "ma_10", "momentum_12_1", "random"}) {
+    options.fold_bars.push_back(name);
+  }
+  options.bootstrap_block = config.bootstrap_block;
+  options.bootstrap_resamples = config.bootstrap_resamples;
+  options.seed = request.options.seed;
+  options.plots = request.plots;
+  json summary = write_trading_report(periods, walk.series(), options, run_dir);
+
+  // The last fold's selected policy is the one a user would trade next.
+  const fs::path last_policy = selection.back()["agent"]["policy"].get<std::string>();
+  fs::copy_file(last_policy, run_dir / "policy.pt.tmp", fs::copy_options::overwrite_existing);
+  fs::rename(run_dir / "policy.pt.tmp", run_dir / "policy.pt");
+
+  std::int64_t env_steps = 0;
+  double train_seconds = 0;
+  std::vector<double> seed_growth;
+  for (const auto& result : walk.results()) {
+    for (const auto& [algo, runs] : result.runs) {
+      for (const auto& run : runs) env_steps += run.env_steps, train_seconds += run.train_seconds;
+    }
+  }
+  summary["selection"] = selection;
+  summary["agents"] = seed_spread(walk, config, summary["buy_and_hold"]);
+  for (const auto& [algo, spread] : summary["agents"].items()) {
+    for (const auto& s : spread["seeds"])
+      seed_growth.push_back(std::log1p(s["total_return"].get<double>()));
+  }
+  summary["notes"] = data_notes(walk.series());
+  summary["data"] = walk.series().source;
+  summary["algos"] = config.algo_list();
+  summary["seeds"] = config.seeds;
+  // The contract's keys: the agent's log growth over the test periods, its
+  // spread over every algorithm's seeds, one "episode" per test period.
+  summary["eval_mean_return"] = summary["agent_log_growth"];
+  summary["eval_std_return"] = mean_std(seed_growth).std;
+  summary["eval_episodes"] = periods.size();
+  summary["env_steps"] = env_steps;
+  summary["train_seconds"] = train_seconds;
+  summary["seed"] = request.options.seed;
+  summary["threads"] = config.threads;
+  summary["warnings"] = json::array();
+  return summary;
+}
+
+json evaluate_policy(const RunConfig& config, const RunRequest& request, const fs::path& run_dir) {
+  PositionPolicy policy(request.eval_policy);
+  Kwargs kwargs = config.env_kwargs;
+  kwargs["window"] = "0";
+  const auto env = make_backtest_env(kwargs);
+  PeriodBacktests period;
+  period.strategies["agent"] = run_backtest(
+      *env, [&](const Eigen::VectorXf& obs) { return policy(obs); }, request.options.seed);
+  for (const auto& baseline : trading_baselines()) {
+    period.strategies[baseline.name] = run_backtest(*env, baseline.rule, request.options.seed);
+  }
+  const auto& dates = period.strategies["agent"].dates;
+  period.label = fmt::format("{}..{}", dates.front().text(), dates.back().text());
+  ReportOptions options;
+  options.title = fs::path(env->series().source).filename().string();
+  options.headline = {"agent"};
+  for (const auto& name : baseline_names()) options.headline.push_back(name);
+  options.equity_lines = {"agent", "buy_and_hold", "ma_10", "momentum_12_1"};
+  options.fold_bars = {"agent", "buy_and_hold", "ma_10", "momentum_12_1", "random"};
+  options.bootstrap_block = config.bootstrap_block;
+  options.bootstrap_resamples = config.bootstrap_resamples;
+  options.seed = request.options.seed;
+  options.plots = request.plots;
+  json summary = write_trading_report({period}, env->series(), options, run_dir);
+  summary["policy"] = request.eval_policy;
+  summary["data"] = env->series().source;
+  summary["notes"] = data_notes(env->series());
+  summary["eval_mean_return"] = summary["agent_log_growth"];
+  summary["eval_std_return"] = 0.0;
+  summary["eval_episodes"] = 1;
+  summary["env_steps"] = 0;
+  summary["train_seconds"] = 0.0;
+  summary["seed"] = request.options.seed;
+  summary["warnings"] = json::array();
+  return summary;
+}
+
+}  // namespace
+
+nlohmann::json run(const RunRequest& request) {
+  RunConfig config;
+  Config binder("stock_trading");
+  config.bind(binder);
+  load_run_config(binder, request, "walk_forward", shipped_configs(), config.env,
+                  config.env_kwargs);
+  config.validate();
+  if (!request.eval_policy.empty() && config.workshop_env()) {
+    throw std::invalid_argument(
+        "--eval-only backtests StockTrading-v0 policies, not the workshop env's");
+  }
+  if (request.eval_policy.empty() && !config.workshop_env()) config.validate_walk_forward();
+  if (request.dry_run) return dry_run_summary(binder);
+  set_torch_threads(config.threads);
+  const auto run_dir = open_run_dir(request, "stock_trading", binder);
+
+  json summary;
+  if (config.workshop_env()) {
+    summary = workshop_env_run(config, request, run_dir);
+  } else if (!request.eval_policy.empty()) {
+    summary = evaluate_policy(config, request, run_dir);
+  } else {
+    summary = walk_forward(config, request, run_dir);
+  }
+  if (summary.value("stopped", false)) return summary;
+  summary["env"] = config.env;
+  summary["env_kwargs"] = config.env_kwargs;
+  if (request.callbacks.on_finish) request.callbacks.on_finish(summary, nullptr);
+  write_json_file(run_dir / "summary.json", summary);
+  if (!request.quiet && !config.workshop_env()) {
+    std::vector<std::string> names = {"agent"};
+    if (request.eval_policy.empty()) {
+      for (const auto& algo : config.algo_list()) names.push_back(algo);
+    }
+    for (const auto& name : baseline_names()) names.push_back(name);
+    print_table(summary, names);
+    std::printf("stock_trading: wrote %s\n", run_dir.c_str());
+  }
+  return summary;
+}
+
+}  // namespace rl::app::stock_trading

@@ -1,0 +1,36 @@
+#pragma once
+// Running an app's executable as a user would, for the app tests.
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace rl::testing {
+
+struct CommandResult {
+  int status;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs `command` in the shell; its exit status (-1 if it did not exit) and output.
+inline CommandResult run_command(const std::string& command) {
+  CommandResult result{0, ""};
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+inline nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace rl::testing
