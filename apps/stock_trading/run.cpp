@@ -16,6 +16,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cmath>
 
 #include "agents/torch_runtime.hpp"
@@ -60,17 +61,19 @@ json data_notes(const MarketSeries& series) {
 void print_table(const json& summary, const std::vector<std::string>& names) {
   std::printf("\n%-16s %9s %8s %8s %9s %9s\n", "strategy", "CAGR %", "Sharpe", "Sortino",
               "max DD %", "turnover");
-  auto number = [](const json& v, double scale) {
-    return v.is_number() ? v.get<double>() * scale : std::nan("");
+  // A statistic without a meaning (cash's Sharpe ratio) is null: "-".
+  auto cell = [](const json& v, double scale, int width, int digits) {
+    return v.is_number() ? fmt::format("{:{}.{}f}", v.get<double>() * scale, width, digits)
+                         : fmt::format("{:>{}}", "-", width);
   };
   for (const auto& name : names) {
     if (!summary.contains(name)) continue;
     const json& m = summary.at(name);
-    std::printf("%-16s %9.2f %8.2f %8.2f %9.1f %9.2f\n", name.c_str(), number(m["cagr"], 100),
-                number(m["sharpe"], 1), number(m["sortino"], 1), number(m["max_drawdown"], 100),
-                number(m["turnover"], 1));
+    std::printf("%-16s %s %s %s %s %s\n", name.c_str(), cell(m["cagr"], 100, 9, 2).c_str(),
+                cell(m["sharpe"], 1, 8, 2).c_str(), cell(m["sortino"], 1, 8, 2).c_str(),
+                cell(m["max_drawdown"], 100, 9, 1).c_str(), cell(m["turnover"], 1, 9, 2).c_str());
   }
-  std::printf("\n%s\n", summary.at("verdict").get<std::string>().c_str());
+  std::printf("\n%s\n", summary.value("finding", summary.at("verdict")).get<std::string>().c_str());
 }
 
 /// The walk-forward's strategies per fold: "agent" (the best validation score
@@ -138,6 +141,29 @@ json seed_spread(const WalkForward& walk, const RunConfig& config, const json& m
   return spread;
 }
 
+/// Plain-words warnings on what the agent's test positions show.
+json trading_warnings(const json& summary) {
+  json warnings = json::array();
+  const json& agent = summary.at("agent");
+  const double in_market = agent.value("time_in_market", 0.0);
+  const double years =
+      summary.at("test_periods").get<double>() / summary.at("periods_per_year").get<double>();
+  const double turnover = agent.value("turnover", 0.0);
+  if (turnover * years <= 1.0 + 1e-9 && (in_market >= 1.0 - 1e-9 || in_market <= 1e-9)) {
+    warnings.push_back(
+        {{"code", "constant_position"},
+         {"message",
+          in_market > 0.5
+              ? "the agent held the index all through the test periods: it learned the "
+                "market's drift, no timing, and is buy-and-hold under another name. A "
+                "risk_penalty in env_kwargs makes being out of a falling market pay."
+              : "the agent stayed in cash all through the test periods: it learned that "
+                "trading costs more than it earns. Check cost and the reward scale; PPO's "
+                "ent_coef keeps it exploring longer."}});
+  }
+  return warnings;
+}
+
 /// The walk-forward's seed: the request's, kept in the run folder, from which
 /// a resumed run reads it back (its training runs' checkpoints each hold
 /// their own, but the folds' seeds and the bootstrap's come from this one).
@@ -152,6 +178,31 @@ std::uint64_t walk_forward_seed(const RunRequest& request, const fs::path& run_d
                                 " has no walk_forward.json: not a stock_trading walk-forward");
   }
   return json::parse(read_text_file(file)).at("seed").get<std::uint64_t>();
+}
+
+/// The verdict, then each algorithm on its own and its seeds, in words.
+std::string walk_forward_finding(const json& summary, const RunConfig& config) {
+  std::string finding = summary.at("verdict").get<std::string>();
+  const json& by_strategy = summary.at("sharpe_vs_buy_and_hold_by_strategy");
+  for (const auto& algo : config.algo_list()) {
+    const json& spread = summary.at("agents").at(algo);
+    std::string upper = algo;
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    finding += fmt::format(" {} alone (each fold's best validation seed): Sharpe {:.2f}", upper,
+                           summary.at(algo).at("sharpe").get<double>());
+    if (by_strategy.contains(algo)) {
+      const json& d = by_strategy.at(algo);
+      finding += fmt::format(", {:+.2f} [{:+.2f}, {:+.2f}] against buy-and-hold",
+                             d.at("estimate").get<double>(), d.at("low").get<double>(),
+                             d.at("high").get<double>());
+    }
+    finding += fmt::format(
+        "; {} of its {} seeds have a higher test Sharpe than buy-and-hold "
+        "(seed Sharpes {:.2f} to {:.2f}).",
+        spread.at("seeds_above_buy_and_hold_sharpe").get<int>(), config.seeds,
+        spread.at("sharpe").at("min").get<double>(), spread.at("sharpe").at("max").get<double>());
+  }
+  return finding;
 }
 
 json walk_forward(const RunConfig& config, RunRequest request, const fs::path& run_dir) {
@@ -199,6 +250,8 @@ json walk_forward(const RunConfig& config, RunRequest request, const fs::path& r
   }
   summary["notes"] = data_notes(walk.series());
   summary["data"] = walk.series().source;
+  summary["sharpe_difference_vs_buy_and_hold"] = summary["sharpe_vs_buy_and_hold"]["estimate"];
+  summary["finding"] = walk_forward_finding(summary, config);
   summary["algos"] = config.algo_list();
   summary["seeds"] = config.seeds;
   // The contract's keys: the agent's log growth over the test periods, its
@@ -210,7 +263,13 @@ json walk_forward(const RunConfig& config, RunRequest request, const fs::path& r
   summary["train_seconds"] = train_seconds;
   summary["seed"] = request.options.seed;
   summary["threads"] = config.threads;
-  summary["warnings"] = json::array();
+  summary["warnings"] = trading_warnings(summary);
+  if (!request.quiet) {
+    for (const auto& warning : summary["warnings"]) {
+      std::fprintf(stderr, "stock_trading: warning: %s\n",
+                   warning["message"].get<std::string>().c_str());
+    }
+  }
   return summary;
 }
 

@@ -11,6 +11,7 @@
 
 namespace rl::app::stock_trading {
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 namespace {
 
@@ -218,6 +219,7 @@ nlohmann::json write_trading_report(const std::vector<PeriodBacktests>& periods,
       {"test_start", agent.dates.front().text()},
       {"test_end", agent.dates.back().text()},
       {"test_periods", agent.positions.size()},
+      {"periods_per_year", per_year},
       {"folds", folds},
       {"sharpe_vs_buy_and_hold",
        {{"estimate", difference.estimate},
@@ -229,9 +231,19 @@ nlohmann::json write_trading_report(const std::vector<PeriodBacktests>& periods,
       {"verdict", verdict(agent.performance, market.performance, difference)},
       {"agent_log_growth", std::log(agent.equity.back() / agent.equity.front())},
   };
+  json by_strategy = json::object();
   for (const auto& name : options.headline) {
-    if (joined.count(name)) summary[name] = joined.at(name).performance.to_json();
+    if (!joined.count(name)) continue;
+    const Backtest& strategy = joined.at(name);
+    summary[name] = strategy.performance.to_json();
+    if (name == "buy_and_hold" || !std::isfinite(strategy.performance.sharpe)) continue;
+    Rng strategy_rng(derive_seed(options.seed, "sharpe bootstrap " + name));
+    const auto d = sharpe_difference(period_returns(strategy.equity), period_returns(market.equity),
+                                     agent.risk_free, per_year, options.bootstrap_block,
+                                     options.bootstrap_resamples, strategy_rng);
+    by_strategy[name] = {{"estimate", d.estimate}, {"low", d.low}, {"high", d.high}};
   }
+  summary["sharpe_vs_buy_and_hold_by_strategy"] = by_strategy;
   if (options.plots) write_plots(options.title, joined, periods, options, dir);
   return summary;
 }

@@ -198,7 +198,8 @@ json workshop_env_run(const RunConfig& config, const RunRequest& request, const 
   summary["finding"] = fmt::format(
       "On the workshop's path 42 the trained agent ends with ${:.0f} from ${:.0f} (buy-and-hold "
       "${:.0f}; the random agent ${:.0f} on average over {} episodes). On {} fresh paths it ends "
-      "${:+.0f} against buy-and-hold on average (95 % interval [{:+.0f}, {:+.0f}], ahead on {:.0f} "
+      "{:+.0f} dollars against buy-and-hold on average (95 % interval [{:+.0f}, {:+.0f}], ahead on "
+      "{:.0f} "
       "% of them): {}",
       a42["final_value"].get<double>(), initial, bh42["final_value"].get<double>(),
       path["random"]["final_value"]["mean"].get<double>(), config.fresh_paths, config.fresh_paths,

@@ -42,6 +42,7 @@ std::vector<Entry> exercises() {
   const std::string ex3 = "3. Policy gradients on LunarLander";
   const std::string ex4 = "4. Windy Mountain Car";
   const std::string ex5 = "5. Hyperparameter study";
+  const std::string ex6 = "6. Stock trading";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
   const std::vector<std::string> dqn_plots{"returns.png", "loss.png"};
   return {
@@ -200,6 +201,30 @@ std::vector<Entry> exercises() {
        false,
        {"single_seed.png", "seeds.png"},
        /*report_only=*/true},
+      {ex6,
+       "stock_trading_workshop_env",
+       "the workshop's env: DQN on its path 42, then on 100 fresh paths; final portfolio value "
+       "on path 42 (from $10,000)",
+       "stock_trading",
+       {"--env", "WorkshopStockTrading-v0", "--config", "workshop_env"},
+       "path_42_final_value",
+       0.0,
+       "",
+       false,
+       {"returns.png"},
+       /*report_only=*/true},
+      {ex6,
+       "stock_trading_walk_forward",
+       "S&P 500 monthly since 1871, walk-forward over the test decades 1950-2026, DQN and PPO, "
+       "5 seeds each: the agent's Sharpe ratio minus buy-and-hold's, after costs",
+       "stock_trading",
+       {},
+       "sharpe_difference_vs_buy_and_hold",
+       0.0,
+       "",
+       false,
+       {"equity.png", "folds.png", "position.png"},
+       /*report_only=*/true},
   };
 }
 
@@ -276,8 +301,9 @@ int run(int argc, char** argv) {
     details +=
         fmt::format("\n### {}\n\nCommand: `{}`\n\n", entry.description,
                     fmt::format("{} {} --seed {}", entry.app, fmt::join(entry.args, " "), seed));
-    if (summary.contains("finding")) {
-      details += fmt::format("{}\n\n", summary.at("finding").get<std::string>());
+    for (const char* key : {"finding", "hold_bonus"}) {
+      if (summary.contains(key))
+        details += fmt::format("{}\n\n", summary.at(key).get<std::string>());
     }
     for (const auto& row : summary.value("sweep", json::array())) {
       details += fmt::format("- wind {}: {}\n", row.at("wind_strength").get<double>(),
