@@ -96,7 +96,7 @@ if(RL_BUILD_APPS)
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
     CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>"
     WINDY_MOUNTAIN_CAR_BIN="$<TARGET_FILE:windy_mountain_car>"
-    STOCK_TRADING_BIN="$<TARGET_FILE:stock_trading>")
+    STOCK_TRADING_BIN="$<TARGET_FILE:stock_trading>" RL_SYSTEM_PYTHON="${RL_SYSTEM_PYTHON}")
   add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car
                    stock_trading)
   rl_add_test(rl_app_runs_tests

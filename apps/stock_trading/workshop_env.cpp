@@ -211,6 +211,13 @@ json workshop_env_run(const RunConfig& config, const RunRequest& request, const 
   summary["path_42_final_value"] = a42["final_value"];
   summary["fresh_mean_final_value"] = fresh_json["agent"]["final_value"]["mean"];
   if (!request.quiet) {
+    // The workshop's own two lines, for its random agent (here the mean of
+    // fresh_paths episodes), then the trained agent's.
+    std::printf("\nRandom trading result: $%.2f (initial: $%.2f), mean of %d episodes\n",
+                path["random"]["final_value"]["mean"].get<double>(), initial, config.fresh_paths);
+    std::printf("Total reward: %.2f\n", path["random"]["total_reward"]["mean"].get<double>());
+    std::printf("DQN trading result: $%.2f (initial: $%.2f)\nTotal reward: %.2f\n",
+                a42["final_value"].get<double>(), initial, a42["total_reward"].get<double>());
     std::printf("\n%s\n\n%s\n", summary["finding"].get<std::string>().c_str(),
                 summary["hold_bonus"].get<std::string>().c_str());
   }

@@ -117,6 +117,26 @@ TEST(StockTrading_App, WalkForwardReportsSelectsOnValidationAndItsPolicyBacktest
   EXPECT_EQ(alone["buy_and_hold"]["cagr"], summary["folds"][1]["buy_and_hold"]["cagr"]);
 }
 
+TEST(StockTrading_App, PpoOnBoxPositionsSavesAPolicyPythonRuns) {
+  const auto dir = scratch("box");
+  const auto trained = run_command(
+      kStockTrading +
+      " --set algos=ppo --set ppo_positions=box --set seeds=1 --set test_years=2000"
+      " --set ppo.total_steps=4000 --set check.every=1000 --set bootstrap_resamples=200 --out " +
+      dir.string());
+  ASSERT_EQ(trained.status, 0) << trained.output;
+  const json summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["selection"][0]["agent"]["algo"], "ppo");
+  // Python's torch runs policy.pt: positions in [0, 1], one per observation.
+  const auto python =
+      run_command(std::string(RL_SYSTEM_PYTHON) + " -c \"import torch; m = torch.jit.load('" +
+                  (dir / "policy.pt").string() +
+                  "'); p = m(torch.randn(5, 7)); "
+                  "print(p.shape[0], float(p.min()) >= 0, float(p.max()) <= 1)\"");
+  ASSERT_EQ(python.status, 0) << python.output;
+  EXPECT_EQ(python.output, "5 True True\n");
+}
+
 TEST(StockTrading_App, ResumeAfterAStopEndsWithTheSameNumbers) {
   const std::string settings =
       " --set algos=dqn --set seeds=1 --set test_years=2000 --set dqn.total_steps=3000"
