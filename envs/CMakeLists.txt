@@ -19,6 +19,9 @@ add_library(rl_envs
   finance/stock_trading.cpp
   finance/performance.cpp
   finance/backtest.cpp
+  multi_agent/coop_goal.cpp
+  multi_agent/level_based_foraging.cpp
+  multi_agent/multi_agent_registration.cpp
 )
 add_library(rl::envs ALIAS rl_envs)
 set_target_properties(rl_envs PROPERTIES EXPORT_NAME envs)

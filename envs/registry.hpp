@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rl/env.hpp"
+#include "rl/multi_agent_env.hpp"
 #include "rl/parse.hpp"
 #include "rl/vector_env.hpp"
 
@@ -37,6 +38,20 @@ struct EnvSpec {
   std::function<std::unique_ptr<AnyEnv>(std::unique_ptr<AnyEnv>, int)> limit;
 };
 
+/// What the registry knows about one multi-agent ID.
+struct MultiAgentEnvSpec {
+  /// The ID, or for a family the pattern its IDs follow (Level-Based Foraging's).
+  std::string id;
+  std::string summary;
+  /// A family's: the keywords an ID of it fixes, or nullopt if the ID is not
+  /// one of the family's (empty function: `id` exactly, with `preset`).
+  std::function<std::optional<Kwargs>(const std::string& id)> match;
+  std::vector<KeywordSpec> keywords;
+  Kwargs preset;
+  std::optional<int> max_episode_steps;
+  std::function<std::unique_ptr<MultiAgentEnv>(const KwargReader&)> build;
+};
+
 /// All registered IDs, sorted.
 std::vector<std::string> registered_ids();
 
@@ -46,6 +61,19 @@ const EnvSpec& spec(const std::string& id);
 /// Builds `id` with `kwargs`. Unknown IDs, unknown keywords and malformed values are
 /// std::invalid_argument errors that say what is valid.
 std::unique_ptr<AnyEnv> make(const std::string& id, const Kwargs& kwargs = {});
+
+/// The registered multi-agent IDs, sorted.
+std::vector<std::string> registered_multi_agent_ids();
+/// Whether `id` names a multi-agent env.
+bool is_multi_agent(const std::string& id);
+/// The spec of a multi-agent `id` (an ID, or one of a family's); throws
+/// std::invalid_argument listing them if unknown.
+const MultiAgentEnvSpec& multi_agent_spec(const std::string& id);
+/// The keywords `id` fixes (its spec's preset, or what its family's pattern says).
+Kwargs multi_agent_preset(const std::string& id);
+/// Builds a multi-agent `id` with `kwargs` and its episode limit (the keyword
+/// `max_episode_steps` overrides the registered one); errors as make()'s.
+std::unique_ptr<MultiAgentEnv> make_multi_agent(const std::string& id, const Kwargs& kwargs = {});
 
 /// As make(), typed: throws std::invalid_argument if the env's observation or
 /// action type is not `Obs` / `Act`.

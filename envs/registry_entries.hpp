@@ -25,5 +25,6 @@ void register_mountain_car(std::vector<EnvSpec>& specs);
 void register_finance(std::vector<EnvSpec>& specs);
 void register_pendulum(std::vector<EnvSpec>& specs);
 void register_acrobot(std::vector<EnvSpec>& specs);
+void register_multi_agent(std::vector<MultiAgentEnvSpec>& specs);
 
 }  // namespace rl

@@ -5,7 +5,9 @@ add_library(rl_core
   n_step.cpp
   diagnostics.cpp
   env.cpp
+  multi_agent_env.cpp
   env_checker.cpp
+  multi_agent_env_checker.cpp
   files.cpp
   gae.cpp
   greedy_checks.cpp

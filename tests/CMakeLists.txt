@@ -72,9 +72,11 @@ rl_add_test(rl_envs_tests
           envs/classic_control/pendulum_test.cpp envs/classic_control/acrobot_test.cpp
           envs/finance/workshop_stock_trading_test.cpp envs/finance/market_data_test.cpp
           envs/finance/stock_trading_test.cpp envs/finance/performance_test.cpp
-          envs/finance/backtest_test.cpp
+          envs/finance/backtest_test.cpp envs/multi_agent/level_based_foraging_test.cpp
+          envs/multi_agent/coop_goal_test.cpp
   LIBS rl::envs)
-target_compile_definitions(rl_envs_tests PRIVATE RL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(rl_envs_tests PRIVATE RL_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                           RL_ENVS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/envs")
 rl_add_test(rl_agents_tests
   SOURCES agents/tabular/planning_test.cpp agents/tabular/tabular_agents_test.cpp agents/tabular/q_table_file_test.cpp
           agents/tabular/tabular_trainee_test.cpp

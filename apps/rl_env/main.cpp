@@ -10,7 +10,9 @@
 //
 // Output is JSON (one object, or one per line for replay), except for list and
 // check, which print lines for people. Exit status 0 on success, 1 with a one-line
-// reason on stderr otherwise.
+// reason on stderr otherwise. Multi-agent IDs (CoopGoal-v0, Level-Based
+// Foraging) take joint actions written a:b per step, one action per agent, and
+// print `obs` and `rewards` as a list per agent.
 
 #include <fmt/format.h>
 
@@ -23,6 +25,7 @@
 #include "apps/common/app.hpp"
 #include "envs/registry.hpp"
 #include "rl/env_checker.hpp"
+#include "rl/multi_agent_env_checker.hpp"
 #include "rl/random.hpp"
 
 namespace {
@@ -40,6 +43,120 @@ json float_list(const Eigen::VectorXf& values) {
 
 int run_list() {
   for (const auto& id : rl::registered_ids()) std::cout << id << '\n';
+  for (const auto& id : rl::registered_multi_agent_ids()) std::cout << id << "  (multi-agent)\n";
+  return 0;
+}
+
+// --- multi-agent envs -----------------------------------------------------------
+
+json observation_lists(const rl::MultiAgentEnv& env) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < env.observations().rows(); ++i) {
+    out.push_back(float_list(env.observations().row(i).transpose()));
+  }
+  return out;
+}
+
+int run_multi_agent_info(const std::string& id, const rl::Kwargs& kwargs) {
+  const auto& spec = rl::multi_agent_spec(id);
+  auto env = rl::make_multi_agent(id, kwargs);
+  json keywords = json::array();
+  for (const auto& k : spec.keywords) {
+    keywords.push_back({{"name", k.name}, {"default", k.default_value}, {"help", k.help}});
+  }
+  json info{
+      {"id", id},
+      {"summary", spec.summary},
+      {"agents", env->num_agents()},
+      {"observation_space", rl::to_json(rl::Space(env->observation_space()))},
+      {"action_space", rl::to_json(rl::Space(env->action_space()))},
+      {"state_space", rl::to_json(rl::Space(env->state_space()))},
+      {"max_episode_steps", env->episode_limit() ? json(*env->episode_limit()) : json(nullptr)},
+      {"preset", rl::multi_agent_preset(id)},
+      {"kwargs", kwargs},
+      {"keywords", keywords}};
+  std::cout << info.dump(2) << '\n';
+  return 0;
+}
+
+int run_multi_agent_check(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed) {
+  const auto results =
+      rl::check_multi_agent_env([&] { return rl::make_multi_agent(id, kwargs); }, seed);
+  for (const auto& r : results) {
+    std::cout << fmt::format("{:<5} {:<38} {}\n", rl::to_string(r.status), r.name, r.detail);
+  }
+  const bool passed = rl::all_passed(results);
+  std::cout << (passed ? id + ": all checks passed\n" : id + ": some checks failed\n");
+  return passed ? 0 : 1;
+}
+
+int run_multi_agent_bench(const std::string& id, const rl::Kwargs& kwargs, long steps,
+                          std::uint64_t seed) {
+  if (steps <= 0) throw std::invalid_argument("--steps must be positive");
+  auto env = rl::make_multi_agent(id, kwargs);
+  rl::Rng rng(seed);
+  std::vector<int> actions(static_cast<std::size_t>(env->num_agents()));
+  const auto start = std::chrono::steady_clock::now();
+  long episodes = 0;
+  env->reset(rng());
+  for (long i = 0; i < steps; ++i) {
+    for (auto& a : actions) a = env->action_space().sample(rng);
+    if (env->step(actions).done()) env->reset(), ++episodes;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json result{
+      {"id", id},           {"kwargs", kwargs},
+      {"steps", steps},     {"episodes", episodes},
+      {"seconds", seconds}, {"steps_per_s", steps / seconds},
+      {"threads", 1},       {"note", "random joint actions (sampling included), one thread"}};
+  std::cout << result.dump(2) << '\n';
+  return 0;
+}
+
+int run_multi_agent_reset(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed,
+                          int times) {
+  if (times < 1) throw std::invalid_argument("--times must be at least 1");
+  auto env = rl::make_multi_agent(id, kwargs);
+  for (int i = 0; i < times; ++i) {
+    env->reset(i == 0 ? std::optional<std::uint64_t>(seed) : std::nullopt);
+    std::cout << json{{"obs", observation_lists(*env)}}.dump() << '\n';
+  }
+  return 0;
+}
+
+int run_multi_agent_replay(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed,
+                           const std::string& state_text, const std::string& actions_text) {
+  auto env = rl::make_multi_agent(id, kwargs);
+  env->reset(seed);
+  if (!state_text.empty()) {
+    std::vector<double> state;
+    for (const auto& part : rl::split_list(state_text)) {
+      auto value = rl::parse_double(part);
+      if (!value) throw std::invalid_argument("--state: '" + part + "' is not a number");
+      state.push_back(*value);
+    }
+    env->set_state(state);
+  }
+  for (const auto& text : rl::split_list(actions_text)) {
+    std::vector<int> joint;
+    for (const auto& part : rl::split_list(text, ':')) {
+      auto value = rl::parse_double(part);
+      if (!value || *value != static_cast<int>(*value)) {
+        throw std::invalid_argument("--actions: '" + text + "' is not a joint action a:b:...");
+      }
+      joint.push_back(static_cast<int>(*value));
+    }
+    const auto status = env->step(joint);
+    json rewards = json::array();
+    for (Eigen::Index i = 0; i < env->rewards().size(); ++i) rewards.push_back(env->rewards()[i]);
+    json line{{"obs", observation_lists(*env)},
+              {"rewards", rewards},
+              {"terminated", status.terminated},
+              {"truncated", status.truncated}};
+    std::cout << line.dump() << '\n';
+    if (status.done()) break;
+  }
   return 0;
 }
 
@@ -240,6 +357,14 @@ int main(int argc, char** argv) {
   try {
     const rl::Kwargs kwargs = rl::app::parse_kwargs(kw);
     if (*list) return run_list();
+    if (rl::is_multi_agent(id)) {
+      if (*info) return run_multi_agent_info(id, kwargs);
+      if (*check) return run_multi_agent_check(id, kwargs, seed);
+      if (*bench) return run_multi_agent_bench(id, kwargs, steps, seed);
+      if (*reset) return run_multi_agent_reset(id, kwargs, seed, times);
+      if (*replay) return run_multi_agent_replay(id, kwargs, seed, state, actions);
+      throw std::invalid_argument(id + " is a multi-agent env: it has no transition model");
+    }
     if (*info) return run_info(id, kwargs);
     if (*check) return run_check(id, kwargs, seed);
     if (*bench) return run_bench(id, kwargs, steps, seed);

@@ -112,6 +112,36 @@ TEST(RlEnv_App, ResetPrintsGymnasiumsFirstObservationsAndTheStreamGoingOn) {
   EXPECT_NE(run(kRlEnv + " reset MountainCar-v0 --seed 0 --times 0").status, 0);
 }
 
+TEST(RlEnv_App, MultiAgentEnvsTakeJointActionsAndPrintAListPerAgent) {
+  // lbforaging's own first observations for seed 0 (tests/envs/multi_agent).
+  const auto reset = run(kRlEnv + " reset Foraging-8x8-2p-2f-coop-v3 --seed 0");
+  ASSERT_EQ(reset.status, 0) << reset.output;
+  EXPECT_EQ(json::parse(reset.output)["obs"],
+            json::parse("[[2,5,2,4,6,2,5,4,1,2,0,1],[2,5,2,4,6,2,2,0,1,5,4,1]]"));
+  const auto replay = run(kRlEnv + " replay CoopGoal-v0 --seed 7 --actions 3:2,1:1");
+  ASSERT_EQ(replay.status, 0) << replay.output;
+  std::istringstream lines(replay.output);
+  std::string line;
+  int count = 0;
+  while (std::getline(lines, line)) {
+    const auto step = json::parse(line);
+    EXPECT_EQ(step["obs"].size(), 2u);
+    EXPECT_EQ(step["rewards"].size(), 2u);
+    EXPECT_FALSE(step["terminated"].get<bool>());
+    ++count;
+  }
+  EXPECT_EQ(count, 2);
+  const auto info = run(kRlEnv + " info Foraging-2s-8x8-2p-2f-coop-v3");
+  ASSERT_EQ(info.status, 0) << info.output;
+  EXPECT_EQ(json::parse(info.output)["agents"], 2);
+  EXPECT_EQ(json::parse(info.output)["preset"]["sight"], "2");
+  EXPECT_NE(run(kRlEnv + " list").output.find("CoopGoal-v0"), std::string::npos);
+  const auto bad = run(kRlEnv + " replay CoopGoal-v0 --actions 3");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.output.find("1 actions for 2 agents"), std::string::npos) << bad.output;
+  EXPECT_EQ(run(kRlEnv + " check Foraging-10x10-3p-3f-v3").status, 0);
+}
+
 TEST(RlEnv_App, CheckAndBench) {
   const auto check = run(kRlEnv + " check FrozenLake8x8-v1");
   EXPECT_EQ(check.status, 0) << check.output;

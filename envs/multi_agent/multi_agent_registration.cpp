@@ -1,0 +1,124 @@
+// Registry entries for the multi-agent family: the workshop's CoopGoal-v0, and
+// Level-Based Foraging under lbforaging 2.0's IDs,
+// Foraging[-{N}s]-{S}x{S}-{P}p-{F}f[-coop]-v3 (sight N, an S x S field, P
+// players, F foods, cooperative food levels), each with the keywords its
+// registration passes (levels 1-2, food levels 1 to the cap, 50 steps).
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+#include <regex>
+
+#include "envs/multi_agent/coop_goal.hpp"
+#include "envs/multi_agent/level_based_foraging.hpp"
+#include "envs/registry_entries.hpp"
+
+namespace rl {
+namespace {
+
+std::unique_ptr<MultiAgentEnv> build_coop_goal(const KwargReader& kw) {
+  CoopGoalParams params;
+  params.size = kw.integer("size", params.size);
+  params.map = kw.text("map", params.map);
+  params.agents = kw.integer("agents", params.agents);
+  params.stay = kw.boolean("stay", params.stay);
+  const std::string reward = kw.text("reward", "team");
+  if (reward != "team" && reward != "individual")
+    kw.fail("reward", "is not one of team, individual");
+  params.team_reward = reward == "team";
+  params.goal_reward = kw.number("goal_reward", params.goal_reward);
+  params.step_penalty = kw.number("step_penalty", params.step_penalty);
+  params.partial = kw.boolean("partial", params.partial);
+  return std::make_unique<CoopGoal>(params);  // validates, naming the env
+}
+
+/// The keywords an lbforaging ID fixes, or nullopt if `id` is not one.
+std::optional<Kwargs> foraging_preset(const std::string& id) {
+  static const std::regex pattern(
+      R"(Foraging(-([0-9]+)s)?-([0-9]+)x([0-9]+)-([0-9]+)p-([0-9]+)f(-coop)?-v3)");
+  std::smatch m;
+  if (!std::regex_match(id, m, pattern)) return std::nullopt;
+  Kwargs preset{{"players", m[5]},
+                {"field_size", fmt::format("{}x{}", m[3].str(), m[4].str())},
+                {"max_num_food", m[6]},
+                {"sight", m[1].matched ? m[2].str() : m[3].str()},
+                {"force_coop", m[7].matched ? "true" : "false"},
+                {"max_episode_steps", "50"}};
+  return preset;
+}
+
+std::unique_ptr<MultiAgentEnv> build_foraging(const KwargReader& kw) {
+  ForagingParams params;
+  params.players = kw.integer("players", params.players);
+  params.min_player_level = kw.integer("min_player_level", params.min_player_level);
+  params.max_player_level = kw.integer("max_player_level", params.max_player_level);
+  const std::string field = kw.text("field_size", "8x8");
+  int rows = 0, cols = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(field.c_str(), "%d%c%d%c", &rows, &x, &cols, &extra) == 3 && x == 'x') {
+    params.rows = rows, params.cols = cols;
+  } else if (std::sscanf(field.c_str(), "%d%c", &rows, &extra) == 1) {
+    params.rows = params.cols = rows;
+  } else {
+    kw.fail("field_size", "is not ROWSxCOLS or one side");
+  }
+  params.min_food_level = kw.integer("min_food_level", params.min_food_level);
+  if (kw.has("max_food_level") && !kw.text("max_food_level", "").empty()) {
+    params.max_food_level = kw.integer("max_food_level", 0);
+  }
+  params.max_num_food = kw.integer("max_num_food", params.max_num_food);
+  params.sight = kw.integer("sight", std::max(params.rows, params.cols));
+  params.max_episode_steps = kw.integer("max_episode_steps", params.max_episode_steps);
+  params.force_coop = kw.boolean("force_coop", params.force_coop);
+  params.normalize_reward = kw.boolean("normalize_reward", params.normalize_reward);
+  params.observe_agent_levels = kw.boolean("observe_agent_levels", params.observe_agent_levels);
+  params.penalty = kw.number("penalty", params.penalty);
+  params.truncate_at_limit = kw.boolean("truncate_at_limit", params.truncate_at_limit);
+  return std::make_unique<LevelBasedForaging>(params);  // validates
+}
+
+}  // namespace
+
+void register_multi_agent(std::vector<MultiAgentEnvSpec>& specs) {
+  specs.push_back(
+      {"CoopGoal-v0",
+       "The workshop's cooperative task: agents on a grid must stand on the goal together",
+       {},
+       {{"size", "5", "grid side (without a map)"},
+        {"map", "", "rows joined by '/', '.' free and '#' wall; empty: size x size free"},
+        {"agents", "2", "agents on the grid"},
+        {"stay", "false", "true: a fifth action, stay"},
+        {"reward", "team",
+         "team: all paid when all stand on the goal; individual: each paid "
+         "once, for its own arrival"},
+        {"goal_reward", "1", "the reward for the goal"},
+        {"step_penalty", "0", "subtracted from every agent's reward each step"},
+        {"partial", "false", "true: only agent_0 sees the goal"}},
+       {},
+       50,
+       build_coop_goal});
+  specs.push_back(
+      {"Foraging[-{N}s]-{S}x{S}-{P}p-{F}f[-coop]-v3",
+       "Level-Based Foraging (lbforaging 2.0): players with levels load food together",
+       foraging_preset,
+       {{"players", "", "players (set by the ID)"},
+        {"min_player_level", "1", "lowest player level"},
+        {"max_player_level", "2", "highest player level"},
+        {"field_size", "", "ROWSxCOLS (set by the ID)"},
+        {"min_food_level", "1", "lowest food level"},
+        {"max_food_level", "", "highest food level; empty: the three lowest player levels' sum"},
+        {"max_num_food", "", "food items (set by the ID)"},
+        {"sight", "", "how far a player sees (the field's side, or N with -Ns)"},
+        {"force_coop", "", "true (-coop): every food needs the cap, so players must team up"},
+        {"normalize_reward", "true", "a cleared field pays 1 in all"},
+        {"observe_agent_levels", "true", "players' levels in the observation"},
+        {"penalty", "0", "subtracted from each player of a failed load"},
+        {"truncate_at_limit", "false",
+         "true: the step limit truncates (lbforaging reports it as terminated)"}},
+       {},
+       std::nullopt,
+       build_foraging});
+}
+
+}  // namespace rl
