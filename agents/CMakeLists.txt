@@ -24,6 +24,8 @@ add_library(rl_agents
   torch_generator.cpp
   training/episodic_trainee.cpp
   training/tabular_trainee.cpp
+  training/iql_trainee.cpp
+  multi_agent/independent_q_learning.cpp
   training/tile_sarsa_trainee.cpp
   training/trainees.cpp
   torch_runtime.cpp

@@ -5,6 +5,7 @@ add_subdirectory(cartpole_dqn)
 add_subdirectory(lunar_lander)
 add_subdirectory(windy_mountain_car)
 add_subdirectory(stock_trading)
+add_subdirectory(multi_agent)
 add_subdirectory(workshop)
 
 # Every training app's run by name, for programs that run trials in-process.

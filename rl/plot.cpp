@@ -25,8 +25,8 @@ std::string plain(const std::string& text) {
 }
 
 // A title too wide for the picture (about 60 characters at the titles' size)
-// goes on two lines, broken at the ", " nearest its middle, or else at the
-// space nearest it.
+// goes on two lines, broken at the ", " nearest its middle if both lines then
+// fit, or else at the space nearest the middle.
 std::string fitted_title(const std::string& title) {
   constexpr std::size_t kMaxChars = 60;
   if (title.size() <= kMaxChars) return plain(title);
@@ -41,7 +41,11 @@ std::string fitted_title(const std::string& title) {
     }
     return best;
   };
-  if (const auto comma = nearest_middle(", "); comma != std::string::npos) {
+  // At a comma only if both lines then fit; a comma far from the middle
+  // would leave one line as long as the title was.
+  if (const auto comma = nearest_middle(", "); comma != std::string::npos &&
+                                               comma + 1 <= kMaxChars &&
+                                               title.size() - comma - 2 <= kMaxChars) {
     return plain(title.substr(0, comma + 1)) + "\n" + plain(title.substr(comma + 2));
   }
   if (const auto space = nearest_middle(" "); space != std::string::npos) {

@@ -80,6 +80,7 @@ target_compile_definitions(rl_envs_tests PRIVATE RL_DATA_DIR="${PROJECT_SOURCE_D
 rl_add_test(rl_agents_tests
   SOURCES agents/tabular/planning_test.cpp agents/tabular/tabular_agents_test.cpp agents/tabular/q_table_file_test.cpp
           agents/tabular/tabular_trainee_test.cpp
+          agents/multi_agent/independent_q_learning_test.cpp
   LIBS rl::agents rl::envs)
 rl_add_test(rl_torch_tests
   SOURCES rl/replay_buffer_test.cpp rl/rollout_buffer_test.cpp rl/flat_parameters_test.cpp
@@ -92,15 +93,16 @@ find_program(RL_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 target_compile_definitions(rl_torch_tests PRIVATE RL_SYSTEM_PYTHON="${RL_SYSTEM_PYTHON}")
 if(RL_BUILD_APPS)
   rl_add_test(rl_apps_tests
-    SOURCES apps/apps_test.cpp apps/stock_trading_test.cpp
+    SOURCES apps/apps_test.cpp apps/stock_trading_test.cpp apps/multi_agent_test.cpp
     LIBS rl::envs)
   target_compile_definitions(rl_apps_tests PRIVATE
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
     CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>"
     WINDY_MOUNTAIN_CAR_BIN="$<TARGET_FILE:windy_mountain_car>"
-    STOCK_TRADING_BIN="$<TARGET_FILE:stock_trading>" RL_SYSTEM_PYTHON="${RL_SYSTEM_PYTHON}")
+    STOCK_TRADING_BIN="$<TARGET_FILE:stock_trading>" RL_SYSTEM_PYTHON="${RL_SYSTEM_PYTHON}"
+    MULTI_AGENT_BIN="$<TARGET_FILE:multi_agent>")
   add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car
-                   stock_trading)
+                   stock_trading multi_agent)
   rl_add_test(rl_app_runs_tests
     SOURCES apps/app_runs_test.cpp
     LIBS rl_app_runs)

@@ -87,19 +87,27 @@ int TabularAgent::explore(int state) {
 int TabularAgent::greedy(int state, Rng& rng) const { return argmax_row(q_, state, rng); }
 
 int TabularAgent::argmax_row(const Eigen::MatrixXd& table, int state, Rng& rng) const {
-  const auto row = table.row(state);
+  // A row of the (column-major) table: its entries are `rows` apart.
+  return argmax(table.data() + state, static_cast<int>(table.cols()),
+                static_cast<int>(table.rows()), config_.tie_break, rng);
+}
+
+int argmax(const double* values, int n, int stride, const std::string& tie_break, Rng& rng) {
+  const auto value = [&](int a) { return values[static_cast<std::ptrdiff_t>(a) * stride]; };
   int best = 0;
-  if (config_.tie_break == "first") {
-    row.maxCoeff(&best);
+  if (tie_break == "first") {
+    for (int a = 1; a < n; ++a) {
+      if (value(a) > value(best)) best = a;
+    }
     return best;
   }
   // Uniform among the tied maxima, by reservoir sampling in one pass.
   int ties = 0;
   double best_value = -std::numeric_limits<double>::infinity();
-  for (int a = 0; a < row.size(); ++a) {
-    if (row[a] > best_value) {
-      best_value = row[a], best = a, ties = 1;
-    } else if (row[a] == best_value && uniform_int(rng, ++ties) == 0) {
+  for (int a = 0; a < n; ++a) {
+    if (value(a) > best_value) {
+      best_value = value(a), best = a, ties = 1;
+    } else if (value(a) == best_value && uniform_int(rng, ++ties) == 0) {
       best = a;
     }
   }

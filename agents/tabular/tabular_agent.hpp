@@ -47,6 +47,11 @@ struct TabularConfig {
   void bind(Config& config, const std::string& prefix = "");
 };
 
+/// The index a of the largest of values[a * stride], a in [0, n): with
+/// tie_break "random" uniform among the tied maxima (drawn from `rng`), with
+/// "first" the lowest.
+int argmax(const double* values, int n, int stride, const std::string& tie_break, Rng& rng);
+
 /// One transition, as the agent learns from it.
 struct Transition {
   int state;

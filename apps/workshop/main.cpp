@@ -43,6 +43,7 @@ std::vector<Entry> exercises() {
   const std::string ex4 = "4. Windy Mountain Car";
   const std::string ex5 = "5. Hyperparameter study";
   const std::string ex6 = "6. Stock trading";
+  const std::string bonus = "Bonus. Cooperative multi-agent";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
   const std::vector<std::string> dqn_plots{"returns.png", "loss.png"};
   return {
@@ -225,6 +226,17 @@ std::vector<Entry> exercises() {
        false,
        {"equity.png", "folds.png", "position.png"},
        /*report_only=*/true},
+      {bonus,
+       "multi_agent_coop_goal",
+       "CoopGoal-v0 (5x5, two agents), independent Q-learning, 5 seeds: share of greedy "
+       "episodes with both on the goal together, team reward (IQM)",
+       "multi_agent",
+       {},
+       "team_together_iqm",
+       0.95,
+       "",
+       false,
+       {"learning.png"}},
   };
 }
 

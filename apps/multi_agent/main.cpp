@@ -1,0 +1,13 @@
+// multi_agent: the workshop's bonus exercise; the run itself is apps/multi_agent/run.cpp.
+
+#include "apps/multi_agent/run.hpp"
+
+int main(int argc, char** argv) {
+  using namespace rl::app;
+  return guarded_main("multi_agent", [&] {
+    return run_main(argc, argv,
+                    "multi_agent: independent Q-learners on CoopGoal-v0, team against individual "
+                    "rewards",
+                    multi_agent::shipped_configs(), multi_agent::run);
+  });
+}
