@@ -21,6 +21,7 @@ add_library(rl_envs
   finance/backtest.cpp
   multi_agent/coop_goal.cpp
   multi_agent/level_based_foraging.cpp
+  multi_agent/message_channel.cpp
   multi_agent/multi_agent_registration.cpp
 )
 add_library(rl::envs ALIAS rl_envs)

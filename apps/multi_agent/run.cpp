@@ -1,26 +1,36 @@
 // multi_agent: the workshop's bonus exercise, cooperative multi-agent RL.
 //
-// Independent Q-learners (one Q-table per agent) on CoopGoal-v0, trained with
-// the team reward (all paid only when all stand on the goal together) and
-// with individual rewards (each paid for its own arrival), `seeds` seeds each.
-// Every training run has its own folder (team/seed-<k>/, individual/seed-<k>/:
-// progress.csv, TensorBoard events, q_tables.txt, summary.json). The final
-// greedy policies are then played for eval_episodes episodes, counting how
-// often the agents stand on the goal together (the task) and how often each
-// one gets there at all. The run folder gets learning.png (the training
-// success rate, mean over seeds with the range of seeds as a band) and
-// summary.json: per reward, the together rate's interquartile mean over seeds
-// with its 95 % stratified-bootstrap interval, the arrival rates, and the
-// finding in words.
+// Independent Q-learners (one Q-table per agent) on CoopGoal-v0, `seeds`
+// seeds per condition, compared as `compare` says:
+//   reward         the team reward (all paid only when all stand on the goal
+//                  together) against individual rewards (each paid for its
+//                  own arrival): "compare individual and team rewards";
+//   communication  on the partially observable task (only agent_0 sees the
+//                  goal), without and with a message channel (4 messages by
+//                  default; envs/multi_agent/message_channel.hpp): "experiment
+//                  with communication protocols". Whether the channel is used
+//                  is measured: the mutual information between agent_0's
+//                  messages and the goal's cell, in bits.
+// Every training run has its own folder (<condition>/seed-<k>/: progress.csv,
+// TensorBoard events, q_tables.txt, summary.json). The final greedy policies
+// are played for eval_episodes episodes, counting how often the agents stand
+// on the goal together (the task) and how often each gets there at all. The
+// run folder gets learning.png (the training success rate, mean over seeds
+// with their range as a band) and summary.json: per condition, the together
+// rate's interquartile mean over seeds with its 95 % stratified-bootstrap
+// interval, and the finding in words.
 
 #include "apps/multi_agent/run.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 
 #include "agents/training/iql_trainee.hpp"
 #include "envs/multi_agent/coop_goal.hpp"
+#include "envs/multi_agent/message_channel.hpp"
 #include "envs/registry.hpp"
 #include "rl/files.hpp"
 #include "rl/plot.hpp"
@@ -36,6 +46,8 @@ namespace {
 struct RunConfig {
   std::string env = "CoopGoal-v0";
   Kwargs env_kwargs;
+  std::string compare = "reward";
+  int messages = 4;  ///< the channel's messages (compare: communication)
   IqlConfig iql;
   int seeds = 5;
   int plot_window = 200;  ///< training episodes in the learning curves' moving mean
@@ -44,9 +56,13 @@ struct RunConfig {
   RunConfig() { run.eval_episodes = 1000; }
   void bind(Config& binder) {
     binder.bind("env", &env, "CoopGoal-v0");
-    binder.bind("env_kwargs", &env_kwargs, "environment keywords (reward is set per comparison)");
+    binder.bind("env_kwargs", &env_kwargs, "environment keywords (the comparison sets its own)");
+    binder.bind_choice("compare", &compare, {"reward", "communication"},
+                       "reward: team against individual; communication: without and with a "
+                       "message channel, only agent_0 seeing the goal");
+    binder.bind("messages", &messages, "messages of the channel (compare: communication)");
     iql.bind(binder);
-    binder.bind("seeds", &seeds, "training seeds per reward: seed, seed + 1, ...");
+    binder.bind("seeds", &seeds, "training seeds per condition: seed, seed + 1, ...");
     binder.bind("plot_window", &plot_window, "episodes in the learning curves' moving mean");
     run.bind(binder);
   }
@@ -54,65 +70,146 @@ struct RunConfig {
     if (env != "CoopGoal-v0") {
       throw std::invalid_argument("env: multi_agent trains on CoopGoal-v0, not " + env);
     }
-    if (env_kwargs.count("reward")) {
-      throw std::invalid_argument("env_kwargs.reward: the run compares both rewards itself");
+    for (const char* owned : {"reward", "partial"}) {
+      if (env_kwargs.count(owned)) {
+        throw std::invalid_argument(std::string("env_kwargs.") + owned +
+                                    ": the comparison sets it itself");
+      }
     }
     if (seeds < 1) throw std::invalid_argument("seeds must be at least 1");
+    if (messages < 2) throw std::invalid_argument("messages must be at least 2");
     if (plot_window < 1) throw std::invalid_argument("plot_window must be at least 1");
     iql.validate();
     run.validate();
   }
 };
 
-/// How the final greedy policy of one run plays.
-struct Played {
-  double together = 0;          ///< share of episodes ending with all agents on the goal
-  std::vector<double> arrives;  ///< per agent: share of episodes it stood on the goal at all
-  double mean_length = 0;
+/// One arm of the comparison.
+struct Condition {
+  std::string name;
+  Kwargs kwargs;
+  int messages = 0;  ///< 0: no channel
 };
 
-Played play_policy(const RunConfig& config, const Kwargs& kwargs, const fs::path& tables,
+std::vector<Condition> conditions_of(const RunConfig& config) {
+  Kwargs team = config.env_kwargs, individual = config.env_kwargs;
+  team["reward"] = "team";
+  individual["reward"] = "individual";
+  if (config.compare == "reward") return {{"team", team, 0}, {"individual", individual, 0}};
+  team["partial"] = "true";
+  return {{"no_channel", team, 0}, {"channel", team, config.messages}};
+}
+
+std::unique_ptr<MultiAgentEnv> make_condition_env(const RunConfig& config, const Condition& c) {
+  auto env = make_multi_agent(config.env, c.kwargs);
+  if (c.messages == 0) return env;
+  return std::make_unique<MessageChannel>(std::move(env), c.messages);
+}
+
+/// How the final greedy policy of one run plays.
+struct Played {
+  double together = 0;             ///< share of episodes ending with all agents on the goal
+  double every_agent_arrives = 0;  ///< share of episodes in which each stood on the goal at all
+  double mean_length = 0;
+  double message_bits = 0;  ///< I(agent_0's message; goal cell), with a channel
+};
+
+/// The plug-in mutual information of the pairs counted in `joint`, in bits.
+double mutual_information(const std::map<std::pair<int, int>, double>& joint) {
+  double total = 0;
+  std::map<int, double> first, second;
+  for (const auto& [pair, n] : joint) first[pair.first] += n, second[pair.second] += n, total += n;
+  double bits = 0;
+  for (const auto& [pair, n] : joint) {
+    bits += n / total * std::log2(n * total / (first[pair.first] * second[pair.second]));
+  }
+  return bits;
+}
+
+Played play_policy(const RunConfig& config, const Condition& condition, const fs::path& tables,
                    std::uint64_t seed) {
-  auto made = make_multi_agent(config.env, kwargs);
-  auto& env = dynamic_cast<CoopGoal&>(*made);
-  const auto obs_size = env.observation_space().size();
-  IndependentQLearning agent(env.num_agents(), env.action_space().n, obs_size, config.iql, seed);
+  auto env = make_condition_env(config, condition);
+  auto* channel = dynamic_cast<MessageChannel*>(env.get());
+  const auto& task = dynamic_cast<const CoopGoal&>(channel ? channel->inner() : *env);
+  IndependentQLearning agent(env->num_agents(), env->action_space().n,
+                             env->observation_space().size(), config.iql, seed);
   std::istringstream text(read_text_file(tables));
   agent.load_tables(text);
   Rng ties(derive_seed(seed, "evaluation ties"));
   Played played;
-  played.arrives.assign(static_cast<std::size_t>(env.num_agents()), 0.0);
-  std::vector<int> actions(static_cast<std::size_t>(env.num_agents()));
+  std::map<std::pair<int, int>, double> message_and_goal;
+  std::vector<int> actions(static_cast<std::size_t>(env->num_agents()));
   const int episodes = config.run.eval_episodes;
   for (int e = 0; e < episodes; ++e) {
-    env.reset(derive_seed(seed, "evaluation") + static_cast<std::uint64_t>(e));
+    env->reset(derive_seed(seed, "evaluation") + static_cast<std::uint64_t>(e));
     std::vector<bool> arrived(actions.size(), false);
     MultiAgentStepStatus status;
     int length = 0;
     while (!status.done()) {
       for (std::size_t i = 0; i < actions.size(); ++i) {
-        actions[i] = agent.greedy(
-            static_cast<int>(i), env.observations().row(static_cast<Eigen::Index>(i)).data(), ties);
+        actions[i] =
+            agent.greedy(static_cast<int>(i),
+                         env->observations().row(static_cast<Eigen::Index>(i)).data(), ties);
       }
-      status = env.step(actions);
+      status = env->step(actions);
       ++length;
       for (std::size_t i = 0; i < actions.size(); ++i) {
-        arrived[i] = arrived[i] || env.positions()[i] == env.goal();
+        arrived[i] = arrived[i] || task.positions()[i] == task.goal();
       }
+      if (channel) message_and_goal[{channel->last_messages()[0], task.goal()}] += 1;
     }
     played.together += status.terminated;
     played.mean_length += length;
-    for (std::size_t i = 0; i < arrived.size(); ++i) played.arrives[i] += arrived[i];
+    played.every_agent_arrives +=
+        std::all_of(arrived.begin(), arrived.end(), [](bool a) { return a; });
   }
   played.together /= episodes;
   played.mean_length /= episodes;
-  for (double& a : played.arrives) a /= episodes;
+  played.every_agent_arrives /= episodes;
+  if (channel) played.message_bits = mutual_information(message_and_goal);
   return played;
 }
 
-/// The training success rate, as a moving mean over `window` episodes.
-std::vector<double> learning_curve(const std::vector<double>& successes, int window) {
-  return moving_mean(successes, static_cast<std::size_t>(window));
+json interval_json(const std::vector<double>& values, Rng& rng) {
+  const Interval iqm = iqm_interval({values}, rng);
+  return {{"iqm", iqm.estimate}, {"low", iqm.low}, {"high", iqm.high}, {"seeds", values}};
+}
+
+std::string percent_interval(const json& together) {
+  return fmt::format("{:.1f} % [{:.1f}, {:.1f}]", 100 * together["iqm"].get<double>(),
+                     100 * together["low"].get<double>(), 100 * together["high"].get<double>());
+}
+
+std::string finding(const RunConfig& config, const json& conditions) {
+  const auto mean_of = [](const json& values) {
+    return mean_std(values.get<std::vector<double>>()).mean;
+  };
+  if (config.compare == "reward") {
+    const json& team = conditions["team"];
+    const json& individual = conditions["individual"];
+    return fmt::format(
+        "With the team reward the agents stand on the goal together in {} of greedy episodes "
+        "(IQM over {} seeds, 95 % interval). With individual rewards each agent learns to reach "
+        "the goal (both arrive in {:.1f} % of episodes, on average), but together only {}: paid "
+        "for its own arrival, neither waits for the other.",
+        percent_interval(team["together"]), config.seeds,
+        100 * mean_of(individual["every_agent_arrives"]), percent_interval(individual["together"]));
+  }
+  const json& without = conditions["no_channel"];
+  const json& with = conditions["channel"];
+  const double bits = mean_of(with["message_bits"]);
+  const double gain =
+      with["together"]["iqm"].get<double>() - without["together"]["iqm"].get<double>();
+  return fmt::format(
+      "Only agent_0 sees the goal. Without a channel the agents stand on it together in {}; "
+      "with {} messages, in {}. agent_0's messages carry {:.2f} bits about the goal's cell on "
+      "average (of at most {:.2f}): {}",
+      percent_interval(without["together"]), config.messages, percent_interval(with["together"]),
+      bits, std::log2(config.messages),
+      gain > 0.05 && bits > 0.1
+          ? "the agents learned to use the channel, and it pays."
+          : "the channel does not help these independent learners much; what its messages say "
+            "is measured above.");
 }
 
 }  // namespace
@@ -137,21 +234,19 @@ nlohmann::json run(const RunRequest& request) {
   std::int64_t env_steps = 0;
   double train_seconds = 0;
   int style = 0;
-  for (const std::string reward : {"team", "individual"}) {
-    Kwargs kwargs = config.env_kwargs;
-    kwargs["reward"] = reward;
-    std::vector<double> together, arrive_both, lengths;
+  for (const Condition& condition : conditions_of(config)) {
+    std::vector<double> together, every_arrives, lengths, bits;
     std::vector<std::vector<double>> seed_curves;
     for (int k = 0; k < config.seeds; ++k) {
       const std::uint64_t seed = request.options.seed + static_cast<std::uint64_t>(k);
-      const fs::path dir = run_dir / reward / fmt::format("seed-{}", seed);
-      auto probe = make_multi_agent(config.env, kwargs);
+      const fs::path dir = run_dir / condition.name / fmt::format("seed-{}", seed);
+      const auto probe = make_condition_env(config, condition);
       IndependentQLearning agent(probe->num_agents(), probe->action_space().n,
                                  probe->observation_space().size(), config.iql, seed);
-      IqlTrainee trainee(agent, [&] { return make_multi_agent(config.env, kwargs); });
+      IqlTrainee trainee(agent, [&] { return make_condition_env(config, condition); });
       RunSetup setup;
       setup.app = "multi_agent";
-      setup.title = "CoopGoal-v0 IQL " + reward;
+      setup.title = "CoopGoal-v0 IQL " + condition.name;
       setup.run_dir = dir;
       setup.seed = seed;
       setup.quiet = true;
@@ -162,72 +257,56 @@ nlohmann::json run(const RunRequest& request) {
       const json summary = training.train(trainee);
       env_steps += summary.at("env_steps").get<std::int64_t>();
       train_seconds += summary.at("train_seconds").get<double>();
-      const Played played = play_policy(config, kwargs, dir / trainee.policy_file_name(), seed);
+      const Played played = play_policy(config, condition, dir / trainee.policy_file_name(), seed);
       together.push_back(played.together);
-      arrive_both.push_back(*std::min_element(played.arrives.begin(), played.arrives.end()));
+      every_arrives.push_back(played.every_agent_arrives);
       lengths.push_back(played.mean_length);
-      seed_curves.push_back(learning_curve(trainee.successes(), config.plot_window));
+      bits.push_back(played.message_bits);
+      seed_curves.push_back(
+          moving_mean(trainee.successes(), static_cast<std::size_t>(config.plot_window)));
       if (!request.quiet) {
         std::fprintf(
             stderr,
-            "multi_agent: %s reward, seed %llu: together %.3f, each arrives %.3f (%.1f s)\n",
-            reward.c_str(), static_cast<unsigned long long>(seed), played.together,
-            arrive_both.back(), summary.at("train_seconds").get<double>());
+            "multi_agent: %s, seed %llu: together %.3f, every agent arrives %.3f (%.1f s)\n",
+            condition.name.c_str(), static_cast<unsigned long long>(seed), played.together,
+            played.every_agent_arrives, summary.at("train_seconds").get<double>());
       }
     }
-    Rng rng(derive_seed(request.options.seed, "bootstrap " + reward));
-    const Interval iqm = iqm_interval({together}, rng);
-    conditions[reward] = {
-        {"together",
-         {{"iqm", iqm.estimate}, {"low", iqm.low}, {"high", iqm.high}, {"seeds", together}}},
-        {"every_agent_arrives", arrive_both},
-        {"mean_length", lengths}};
-    // Mean over seeds with the seeds' range as a band.
+    Rng rng(derive_seed(request.options.seed, "bootstrap " + condition.name));
+    conditions[condition.name] = {{"together", interval_json(together, rng)},
+                                  {"every_agent_arrives", every_arrives},
+                                  {"mean_length", lengths}};
+    if (condition.messages > 0) conditions[condition.name]["message_bits"] = bits;
+    // Mean over seeds, with the seeds' range as a band.
     std::vector<double> x, mean, low, high;
     for (std::size_t e = 0; e < seed_curves.front().size(); ++e) {
       double sum = 0, lo = 1, hi = 0;
-      for (const auto& curve : seed_curves)
+      for (const auto& curve : seed_curves) {
         sum += curve[e], lo = std::min(lo, curve[e]), hi = std::max(hi, curve[e]);
+      }
       x.push_back(static_cast<double>(e + 1) / 1000.0);
       mean.push_back(sum / static_cast<double>(seed_curves.size()));
       low.push_back(lo);
       high.push_back(hi);
     }
-    const std::string pen = styles[style++];
-    curves.series.push_back({reward + " reward (mean of seeds)", x, mean, pen});
+    const std::string pen = styles[style++ % 2];
+    curves.series.push_back({condition.name + " (mean of seeds)", x, mean, pen});
     curves.series.push_back({"", x, low, pen.substr(0, 1) + "1:"});
     curves.series.push_back({"", x, high, pen.substr(0, 1) + "1:"});
   }
   if (request.plots) save_line_plot(run_dir / "learning.png", curves);
 
-  const json& team = conditions["team"];
-  const json& individual = conditions["individual"];
-  const auto mean_of = [](const json& values) {
-    return mean_std(values.get<std::vector<double>>()).mean;
-  };
+  const auto names = conditions_of(config);
+  const json& first = conditions[names.front().name];
   json summary = {
       {"env", config.env},
       {"env_kwargs", config.env_kwargs},
+      {"compare", config.compare},
       {"algo", "independent_q_learning"},
       {"conditions", conditions},
-      {"finding",
-       fmt::format(
-           "With the team reward the agents stand on the goal together in {:.1f} % of greedy "
-           "episodes (IQM over {} seeds, 95 % interval [{:.1f}, {:.1f}]). With individual rewards "
-           "each agent learns to reach the goal ({:.1f} % of episodes see both arrive, on "
-           "average), but together only {:.1f} % [{:.1f}, {:.1f}]: paid for its own arrival, "
-           "neither waits for the other.",
-           100 * team["together"]["iqm"].get<double>(), config.seeds,
-           100 * team["together"]["low"].get<double>(),
-           100 * team["together"]["high"].get<double>(),
-           100 * mean_of(individual["every_agent_arrives"]),
-           100 * individual["together"]["iqm"].get<double>(),
-           100 * individual["together"]["low"].get<double>(),
-           100 * individual["together"]["high"].get<double>())},
-      {"team_together_iqm", team["together"]["iqm"]},
-      {"individual_together_iqm", individual["together"]["iqm"]},
-      {"eval_mean_return", team["together"]["iqm"]},
-      {"eval_std_return", mean_std(team["together"]["seeds"].get<std::vector<double>>()).std},
+      {"finding", finding(config, conditions)},
+      {"eval_mean_return", first["together"]["iqm"]},
+      {"eval_std_return", mean_std(first["together"]["seeds"].get<std::vector<double>>()).std},
       {"eval_episodes", config.run.eval_episodes},
       {"env_steps", env_steps},
       {"train_seconds", train_seconds},
@@ -235,6 +314,9 @@ nlohmann::json run(const RunRequest& request) {
       {"seeds", config.seeds},
       {"threads", 1},
       {"warnings", json::array()}};
+  for (const auto& condition : names) {
+    summary[condition.name + "_together_iqm"] = conditions[condition.name]["together"]["iqm"];
+  }
   if (request.callbacks.on_finish) request.callbacks.on_finish(summary, nullptr);
   write_json_file(run_dir / "summary.json", summary);
   if (!request.quiet) {
