@@ -10,7 +10,9 @@
 //                  default; envs/multi_agent/message_channel.hpp): "experiment
 //                  with communication protocols". Whether the channel is used
 //                  is measured: the mutual information between agent_0's
-//                  messages and the goal's cell, in bits.
+//                  messages and the goal's and agent_1's cells (what the
+//                  listener needs to know), in bits, beside the same estimate
+//                  with the messages shuffled (its bias).
 // Every training run has its own folder (<condition>/seed-<k>/: progress.csv,
 // TensorBoard events, q_tables.txt, summary.json). The final greedy policies
 // are played for eval_episodes episodes, counting how often the agents stand
@@ -111,11 +113,15 @@ struct Played {
   double together = 0;             ///< share of episodes ending with all agents on the goal
   double every_agent_arrives = 0;  ///< share of episodes in which each stood on the goal at all
   double mean_length = 0;
-  double message_bits = 0;  ///< I(agent_0's message; goal cell), with a channel
+  /// With a channel: I(agent_0's message; the goal's and agent_1's cells), in
+  /// bits, and the same with the messages shuffled (the estimate's bias).
+  double message_bits = 0, shuffled_bits = 0;
 };
 
-/// The plug-in mutual information of the pairs counted in `joint`, in bits.
-double mutual_information(const std::map<std::pair<int, int>, double>& joint) {
+/// The plug-in mutual information of the two values of `pairs`, in bits.
+double mutual_information(const std::vector<std::pair<int, int>>& pairs) {
+  std::map<std::pair<int, int>, double> joint;
+  for (const auto& p : pairs) joint[p] += 1;
   double total = 0;
   std::map<int, double> first, second;
   for (const auto& [pair, n] : joint) first[pair.first] += n, second[pair.second] += n, total += n;
@@ -137,7 +143,7 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
   agent.load_tables(text);
   Rng ties(derive_seed(seed, "evaluation ties"));
   Played played;
-  std::map<std::pair<int, int>, double> message_and_goal;
+  std::vector<std::pair<int, int>> pairs;  ///< (agent_0's message, goal and listener cells)
   std::vector<int> actions(static_cast<std::size_t>(env->num_agents()));
   const int episodes = config.run.eval_episodes;
   for (int e = 0; e < episodes; ++e) {
@@ -156,7 +162,11 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
       for (std::size_t i = 0; i < actions.size(); ++i) {
         arrived[i] = arrived[i] || task.positions()[i] == task.goal();
       }
-      if (channel) message_and_goal[{channel->last_messages()[0], task.goal()}] += 1;
+      // What the listener needs: where the goal is, from where it stands.
+      if (channel) {
+        pairs.emplace_back(channel->last_messages()[0],
+                           task.goal() * task.rows() * task.cols() + task.positions()[1]);
+      }
     }
     played.together += status.terminated;
     played.mean_length += length;
@@ -166,7 +176,17 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
   played.together /= episodes;
   played.mean_length /= episodes;
   played.every_agent_arrives /= episodes;
-  if (channel) played.message_bits = mutual_information(message_and_goal);
+  if (channel) {
+    played.message_bits = mutual_information(pairs);
+    // The plug-in estimate is biased up with many cells: the same estimate
+    // with the messages shuffled among the steps measures that bias.
+    std::vector<int> messages;
+    for (const auto& p : pairs) messages.push_back(p.first);
+    Rng shuffle_rng(derive_seed(seed, "shuffled messages"));
+    std::shuffle(messages.begin(), messages.end(), shuffle_rng);
+    for (std::size_t k = 0; k < pairs.size(); ++k) pairs[k].first = messages[k];
+    played.shuffled_bits = mutual_information(pairs);
+  }
   return played;
 }
 
@@ -198,15 +218,17 @@ std::string finding(const RunConfig& config, const json& conditions) {
   const json& without = conditions["no_channel"];
   const json& with = conditions["channel"];
   const double bits = mean_of(with["message_bits"]);
+  const double shuffled = mean_of(with["shuffled_message_bits"]);
   const double gain =
       with["together"]["iqm"].get<double>() - without["together"]["iqm"].get<double>();
   return fmt::format(
       "Only agent_0 sees the goal. Without a channel the agents stand on it together in {}; "
-      "with {} messages, in {}. agent_0's messages carry {:.2f} bits about the goal's cell on "
-      "average (of at most {:.2f}): {}",
+      "with {} messages, in {}. agent_0's messages carry {:.2f} bits (of at most {:.2f}) about "
+      "where the goal is from where agent_1 stands, against {:.2f} for the same messages "
+      "shuffled (the estimate's bias): {}",
       percent_interval(without["together"]), config.messages, percent_interval(with["together"]),
-      bits, std::log2(config.messages),
-      gain > 0.05 && bits > 0.1
+      bits, std::log2(config.messages), shuffled,
+      gain > 0.05 && bits > 2 * shuffled + 0.05
           ? "the agents learned to use the channel, and it pays."
           : "the channel does not help these independent learners much; what its messages say "
             "is measured above.");
@@ -235,7 +257,7 @@ nlohmann::json run(const RunRequest& request) {
   double train_seconds = 0;
   int style = 0;
   for (const Condition& condition : conditions_of(config)) {
-    std::vector<double> together, every_arrives, lengths, bits;
+    std::vector<double> together, every_arrives, lengths, bits, shuffled_bits;
     std::vector<std::vector<double>> seed_curves;
     for (int k = 0; k < config.seeds; ++k) {
       const std::uint64_t seed = request.options.seed + static_cast<std::uint64_t>(k);
@@ -262,6 +284,7 @@ nlohmann::json run(const RunRequest& request) {
       every_arrives.push_back(played.every_agent_arrives);
       lengths.push_back(played.mean_length);
       bits.push_back(played.message_bits);
+      shuffled_bits.push_back(played.shuffled_bits);
       seed_curves.push_back(
           moving_mean(trainee.successes(), static_cast<std::size_t>(config.plot_window)));
       if (!request.quiet) {
@@ -276,7 +299,10 @@ nlohmann::json run(const RunRequest& request) {
     conditions[condition.name] = {{"together", interval_json(together, rng)},
                                   {"every_agent_arrives", every_arrives},
                                   {"mean_length", lengths}};
-    if (condition.messages > 0) conditions[condition.name]["message_bits"] = bits;
+    if (condition.messages > 0) {
+      conditions[condition.name]["message_bits"] = bits;
+      conditions[condition.name]["shuffled_message_bits"] = shuffled_bits;
+    }
     // Mean over seeds, with the seeds' range as a band.
     std::vector<double> x, mean, low, high;
     for (std::size_t e = 0; e < seed_curves.front().size(); ++e) {

@@ -134,15 +134,14 @@ void CoopGoal::observe(Observations& out) const {
   for (int i = 0; i < n; ++i) {
     int column = 0;
     put(i, column, positions_[static_cast<std::size_t>(i)]);
+    if (params_.partial && i > 0) {  // it knows only where it is
+      for (; column < out.cols(); ++column) out(i, column) = -1.0f;
+      continue;
+    }
     for (int j = 0; j < n; ++j) {
       if (j != i) put(i, column, positions_[static_cast<std::size_t>(j)]);
     }
-    if (params_.partial && i > 0) {
-      out(i, column++) = -1.0f;
-      out(i, column++) = -1.0f;
-    } else {
-      put(i, column, goal_);
-    }
+    put(i, column, goal_);
   }
 }
 

@@ -25,9 +25,10 @@
 // Observation of agent i (6 values with two agents): its own row and column,
 // then every other agent's (in agent order), then the goal's, each divided by
 // the grid's last row or column index so it lies in [0, 1]. With
-// partial=true only agent_0 sees the goal: the others see -1, -1 in its place
-// (they must be told). The global state is the positions of all agents and of
-// the goal, scaled the same way.
+// partial=true only agent_0 sees the goal and the others: every other agent
+// knows only where it is itself, and sees -1 in every other place (it must
+// be told, or search). The global state is the positions of all agents and
+// of the goal, scaled the same way.
 
 #include <optional>
 #include <string>

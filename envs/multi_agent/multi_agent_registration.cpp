@@ -94,7 +94,7 @@ void register_multi_agent(std::vector<MultiAgentEnvSpec>& specs) {
          "once, for its own arrival"},
         {"goal_reward", "1", "the reward for the goal"},
         {"step_penalty", "0", "subtracted from every agent's reward each step"},
-        {"partial", "false", "true: only agent_0 sees the goal"}},
+        {"partial", "false", "true: only agent_0 sees the goal and the others"}},
        {},
        50,
        build_coop_goal});

@@ -36,10 +36,34 @@ TEST(MultiAgent_App, TeamRewardCoordinatesWhereIndividualRewardsDoNot) {
   EXPECT_FALSE(summary["finding"].get<std::string>().empty());
 }
 
+TEST(MultiAgent_App, AMessageChannelIsUsedAndHelpsTheAgentThatCannotSee) {
+  const fs::path dir = rl::testing::scratch_path("multi_agent_test", "communication");
+  fs::remove_all(dir);
+  const auto result =
+      run_command(kMultiAgent +
+                  " --config communication --kw size=4 --set seeds=2 --set episodes=20000"
+                  " --set eval_episodes=200 --seed 1 --out " +
+                  dir.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  const auto summary = read_json(dir / "summary.json");
+  EXPECT_GT(summary["channel_together_iqm"].get<double>(),
+            summary["no_channel_together_iqm"].get<double>() + 0.1);
+  // The messages say something about where the goal is from the listener:
+  // well above what the same messages shuffled among the steps would.
+  const auto& channel = summary["conditions"]["channel"];
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_GT(channel["message_bits"][k].get<double>(),
+              2 * channel["shuffled_message_bits"][k].get<double>());
+  }
+  EXPECT_FALSE(summary["conditions"]["no_channel"].contains("message_bits"));
+}
+
 TEST(MultiAgent_App, BadInputIsAOneLineError) {
   const fs::path dir = rl::testing::scratch_path("multi_agent_test", "bad");
   for (const auto& [arguments, message] : std::vector<std::pair<std::string, std::string>>{
            {" --kw reward=team", "env_kwargs.reward"},
+           {" --kw partial=true", "env_kwargs.partial"},
+           {" --set compare=talk", "compare"},
            {" --env Foraging-8x8-2p-2f-v3", "CoopGoal-v0"},
            {" --set seeds=0", "seeds"},
            {" --kw size=1", "size"}}) {

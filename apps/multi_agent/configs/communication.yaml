@@ -1,11 +1,11 @@
 # Communication on the partially observable task: only agent_0 sees the goal.
-# Independent Q-learners without and with a channel of 4 messages (each agent
+# Independent Q-learners without and with a channel of 8 messages (each agent
 # sends one with every move; the other sees it at the next step), 5 seeds
-# each. More episodes than the workshop task: agent_0 has 16 actions (4 moves
-# x 4 messages) and the blind agent's table grows with the messages it hears.
+# each. More episodes than the workshop task: agent_0 has 32 actions (4 moves
+# x 8 messages) and the blind agent's table grows with the messages it hears.
 env: CoopGoal-v0
 compare: communication
-messages: 4
+messages: 8
 episodes: 60000
 alpha: 0.1
 gamma: 0.95

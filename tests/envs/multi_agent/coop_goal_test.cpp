@@ -75,6 +75,8 @@ TEST(CoopGoal_Unit, WallsBlockAndPartialSightHidesTheGoal) {
   EXPECT_EQ(env.positions()[1], 8);
   EXPECT_FLOAT_EQ(env.observations()(0, 4), 0.5f) << "agent 0 sees the goal's row";
   EXPECT_FLOAT_EQ(env.observations()(1, 4), -1.0f) << "agent 1 does not";
+  EXPECT_FLOAT_EQ(env.observations()(1, 2), -1.0f) << "nor agent 0";
+  EXPECT_FLOAT_EQ(env.observations()(1, 0), 1.0f) << "only itself, at row 2 of 2";
   EXPECT_FLOAT_EQ(env.global_state()[4], 0.5f) << "the global state has the goal";
   EXPECT_THROW(env.set_state({0, 2, 2, 2, 1, 0, 0, 0}), std::invalid_argument) << "a wall";
 }
