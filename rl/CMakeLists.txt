@@ -8,6 +8,7 @@ add_library(rl_core
   multi_agent_env.cpp
   env_checker.cpp
   multi_agent_env_checker.cpp
+  multi_agent_vector_env.cpp
   files.cpp
   gae.cpp
   greedy_checks.cpp

@@ -1,0 +1,114 @@
+#include "rl/multi_agent_vector_env.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace rl {
+
+MultiAgentVectorEnv::MultiAgentVectorEnv(std::vector<std::unique_ptr<MultiAgentEnv>> envs,
+                                         AutoReset mode)
+    : envs_(std::move(envs)), mode_(mode) {
+  if (envs_.empty()) throw std::invalid_argument("MultiAgentVectorEnv: no envs");
+  for (const auto& env : envs_) {
+    if (!env) throw std::invalid_argument("MultiAgentVectorEnv: a null env");
+    if (env->num_agents() != envs_.front()->num_agents() ||
+        env->observation_space().size() != envs_.front()->observation_space().size() ||
+        env->action_space().n != envs_.front()->action_space().n ||
+        env->state_space().size() != envs_.front()->state_space().size()) {
+      throw std::invalid_argument("MultiAgentVectorEnv: the envs differ in agents or spaces");
+    }
+  }
+  const Eigen::Index rows = static_cast<Eigen::Index>(envs_.size()) * num_agents();
+  const Eigen::Index size = envs_.front()->observation_space().size();
+  const Eigen::Index state_size = envs_.front()->state_space().size();
+  observations_ = Observations::Zero(rows, size);
+  final_observations_ = Observations::Zero(rows, size);
+  states_ = States::Zero(num_envs(), state_size);
+  final_states_ = States::Zero(num_envs(), state_size);
+  rewards_ = Eigen::MatrixXd::Zero(num_envs(), num_agents());
+  terminated_.assign(envs_.size(), 0);
+  truncated_.assign(envs_.size(), 0);
+  pending_reset_.assign(envs_.size(), 0);
+  returns_.assign(envs_.size(), 0.0);
+  lengths_.assign(envs_.size(), 0);
+  joint_.assign(static_cast<std::size_t>(num_agents()), 0);
+}
+
+void MultiAgentVectorEnv::copy_in(int e, const MultiAgentEnv& env) {
+  observations_.middleRows(static_cast<Eigen::Index>(e) * num_agents(), num_agents()) =
+      env.observations();
+  states_.row(e) = env.global_state().transpose();
+}
+
+const MultiAgentVectorEnv::Observations& MultiAgentVectorEnv::reset(
+    std::optional<std::uint64_t> seed) {
+  for (int e = 0; e < num_envs(); ++e) {
+    env(e).reset(seed ? std::optional<std::uint64_t>(*seed + static_cast<std::uint64_t>(e))
+                      : std::nullopt);
+    copy_in(e, env(e));
+    returns_[static_cast<std::size_t>(e)] = 0;
+    lengths_[static_cast<std::size_t>(e)] = 0;
+    pending_reset_[static_cast<std::size_t>(e)] = 0;
+  }
+  rewards_.setZero();
+  std::fill(terminated_.begin(), terminated_.end(), 0);
+  std::fill(truncated_.begin(), truncated_.end(), 0);
+  return observations_;
+}
+
+void MultiAgentVectorEnv::step(const std::vector<int>& actions) {
+  const int agents = num_agents();
+  if (static_cast<int>(actions.size()) != num_envs() * agents) {
+    throw std::invalid_argument(
+        fmt::format("MultiAgentVectorEnv: {} actions for {} envs of {} agents", actions.size(),
+                    num_envs(), agents));
+  }
+  finished_.clear();
+  for (int e = 0; e < num_envs(); ++e) {
+    const auto k = static_cast<std::size_t>(e);
+    MultiAgentEnv& single = env(e);
+    if (pending_reset_[k]) {  // kNextStep: this step only resets
+      single.reset();
+      copy_in(e, single);
+      rewards_.row(e).setZero();
+      terminated_[k] = truncated_[k] = pending_reset_[k] = 0;
+      continue;
+    }
+    std::copy(actions.begin() + e * agents, actions.begin() + (e + 1) * agents, joint_.begin());
+    const auto status = single.step(joint_);
+    ++steps_;
+    rewards_.row(e) = single.rewards().transpose();
+    terminated_[k] = status.terminated;
+    truncated_[k] = status.truncated;
+    returns_[k] += single.rewards().mean();
+    ++lengths_[k];
+    if (status.done()) {
+      finished_.push_back({returns_[k], lengths_[k], status.terminated});
+      returns_[k] = 0;
+      lengths_[k] = 0;
+    }
+    if (status.done() && mode_ == AutoReset::kSameStep) {
+      final_observations_.middleRows(static_cast<Eigen::Index>(e) * agents, agents) =
+          single.observations();
+      final_states_.row(e) = single.global_state().transpose();
+      single.reset();
+    } else if (status.done()) {
+      pending_reset_[k] = 1;
+    }
+    copy_in(e, single);
+  }
+}
+
+MultiAgentEnv::ActionMasks MultiAgentVectorEnv::action_masks() const {
+  const int agents = num_agents();
+  MultiAgentEnv::ActionMasks masks(static_cast<Eigen::Index>(num_envs()) * agents,
+                                   envs_.front()->action_space().n);
+  for (int e = 0; e < num_envs(); ++e) {
+    masks.middleRows(static_cast<Eigen::Index>(e) * agents, agents) =
+        envs_[static_cast<std::size_t>(e)]->action_masks();
+  }
+  return masks;
+}
+
+}  // namespace rl
