@@ -9,6 +9,8 @@
 #include "apps/cartpole_dqn/run.hpp"
 #include "apps/frozen_lake/run.hpp"
 #include "apps/lunar_lander/run.hpp"
+#include "apps/multi_agent/run.hpp"
+#include "apps/stock_trading/run.hpp"
 #include "apps/windy_mountain_car/run.hpp"
 
 namespace rl::app {
@@ -16,10 +18,9 @@ namespace {
 
 const std::map<std::string, AppRun>& runs() {
   static const std::map<std::string, AppRun> table{
-      {"cartpole_dqn", cartpole_dqn::run},
-      {"frozen_lake", frozen_lake::run},
-      {"lunar_lander", lunar_lander::run},
-      {"windy_mountain_car", windy_mountain_car::run},
+      {"cartpole_dqn", cartpole_dqn::run},   {"frozen_lake", frozen_lake::run},
+      {"lunar_lander", lunar_lander::run},   {"multi_agent", multi_agent::run},
+      {"stock_trading", stock_trading::run}, {"windy_mountain_car", windy_mountain_car::run},
   };
   return table;
 }

@@ -242,7 +242,10 @@ nlohmann::json run(const RunRequest& request) {
   config.bind(binder);
   load_run_config(binder, request, "workshop", shipped_configs(), config.env, config.env_kwargs);
   config.validate();
-  if (request.dry_run) return dry_run_summary(binder);
+  if (request.dry_run) {
+    return dry_run_summary(binder, {"team_together_iqm", "individual_together_iqm",
+                                    "channel_together_iqm", "no_channel_together_iqm"});
+  }
   const auto run_dir = open_run_dir(request, "multi_agent", binder);
 
   json conditions = json::object();

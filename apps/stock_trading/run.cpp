@@ -324,7 +324,10 @@ nlohmann::json run(const RunRequest& request) {
         "--eval-only backtests StockTrading-v0 policies, not the workshop env's");
   }
   if (request.eval_policy.empty() && !config.workshop_env()) config.validate_walk_forward();
-  if (request.dry_run) return dry_run_summary(binder);
+  if (request.dry_run) {
+    return dry_run_summary(binder, {"sharpe_difference_vs_buy_and_hold", "agent_log_growth",
+                                    "path_42_final_value", "fresh_mean_final_value"});
+  }
   set_torch_threads(config.threads);
   const auto run_dir = open_run_dir(request, "stock_trading", binder);
 
