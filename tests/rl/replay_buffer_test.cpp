@@ -55,8 +55,7 @@ TEST(ReplayBuffer_Unit, SamplesOnlyStoredTransitionsWithMatchingFields) {
 }
 
 TEST(ReplayBuffer_Unit, SaveAndLoadRestoreContentsAndSampling) {
-  const auto path =
-      std::filesystem::temp_directory_path() / ("rl_replay_" + std::to_string(::getpid()) + ".pt");
+  const auto path = testing::scratch_path("replay_buffer_test", "replay.pt");
   ReplayBuffer a(8, 2, 5);
   for (int k = 0; k < 6; ++k) add_numbered(a, k);
   a.save(path);

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "rl/files.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace rl {
 namespace {
@@ -15,8 +16,7 @@ TEST(Crc32c_Unit, KnownVectors) {
 }
 
 TEST(TensorBoard_Unit, ScalarsReadBackWithTheirTagsAndSteps) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("rl_tb_test_" + std::to_string(::getpid()));
+  const auto dir = testing::scratch_path("tensorboard_test", "events");
   std::filesystem::remove_all(dir);
   TensorBoardWriter writer(dir);
   writer.add_scalar("charts/episodic_return", 0.5, 10);
