@@ -64,6 +64,15 @@ void MultiAgentVectorEnv::step(const std::vector<int>& actions) {
         fmt::format("MultiAgentVectorEnv: {} actions for {} envs of {} agents", actions.size(),
                     num_envs(), agents));
   }
+  const int n_actions = envs_.front()->action_space().n;
+  for (std::size_t r = 0; r < actions.size(); ++r) {  // before any env steps
+    if (actions[r] < 0 || actions[r] >= n_actions) {
+      throw std::invalid_argument(
+          fmt::format("MultiAgentVectorEnv: env {}'s agent_{} action {} is not in Discrete({})",
+                      r / static_cast<std::size_t>(agents), r % static_cast<std::size_t>(agents),
+                      actions[r], n_actions));
+    }
+  }
   finished_.clear();
   for (int e = 0; e < num_envs(); ++e) {
     const auto k = static_cast<std::size_t>(e);

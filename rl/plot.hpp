@@ -32,9 +32,10 @@ struct LinePlot {
 
 void save_line_plot(const std::filesystem::path& path, const LinePlot& plot);
 
-/// Line plots stacked in one picture over the same x range (an equity curve
-/// over its drawdown): panel i gets heights[i] of the height; the panels'
-/// own titles are not drawn, `title` is, and only the last panel's x label.
+/// Line plots stacked in one picture (an equity curve over its drawdown; give
+/// the panels series over the same x values to line them up): panel i gets
+/// heights[i] of the height; the panels' own titles are not drawn, `title`
+/// is, and only the last panel's x label.
 struct StackedPlot {
   std::string title;
   std::vector<LinePlot> panels;

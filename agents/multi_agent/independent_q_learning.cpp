@@ -78,7 +78,9 @@ double IndependentQLearning::learn(int agent, const AgentTransition& t) {
   auto& row = values(agent, t.observation);
   const double error = target - row[static_cast<std::size_t>(t.action)];
   row[static_cast<std::size_t>(t.action)] +=
-      config_.tabular.alpha.value(env_steps_, episodes_) * error;
+      config_.tabular.alpha.value(env_steps_, episodes_,
+                                  static_cast<double>(episodes_) / config_.episodes) *
+      error;
   return error;
 }
 
@@ -149,11 +151,12 @@ void IndependentQLearning::save_tables(std::ostream& out) const {
   }
 }
 
-void IndependentQLearning::load_tables(std::istream& in) {
+void IndependentQLearning::load_tables(std::istream& in, bool with_counters) {
   std::string tag;
   std::size_t count = 0;
   int observation_size = 0, num_actions = 0;
-  in >> tag >> count >> observation_size >> num_actions >> env_steps_ >> episodes_;
+  std::int64_t steps = 0, episodes = 0;
+  in >> tag >> count >> observation_size >> num_actions >> steps >> episodes;
   if (!in || tag != "iql_tables") throw std::runtime_error("not an IQL tables file");
   if (count != tables_.size() || observation_size != observation_size_ ||
       num_actions != num_actions_) {
@@ -161,8 +164,9 @@ void IndependentQLearning::load_tables(std::istream& in) {
         "the tables are {} of observations of {} and {} actions; this agent has {} of {} and {}",
         count, observation_size, num_actions, tables_.size(), observation_size_, num_actions_));
   }
-  for (auto& t : tables_) {
-    t.clear();
+  // Into new tables first: a malformed file leaves the agent as it was.
+  std::vector<Table> tables(tables_.size());
+  for (auto& t : tables) {
     std::size_t rows = 0;
     in >> rows;
     for (std::size_t r = 0; r < rows && in; ++r) {
@@ -174,6 +178,8 @@ void IndependentQLearning::load_tables(std::istream& in) {
     }
   }
   if (!in) throw std::runtime_error("the IQL tables file is cut short or malformed");
+  tables_ = std::move(tables);
+  if (with_counters) env_steps_ = steps, episodes_ = episodes;
 }
 
 }  // namespace rl

@@ -89,8 +89,10 @@ class IndependentQLearning {
 
   /// The tables, as text: what policy files and checkpoints hold.
   void save_tables(std::ostream& out) const;
-  /// Throws std::runtime_error naming what is malformed.
-  void load_tables(std::istream& in);
+  /// Throws std::runtime_error naming what is malformed (the agent is then as
+  /// it was). `with_counters`: also take the saved step and episode counts (a
+  /// policy file's; not when putting the best tables back mid-run).
+  void load_tables(std::istream& in, bool with_counters = true);
 
  protected:
   using Table = std::unordered_map<std::string, std::vector<double>>;

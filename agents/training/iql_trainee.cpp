@@ -55,7 +55,7 @@ void IqlTrainee::keep_best() {
 void IqlTrainee::restore_best() {
   if (!best_) return;
   std::istringstream tables(*best_);
-  agent_.load_tables(tables);
+  agent_.load_tables(tables, /*with_counters=*/false);
 }
 
 void IqlTrainee::save_best(const std::filesystem::path& dir) const {

@@ -6,8 +6,8 @@
 //                  together) against individual rewards (each paid for its
 //                  own arrival): "compare individual and team rewards";
 //   communication  on the partially observable task (only agent_0 sees the
-//                  goal), without and with a message channel (4 messages by
-//                  default; envs/multi_agent/message_channel.hpp): "experiment
+//                  goal), without and with a message channel (`messages`;
+//                  envs/multi_agent/message_channel.hpp): "experiment
 //                  with communication protocols". Whether the channel is used
 //                  is measured: the mutual information between agent_0's
 //                  messages and the goal's and agent_1's cells (what the
@@ -266,6 +266,9 @@ nlohmann::json run(const RunRequest& request) {
       const std::uint64_t seed = request.options.seed + static_cast<std::uint64_t>(k);
       const fs::path dir = run_dir / condition.name / fmt::format("seed-{}", seed);
       const auto probe = make_condition_env(config, condition);
+      if (config.compare == "communication" && probe->num_agents() < 2) {
+        throw std::invalid_argument("compare: communication needs at least two agents");
+      }
       IndependentQLearning agent(probe->num_agents(), probe->action_space().n,
                                  probe->observation_space().size(), config.iql, seed);
       IqlTrainee trainee(agent, [&] { return make_condition_env(config, condition); });
@@ -308,7 +311,9 @@ nlohmann::json run(const RunRequest& request) {
     }
     // Mean over seeds, with the seeds' range as a band.
     std::vector<double> x, mean, low, high;
-    for (std::size_t e = 0; e < seed_curves.front().size(); ++e) {
+    std::size_t shortest = seed_curves.front().size();  // runs may stop early (checks)
+    for (const auto& curve : seed_curves) shortest = std::min(shortest, curve.size());
+    for (std::size_t e = 0; e < shortest; ++e) {
       double sum = 0, lo = 1, hi = 0;
       for (const auto& curve : seed_curves) {
         sum += curve[e], lo = std::min(lo, curve[e]), hi = std::max(hi, curve[e]);

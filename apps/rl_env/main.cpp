@@ -142,7 +142,8 @@ int run_multi_agent_replay(const std::string& id, const rl::Kwargs& kwargs, std:
     std::vector<int> joint;
     for (const auto& part : rl::split_list(text, ':')) {
       auto value = rl::parse_double(part);
-      if (!value || *value != static_cast<int>(*value)) {
+      if (!value || !std::isfinite(*value) || std::abs(*value) > 1e9 ||
+          *value != static_cast<int>(*value)) {
         throw std::invalid_argument("--actions: '" + text + "' is not a joint action a:b:...");
       }
       joint.push_back(static_cast<int>(*value));

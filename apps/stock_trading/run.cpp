@@ -128,7 +128,13 @@ json seed_spread(const WalkForward& walk, const RunConfig& config, const json& m
       beats += market["sharpe"].is_number() &&
                joined.performance.sharpe > market["sharpe"].get<double>();
     }
-    const auto range = [](const std::vector<double>& v) {
+    // Over the seeds that have the statistic (a seed always in cash has no Sharpe ratio).
+    const auto range = [](const std::vector<double>& all) {
+      std::vector<double> v;
+      for (double x : all) {
+        if (std::isfinite(x)) v.push_back(x);
+      }
+      if (v.empty()) return json{{"mean", nullptr}, {"min", nullptr}, {"max", nullptr}};
       return json{{"mean", mean_std(v).mean},
                   {"min", *std::min_element(v.begin(), v.end())},
                   {"max", *std::max_element(v.begin(), v.end())}};
@@ -188,19 +194,28 @@ std::string walk_forward_finding(const json& summary, const RunConfig& config) {
     const json& spread = summary.at("agents").at(algo);
     std::string upper = algo;
     for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    finding += fmt::format(" {} alone (each fold's best validation seed): Sharpe {:.2f}", upper,
-                           summary.at(algo).at("sharpe").get<double>());
+    const json& sharpe = summary.at(algo).at("sharpe");
+    finding += sharpe.is_number()
+                   ? fmt::format(" {} alone (each fold's best validation seed): Sharpe {:.2f}",
+                                 upper, sharpe.get<double>())
+                   : fmt::format(
+                         " {} alone (each fold's best validation seed) has no Sharpe "
+                         "ratio: it stayed in cash",
+                         upper);
     if (by_strategy.contains(algo)) {
       const json& d = by_strategy.at(algo);
       finding += fmt::format(", {:+.2f} [{:+.2f}, {:+.2f}] against buy-and-hold",
                              d.at("estimate").get<double>(), d.at("low").get<double>(),
                              d.at("high").get<double>());
     }
-    finding += fmt::format(
-        "; {} of its {} seeds have a higher test Sharpe than buy-and-hold "
-        "(seed Sharpes {:.2f} to {:.2f}).",
-        spread.at("seeds_above_buy_and_hold_sharpe").get<int>(), config.seeds,
-        spread.at("sharpe").at("min").get<double>(), spread.at("sharpe").at("max").get<double>());
+    const json& lowest = spread.at("sharpe").at("min");
+    const json& highest = spread.at("sharpe").at("max");
+    finding += fmt::format("; {} of its {} seeds have a higher test Sharpe than buy-and-hold",
+                           spread.at("seeds_above_buy_and_hold_sharpe").get<int>(), config.seeds);
+    finding += lowest.is_number() && highest.is_number()
+                   ? fmt::format(" (seed Sharpes {:.2f} to {:.2f}).", lowest.get<double>(),
+                                 highest.get<double>())
+                   : ".";
   }
   return finding;
 }

@@ -61,6 +61,12 @@ std::string metrics_row(const std::string& period, const std::string& strategy,
 /// The verdict a user acts on, from the Sharpe difference's interval.
 std::string verdict(const Performance& agent, const Performance& market,
                     const SharpeDifference& difference) {
+  if (!std::isfinite(agent.sharpe)) {
+    return fmt::format(
+        "After costs, the agent stayed in cash over the test periods: it has no Sharpe ratio, "
+        "earns nothing, and does not beat buy-and-hold (CAGR {:.1f} %).",
+        100 * market.cagr);
+  }
   const std::string figures = fmt::format(
       "After costs, over the test periods the agent's Sharpe ratio is {:.2f} against "
       "buy-and-hold's {:.2f} (CAGR {:.1f} % against {:.1f} %, worst drawdown {:.0f} % against "
@@ -237,6 +243,11 @@ nlohmann::json write_trading_report(const std::vector<PeriodBacktests>& periods,
     const Backtest& strategy = joined.at(name);
     summary[name] = strategy.performance.to_json();
     if (name == "buy_and_hold" || !std::isfinite(strategy.performance.sharpe)) continue;
+    if (name == "agent") {  // the headline interval, not a second draw of it
+      by_strategy[name] = {
+          {"estimate", difference.estimate}, {"low", difference.low}, {"high", difference.high}};
+      continue;
+    }
     Rng strategy_rng(derive_seed(options.seed, "sharpe bootstrap " + name));
     const auto d = sharpe_difference(period_returns(strategy.equity), period_returns(market.equity),
                                      agent.risk_free, per_year, options.bootstrap_block,

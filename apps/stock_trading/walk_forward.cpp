@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -37,17 +38,28 @@ std::unique_ptr<StockTrading<Eigen::VectorXf>> make_backtest_env(const Kwargs& k
 
 std::vector<Fold> make_folds(const RunConfig& config, const MarketSeries& series) {
   const Date first = series.dates.front(), last = series.dates.back();
+  // A boundary is the series' first date on or after 1 January of its year
+  // (a daily file has no row on New Year's Day), so that one date ends a
+  // period and starts the next.
+  const auto boundary = [&](int year) {
+    const auto at = std::lower_bound(series.dates.begin(), series.dates.end(), first_of_year(year));
+    return at == series.dates.end() ? last : *at;
+  };
   std::vector<Fold> folds;
   for (int year : config.test_years) {
-    Fold fold;
-    fold.validation_start = first_of_year(year - config.validation_years);
-    fold.test_start = first_of_year(year);
-    fold.test_end = first_of_year(year + config.fold_years);
-    if (!(fold.test_start < last)) {
+    if (!(first_of_year(year) < last)) {
       throw std::invalid_argument(
           fmt::format("test_years: {} starts after the last date of {} ({})", year, series.source,
                       last.text()));
     }
+    if (!(first < first_of_year(year - config.validation_years))) {
+      throw std::invalid_argument(fmt::format(
+          "test_years: {}'s validation period starts before the data ({})", year, first.text()));
+    }
+    Fold fold;
+    fold.validation_start = boundary(year - config.validation_years);
+    fold.test_start = boundary(year);
+    fold.test_end = boundary(year + config.fold_years);
     // Training needs its window of periods after the features' year of history.
     const auto train_periods =
         std::count_if(series.dates.begin(), series.dates.end(),
@@ -59,12 +71,7 @@ std::vector<Fold> make_folds(const RunConfig& config, const MarketSeries& series
           year, train_periods, series.source, fold.validation_start.text(),
           StockTrading<int>::kHistory + config.window + 1));
     }
-    if (!(first < fold.validation_start)) {
-      throw std::invalid_argument(fmt::format(
-          "test_years: {}'s validation period starts before the data ({})", year, first.text()));
-    }
-    const bool cut_short = last < fold.test_end;
-    if (cut_short) fold.test_end = last;
+    const bool cut_short = last < first_of_year(year + config.fold_years);
     fold.label = config.fold_years == 10 && year % 10 == 0 && !cut_short
                      ? fmt::format("{}s", year)
                      : fmt::format("{}-{}", year, fold.test_end.year);
@@ -108,6 +115,10 @@ std::optional<TrainedPolicy> WalkForward::train(const Fold& fold, const std::str
   nlohmann::json summary;
   if (fs::exists(dir / "summary.json")) {
     summary = nlohmann::json::parse(read_text_file(dir / "summary.json"));
+    // A run killed between its summary and its position policy: make the latter.
+    if (!fs::exists(dir / "positions.pt")) {
+      export_position_policy(dir / "policy.pt", positions == "discrete", dir / "positions.pt");
+    }
   } else {
     RunSetup setup;
     setup.app = "stock_trading";

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <istream>
 #include <ostream>
 #include <sstream>
@@ -34,7 +35,11 @@ void CoopGoalParams::validate() const {
   require(agents >= 1 && agents <= 8, fmt::format("agents must be 1 to 8, got {}", agents));
   require(size >= 2 && size <= 64, fmt::format("size must be 2 to 64, got {}", size));
   require(step_penalty >= 0, "step_penalty must be >= 0");
-  if (map.empty()) return;
+  if (map.empty()) {
+    require(size * size >= agents + 1,
+            fmt::format("a {}x{} grid has no room for the goal and {} agents", size, size, agents));
+    return;
+  }
   const auto rows = grid_rows(*this);
   require(rows.size() >= 1 && !rows.front().empty(), "map has no rows");
   int free = 0;
@@ -177,6 +182,11 @@ void CoopGoal::set_state(const std::vector<double>& state) {
         3 * n + 2, state.size()));
   }
   const auto cell = [&](std::size_t k) {
+    const auto whole = [](double v) { return std::isfinite(v) && v >= 0 && v < 1e6; };
+    if (!whole(state[k]) || !whole(state[k + 1])) {
+      throw std::invalid_argument(
+          fmt::format("CoopGoal-v0: ({}, {}) is not a cell", state[k], state[k + 1]));
+    }
     const int row = static_cast<int>(state[k]), col = static_cast<int>(state[k + 1]);
     if (row != state[k] || col != state[k + 1] || wall(row, col)) {
       throw std::invalid_argument(

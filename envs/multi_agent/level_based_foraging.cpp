@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -23,15 +24,18 @@ Box observation_box(const ForagingParams& p) {
   Eigen::VectorXf low = Eigen::VectorXf::Constant(size, -1.0f);
   Eigen::VectorXf high(size);
   int k = 0;
+  // lbforaging gives a row the bound cols - 1 and a column rows - 1, which
+  // its own observations leave on a field that is not square: here each gets
+  // its own (the same on square fields).
   for (int f = 0; f < p.max_num_food; ++f) {
     low[k + 2] = 0.0f;
-    high[k++] = static_cast<float>(p.cols - 1);
     high[k++] = static_cast<float>(p.rows - 1);
+    high[k++] = static_cast<float>(p.cols - 1);
     high[k++] = static_cast<float>(food_level_cap(p));
   }
   for (int i = 0; i < p.players; ++i) {
-    high[k++] = static_cast<float>(p.cols - 1);
     high[k++] = static_cast<float>(p.rows - 1);
+    high[k++] = static_cast<float>(p.cols - 1);
     if (p.observe_agent_levels) {
       low[k] = 0.0f;
       high[k++] = static_cast<float>(p.max_player_level);
@@ -56,6 +60,9 @@ void ForagingParams::validate() const {
     if (!ok) throw std::invalid_argument("Level-Based Foraging: " + what);
   };
   require(players >= 1 && players <= 32, fmt::format("players must be 1 to 32, got {}", players));
+  require(
+      players < rows * cols,
+      fmt::format("{} players do not fit on a {}x{} field with room to move", players, rows, cols));
   require(rows >= 3 && cols >= 3 && rows <= 256 && cols <= 256,
           fmt::format("the field must be 3x3 to 256x256, got {}x{}", rows, cols));
   require(min_player_level >= 1 && min_player_level <= max_player_level,
@@ -104,6 +111,12 @@ void LevelBasedForaging::spawn_players(numpy::Generator& rng) {
       levels_[i] =
           static_cast<int>(rng.integers(params_.min_player_level, params_.max_player_level + 1));
       break;
+    }
+    // lbforaging leaves such a player where it was; one never placed has nowhere to be.
+    if (rows_of_players_[i] < 0) {
+      throw std::runtime_error(
+          fmt::format("{}: player {} found no free cell in 1,000 draws on a {}x{} field", name(), i,
+                      params_.rows, params_.cols));
     }
   }
 }
@@ -340,7 +353,7 @@ void LevelBasedForaging::set_state(const std::vector<double>& state) {
         name(), 3 * n + field_.size(), state.size()));
   }
   for (double v : state) {
-    if (v != static_cast<int>(v) || v < 0) {
+    if (!std::isfinite(v) || v < 0 || v > 1e6 || v != static_cast<int>(v)) {
       throw std::invalid_argument(
           fmt::format("{}: state values are whole numbers >= 0, got {}", name(), v));
     }

@@ -87,6 +87,8 @@ TEST(CoopGoal_Unit, RegisteredWithItsKeywordsAndTheContract) {
   EXPECT_EQ(env->num_agents(), 2);
   EXPECT_EQ(env->agent_name(1), "agent_1");
   EXPECT_THROW(make_multi_agent("CoopGoal-v0", {{"reward", "shared"}}), std::invalid_argument);
+  EXPECT_THROW(make_multi_agent("CoopGoal-v0", {{"size", "2"}, {"agents", "4"}}),
+               std::invalid_argument);
   EXPECT_THROW(make_multi_agent("CoopGoal-v0", {{"map", "..x/..."}}), std::invalid_argument);
   EXPECT_THROW(make_multi_agent("CoopGoal-v0", {{"map", "#./.#"}, {"agents", "2"}}),
                std::invalid_argument);

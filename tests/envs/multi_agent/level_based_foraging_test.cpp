@@ -126,6 +126,7 @@ TEST(LevelBasedForaging_Unit, IdsGiveTheRegisteredKeywords) {
   EXPECT_THROW(make_multi_agent("Foraging-8x8-2p-2f-v3", {{"field_size", "8by8"}}),
                std::invalid_argument);
   EXPECT_THROW(make("Foraging-8x8-2p-2f-v3"), std::invalid_argument);
+  EXPECT_THROW(make_multi_agent("Foraging-3x3-9p-1f-v3"), std::invalid_argument) << "no room";
 }
 
 TEST(LevelBasedForaging_Unit, FoodIsSpacedOffTheBorderAndMasksAreTheValidActions) {

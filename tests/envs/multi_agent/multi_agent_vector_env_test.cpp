@@ -33,6 +33,9 @@ TEST(MultiAgentVectorEnv_Unit, ResetsEnvEWithSeedPlusEOneRowPerAgent) {
   }
   EXPECT_EQ(vector.action_masks().rows(), 4);
   EXPECT_THROW(vector.step({0, 0, 0}), std::invalid_argument);
+  const auto steps = vector.steps();
+  EXPECT_THROW(vector.step({0, 0, 0, 9}), std::invalid_argument);
+  EXPECT_EQ(vector.steps(), steps) << "a bad action steps no env";
 }
 
 TEST(MultiAgentVectorEnv_Unit, SameStepResetsAtOnceAndKeepsTheLastObservations) {
