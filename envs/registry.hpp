@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,19 @@ std::unique_ptr<Env<Obs, Act>> make_env(const std::string& id, const Kwargs& kwa
   throw std::invalid_argument(id + " has observations " + describe(env->observation_space()) +
                               " and actions " + describe(env->action_space()) +
                               ", which this program cannot use");
+}
+
+/// As make(), as the env's own class `E` (for what only it offers, such as a
+/// trading env's series): throws std::logic_error if `id` builds another one,
+/// or wraps it (in a TimeLimit: an ID with a registered limit).
+template <class E>
+std::unique_ptr<E> make_as(const std::string& id, const Kwargs& kwargs = {}) {
+  auto env = make(id, kwargs);
+  if (auto* typed = dynamic_cast<E*>(env.get())) {
+    env.release();
+    return std::unique_ptr<E>(typed);
+  }
+  throw std::logic_error(id + " does not build the class asked for, unwrapped");
 }
 
 /// `num_envs` copies of `id`, each made with `kwargs`, as one vector env.

@@ -41,6 +41,35 @@ json float_list(const Eigen::VectorXf& values) {
   return out;
 }
 
+/// --state v1,v2,...: the numbers.
+std::vector<double> parse_state(const std::string& text) {
+  std::vector<double> state;
+  for (const auto& part : rl::split_list(text)) {
+    auto value = rl::parse_double(part);
+    if (!value) throw std::invalid_argument("--state: '" + part + "' is not a number");
+    state.push_back(*value);
+  }
+  return state;
+}
+
+json keywords_json(const std::vector<rl::KeywordSpec>& specs) {
+  json keywords = json::array();
+  for (const auto& k : specs) {
+    keywords.push_back({{"name", k.name}, {"default", k.default_value}, {"help", k.help}});
+  }
+  return keywords;
+}
+
+/// A line per check for people, then the verdict; the exit status.
+int print_checks(const std::string& id, const std::vector<rl::CheckResult>& results) {
+  for (const auto& r : results) {
+    std::cout << fmt::format("{:<5} {:<38} {}\n", rl::to_string(r.status), r.name, r.detail);
+  }
+  const bool passed = rl::all_passed(results);
+  std::cout << (passed ? id + ": all checks passed\n" : id + ": some checks failed\n");
+  return passed ? 0 : 1;
+}
+
 int run_list() {
   for (const auto& id : rl::registered_ids()) std::cout << id << '\n';
   for (const auto& id : rl::registered_multi_agent_ids()) std::cout << id << "  (multi-agent)\n";
@@ -60,10 +89,7 @@ json observation_lists(const rl::MultiAgentEnv& env) {
 int run_multi_agent_info(const std::string& id, const rl::Kwargs& kwargs) {
   const auto& spec = rl::multi_agent_spec(id);
   auto env = rl::make_multi_agent(id, kwargs);
-  json keywords = json::array();
-  for (const auto& k : spec.keywords) {
-    keywords.push_back({{"name", k.name}, {"default", k.default_value}, {"help", k.help}});
-  }
+  json keywords = keywords_json(spec.keywords);
   json info{
       {"id", id},
       {"summary", spec.summary},
@@ -82,12 +108,7 @@ int run_multi_agent_info(const std::string& id, const rl::Kwargs& kwargs) {
 int run_multi_agent_check(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed) {
   const auto results =
       rl::check_multi_agent_env([&] { return rl::make_multi_agent(id, kwargs); }, seed);
-  for (const auto& r : results) {
-    std::cout << fmt::format("{:<5} {:<38} {}\n", rl::to_string(r.status), r.name, r.detail);
-  }
-  const bool passed = rl::all_passed(results);
-  std::cout << (passed ? id + ": all checks passed\n" : id + ": some checks failed\n");
-  return passed ? 0 : 1;
+  return print_checks(id, results);
 }
 
 int run_multi_agent_bench(const std::string& id, const rl::Kwargs& kwargs, long steps,
@@ -129,15 +150,7 @@ int run_multi_agent_replay(const std::string& id, const rl::Kwargs& kwargs, std:
                            const std::string& state_text, const std::string& actions_text) {
   auto env = rl::make_multi_agent(id, kwargs);
   env->reset(seed);
-  if (!state_text.empty()) {
-    std::vector<double> state;
-    for (const auto& part : rl::split_list(state_text)) {
-      auto value = rl::parse_double(part);
-      if (!value) throw std::invalid_argument("--state: '" + part + "' is not a number");
-      state.push_back(*value);
-    }
-    env->set_state(state);
-  }
+  if (!state_text.empty()) env->set_state(parse_state(state_text));
   for (const auto& text : rl::split_list(actions_text)) {
     std::vector<int> joint;
     for (const auto& part : rl::split_list(text, ':')) {
@@ -164,10 +177,7 @@ int run_multi_agent_replay(const std::string& id, const rl::Kwargs& kwargs, std:
 int run_info(const std::string& id, const rl::Kwargs& kwargs) {
   const auto& spec = rl::spec(id);
   auto env = rl::make(id, kwargs);
-  json keywords = json::array();
-  for (const auto& k : spec.keywords) {
-    keywords.push_back({{"name", k.name}, {"default", k.default_value}, {"help", k.help}});
-  }
+  json keywords = keywords_json(spec.keywords);
   keywords.push_back(
       {{"name", "max_episode_steps"},
        {"default", spec.max_episode_steps ? std::to_string(*spec.max_episode_steps) : ""},
@@ -189,12 +199,7 @@ int run_info(const std::string& id, const rl::Kwargs& kwargs) {
 
 int run_check(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed) {
   const auto results = rl::check_env([&] { return rl::make(id, kwargs); }, seed);
-  for (const auto& r : results) {
-    std::cout << fmt::format("{:<5} {:<38} {}\n", rl::to_string(r.status), r.name, r.detail);
-  }
-  const bool passed = rl::all_passed(results);
-  std::cout << (passed ? id + ": all checks passed\n" : id + ": some checks failed\n");
-  return passed ? 0 : 1;
+  return print_checks(id, results);
 }
 
 // Steps through the typed, allocation-free interface (the flat one allocates).
@@ -263,15 +268,7 @@ int run_replay(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t se
                const std::string& state_text, const std::string& actions_text) {
   auto env = rl::make(id, kwargs);
   env->reset_flat(seed);
-  if (!state_text.empty()) {
-    std::vector<double> state;
-    for (const auto& part : rl::split_list(state_text)) {
-      auto value = rl::parse_double(part);
-      if (!value) throw std::invalid_argument("--state: '" + part + "' is not a number");
-      state.push_back(*value);
-    }
-    env->set_state(state);
-  }
+  if (!state_text.empty()) env->set_state(parse_state(state_text));
   for (const auto& text : rl::split_list(actions_text)) {
     const auto step = env->step_flat(parse_action(text, env->action_space()));
     json line{{"obs", float_list(step.observation)},

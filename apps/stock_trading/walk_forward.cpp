@@ -24,16 +24,29 @@ std::string data_file(const Kwargs& kwargs) {
   return found == kwargs.end() || found->second.empty() ? default_market_data() : found->second;
 }
 
+/// Makes StockTrading-v0 envs with `kwargs`, on `Act` actions.
+template <class Act>
+EnvMaker<Act> trading_envs(const Kwargs& kwargs) {
+  return [kwargs] { return make_env<Eigen::VectorXf, Act>("StockTrading-v0", kwargs); };
+}
+
+/// PPO on `actions` trained by `training`, its checks on the validation envs.
+template <class Act>
+nlohmann::json train_ppo(const RunConfig& config, const Space& actions, const Kwargs& train,
+                         const Kwargs& validation, std::uint64_t seed, TrainingRun& training) {
+  Ppo agent(StockTrading<int>::kFeatures, actions, config.ppo, seed);
+  PolicyGradientTrainee<Act, RolloutAgent> trainee(agent, trading_envs<Act>(train), config.ppo_envs,
+                                                   false);
+  trainee.evaluate_on(trading_envs<Act>(validation));
+  return training.train(trainee);
+}
+
 }  // namespace
 
 std::unique_ptr<StockTrading<Eigen::VectorXf>> make_backtest_env(const Kwargs& kwargs) {
   Kwargs box = kwargs;
   box["positions"] = "box";
-  auto env = make("StockTrading-v0", box);
-  auto* typed = dynamic_cast<StockTrading<Eigen::VectorXf>*>(env.get());
-  if (typed == nullptr) throw std::logic_error("StockTrading-v0 with box positions is wrapped");
-  env.release();
-  return std::unique_ptr<StockTrading<Eigen::VectorXf>>(typed);
+  return make_as<StockTrading<Eigen::VectorXf>>("StockTrading-v0", box);
 }
 
 std::vector<Fold> make_folds(const RunConfig& config, const MarketSeries& series) {
@@ -134,38 +147,17 @@ std::optional<TrainedPolicy> WalkForward::train(const Fold& fold, const std::str
     fs::create_directories(dir);
     TrainingRun training(setup, config_.run);
     const auto started = std::chrono::steady_clock::now();
-    auto train_with = [&](auto& trainee, auto make_validation) {
-      trainee.evaluate_on(make_validation);
-      summary = training.train(trainee);
-    };
     if (algo == "dqn") {
       Dqn agent(StockTrading<int>::kFeatures, 3, config_.dqn, seed);
-      DqnTrainee trainee(
-          agent, [&] { return make_env<Eigen::VectorXf, int>("StockTrading-v0", train_kwargs); },
-          config_.dqn_envs);
-      train_with(trainee, EnvMaker<int>([&] {
-                   return make_env<Eigen::VectorXf, int>("StockTrading-v0", validation_kwargs);
-                 }));
+      DqnTrainee trainee(agent, trading_envs<int>(train_kwargs), config_.dqn_envs);
+      trainee.evaluate_on(trading_envs<int>(validation_kwargs));
+      summary = training.train(trainee);
     } else if (positions == "discrete") {
-      Ppo agent(StockTrading<int>::kFeatures, Discrete(3), config_.ppo, seed);
-      PolicyGradientTrainee<int, RolloutAgent> trainee(
-          agent, [&] { return make_env<Eigen::VectorXf, int>("StockTrading-v0", train_kwargs); },
-          config_.ppo_envs, false);
-      train_with(trainee, EnvMaker<int>([&] {
-                   return make_env<Eigen::VectorXf, int>("StockTrading-v0", validation_kwargs);
-                 }));
+      summary =
+          train_ppo<int>(config_, Discrete(3), train_kwargs, validation_kwargs, seed, training);
     } else {
-      Ppo agent(StockTrading<int>::kFeatures, Box(1, 0.0f, 1.0f), config_.ppo, seed);
-      PolicyGradientTrainee<Eigen::VectorXf, RolloutAgent> trainee(
-          agent,
-          [&] {
-            return make_env<Eigen::VectorXf, Eigen::VectorXf>("StockTrading-v0", train_kwargs);
-          },
-          config_.ppo_envs, false);
-      train_with(trainee, EnvMaker<Eigen::VectorXf>([&] {
-                   return make_env<Eigen::VectorXf, Eigen::VectorXf>("StockTrading-v0",
-                                                                     validation_kwargs);
-                 }));
+      summary = train_ppo<Eigen::VectorXf>(config_, Box(1, 0.0f, 1.0f), train_kwargs,
+                                           validation_kwargs, seed, training);
     }
     if (summary.value("stopped", false)) return std::nullopt;
     export_position_policy(dir / "policy.pt", positions == "discrete", dir / "positions.pt");

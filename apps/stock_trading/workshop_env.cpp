@@ -24,14 +24,6 @@ constexpr const char* kEnv = "WorkshopStockTrading-v0";
 /// Fresh paths are drawn from these seeds on: far from 42, and from training.
 constexpr std::uint64_t kFreshSeedBase = 100000;
 
-std::unique_ptr<WorkshopStockTrading> make_workshop_env(const Kwargs& kwargs) {
-  auto env = make(kEnv, kwargs);
-  auto* typed = dynamic_cast<WorkshopStockTrading*>(env.get());
-  if (typed == nullptr) throw std::logic_error("WorkshopStockTrading-v0 is wrapped");
-  env.release();
-  return std::unique_ptr<WorkshopStockTrading>(typed);
-}
-
 /// The factors that bring the observation to order one.
 Eigen::VectorXf observation_scale(const WorkshopStockTradingParams& params) {
   Eigen::VectorXf scale(4);
@@ -111,7 +103,7 @@ json spread_json(const std::vector<double>& values) {
 }  // namespace
 
 json workshop_env_run(const RunConfig& config, const RunRequest& request, const fs::path& run_dir) {
-  const auto probe = make_workshop_env(config.env_kwargs);
+  const auto probe = make_as<WorkshopStockTrading>(kEnv, config.env_kwargs);
   const Eigen::VectorXf scale = observation_scale(probe->params());
   EnvMaker<int> make_scaled = [&] {
     return std::make_unique<ScaleObservation<int>>(
@@ -143,7 +135,7 @@ json workshop_env_run(const RunConfig& config, const RunRequest& request, const 
   Rng rng(derive_seed(request.options.seed, "workshop trading evaluation"));
 
   // Path 42, as the workshop plays it.
-  auto env = make_workshop_env(config.env_kwargs);
+  auto env = make_as<WorkshopStockTrading>(kEnv, config.env_kwargs);
   json path = {{"agent", outcome_json(play(*env, std::nullopt, agent_strategy, rng))},
                {"buy_and_hold", outcome_json(play(*env, std::nullopt, buy_and_hold, rng))},
                {"cash", outcome_json(play(*env, std::nullopt, cash, rng))}};
@@ -160,7 +152,7 @@ json workshop_env_run(const RunConfig& config, const RunRequest& request, const 
   // Fresh paths: the same rule, seeds training never saw.
   Kwargs fresh_kwargs = config.env_kwargs;
   fresh_kwargs["fresh_paths"] = "true";
-  auto fresh = make_workshop_env(fresh_kwargs);
+  auto fresh = make_as<WorkshopStockTrading>(kEnv, fresh_kwargs);
   std::map<std::string, std::vector<double>> values;
   std::vector<double> advantage;
   int beats = 0;

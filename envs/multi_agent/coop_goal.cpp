@@ -128,39 +128,32 @@ bool CoopGoal::do_step(const std::vector<int>& actions, Observations& out,
   return together;
 }
 
+void CoopGoal::put_cell(int cell, float* out) const {
+  out[0] = rows_ > 1 ? static_cast<float>(cell / cols_) / static_cast<float>(rows_ - 1) : 0.0f;
+  out[1] = cols_ > 1 ? static_cast<float>(cell % cols_) / static_cast<float>(cols_ - 1) : 0.0f;
+}
+
 void CoopGoal::observe(Observations& out) const {
-  const float row_scale = rows_ > 1 ? 1.0f / static_cast<float>(rows_ - 1) : 0.0f;
-  const float col_scale = cols_ > 1 ? 1.0f / static_cast<float>(cols_ - 1) : 0.0f;
-  const auto put = [&](int agent, int& column, int cell) {
-    out(agent, column++) = static_cast<float>(cell / cols_) * row_scale;
-    out(agent, column++) = static_cast<float>(cell % cols_) * col_scale;
-  };
   const int n = params_.agents;
   for (int i = 0; i < n; ++i) {
-    int column = 0;
-    put(i, column, positions_[static_cast<std::size_t>(i)]);
+    float* row = out.row(i).data();
+    put_cell(positions_[static_cast<std::size_t>(i)], row);
     if (params_.partial && i > 0) {  // it knows only where it is
-      for (; column < out.cols(); ++column) out(i, column) = -1.0f;
+      std::fill(row + 2, row + out.cols(), -1.0f);
       continue;
     }
+    int column = 2;
     for (int j = 0; j < n; ++j) {
-      if (j != i) put(i, column, positions_[static_cast<std::size_t>(j)]);
+      if (j != i) put_cell(positions_[static_cast<std::size_t>(j)], row + column), column += 2;
     }
-    put(i, column, goal_);
+    put_cell(goal_, row + column);
   }
 }
 
 Eigen::VectorXf CoopGoal::global_state() const {
   Eigen::VectorXf state(observation_size(params_));
-  const float row_scale = rows_ > 1 ? 1.0f / static_cast<float>(rows_ - 1) : 0.0f;
-  const float col_scale = cols_ > 1 ? 1.0f / static_cast<float>(cols_ - 1) : 0.0f;
-  Eigen::Index k = 0;
-  for (int p : positions_) {
-    state[k++] = static_cast<float>(p / cols_) * row_scale;
-    state[k++] = static_cast<float>(p % cols_) * col_scale;
-  }
-  state[k++] = static_cast<float>(goal_ / cols_) * row_scale;
-  state[k] = static_cast<float>(goal_ % cols_) * col_scale;
+  for (std::size_t i = 0; i < positions_.size(); ++i) put_cell(positions_[i], state.data() + 2 * i);
+  put_cell(goal_, state.data() + 2 * positions_.size());
   return state;
 }
 

@@ -83,6 +83,8 @@ class CoopGoal final : public MultiAgentEnv {
 
  private:
   void observe(Observations& out) const;
+  /// A cell's row and column, each over its last index, into out[0], out[1].
+  void put_cell(int cell, float* out) const;
 
   CoopGoalParams params_;
   int rows_ = 0, cols_ = 0;
