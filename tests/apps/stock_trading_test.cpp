@@ -115,6 +115,12 @@ TEST(StockTrading_App, WalkForwardReportsSelectsOnValidationAndItsPolicyBacktest
   EXPECT_EQ(alone["agent"]["sharpe"], summary["folds"][1]["agent"]["sharpe"]);
   EXPECT_EQ(alone["agent"]["cagr"], summary["folds"][1]["agent"]["cagr"]);
   EXPECT_EQ(alone["buy_and_hold"]["cagr"], summary["folds"][1]["buy_and_hold"]["cagr"]);
+  // --data names the file backtested on: a missing one is named in the error.
+  const auto missing =
+      run_command(kStockTrading + " --eval-only --policy " + (dir / "policy.pt").string() +
+                  " --data " + (again / "none.csv").string() + " --out " + again.string() + "2");
+  EXPECT_NE(missing.status, 0);
+  EXPECT_NE(missing.output.find("none.csv"), std::string::npos) << missing.output;
 }
 
 TEST(StockTrading_App, PpoOnBoxPositionsSavesAPolicyPythonRuns) {
