@@ -25,7 +25,12 @@ add_library(rl_agents
   training/episodic_trainee.cpp
   training/tabular_trainee.cpp
   training/iql_trainee.cpp
+  training/team_trainee.cpp
   multi_agent/independent_q_learning.cpp
+  multi_agent/mixers.cpp
+  multi_agent/team_q.cpp
+  multi_agent/team_policy.cpp
+  multi_agent/mappo.cpp
   training/tile_sarsa_trainee.cpp
   training/trainees.cpp
   torch_runtime.cpp

@@ -9,6 +9,7 @@ add_library(rl_core
   env_checker.cpp
   multi_agent_env_checker.cpp
   multi_agent_vector_env.cpp
+  multi_agent_evaluation.cpp
   files.cpp
   gae.cpp
   greedy_checks.cpp

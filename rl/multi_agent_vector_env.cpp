@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <istream>
+#include <ostream>
 #include <stdexcept>
+
+#include "rl/serialize.hpp"
 
 namespace rl {
 
@@ -26,6 +30,7 @@ MultiAgentVectorEnv::MultiAgentVectorEnv(std::vector<std::unique_ptr<MultiAgentE
   final_observations_ = Observations::Zero(rows, size);
   states_ = States::Zero(num_envs(), state_size);
   final_states_ = States::Zero(num_envs(), state_size);
+  final_masks_ = MultiAgentEnv::ActionMasks::Ones(rows, envs_.front()->action_space().n);
   rewards_ = Eigen::MatrixXd::Zero(num_envs(), num_agents());
   terminated_.assign(envs_.size(), 0);
   truncated_.assign(envs_.size(), 0);
@@ -90,7 +95,7 @@ void MultiAgentVectorEnv::step(const std::vector<int>& actions) {
     rewards_.row(e) = single.rewards().transpose();
     terminated_[k] = status.terminated;
     truncated_[k] = status.truncated;
-    returns_[k] += single.rewards().mean();
+    returns_[k] += single.rewards().sum();
     ++lengths_[k];
     if (status.done()) {
       finished_.push_back({returns_[k], lengths_[k], status.terminated});
@@ -101,6 +106,8 @@ void MultiAgentVectorEnv::step(const std::vector<int>& actions) {
       final_observations_.middleRows(static_cast<Eigen::Index>(e) * agents, agents) =
           single.observations();
       final_states_.row(e) = single.global_state().transpose();
+      final_masks_.middleRows(static_cast<Eigen::Index>(e) * agents, agents) =
+          single.action_masks();
       single.reset();
     } else if (status.done()) {
       pending_reset_[k] = 1;
@@ -118,6 +125,64 @@ MultiAgentEnv::ActionMasks MultiAgentVectorEnv::action_masks() const {
         envs_[static_cast<std::size_t>(e)]->action_masks();
   }
   return masks;
+}
+
+void MultiAgentVectorEnv::save(std::ostream& out) const {
+  out << "multi_agent_vector_env " << num_envs() << ' ' << num_agents() << ' ' << steps_ << '\n';
+  for (const auto& e : envs_) e->save(out);
+  for (const auto* buffer : {&observations_, &final_observations_}) {
+    for (Eigen::Index k = 0; k < buffer->size(); ++k) write_exact(out, buffer->data()[k]);
+  }
+  for (const auto* buffer : {&states_, &final_states_}) {
+    for (Eigen::Index k = 0; k < buffer->size(); ++k) write_exact(out, buffer->data()[k]);
+  }
+  for (Eigen::Index k = 0; k < final_masks_.size(); ++k) out << int(final_masks_.data()[k]) << ' ';
+  for (Eigen::Index k = 0; k < rewards_.size(); ++k) write_exact(out, rewards_.data()[k]);
+  for (int e = 0; e < num_envs(); ++e) {
+    const auto k = static_cast<std::size_t>(e);
+    out << int(terminated_[k]) << ' ' << int(truncated_[k]) << ' ' << int(pending_reset_[k]) << ' ';
+    write_exact(out, returns_[k]);
+    out << lengths_[k] << '\n';
+  }
+}
+
+void MultiAgentVectorEnv::load(std::istream& in) {
+  std::string tag;
+  int n = 0, agents = 0;
+  in >> tag >> n >> agents >> steps_;
+  if (tag != "multi_agent_vector_env" || n != num_envs() || agents != num_agents()) {
+    throw std::runtime_error(fmt::format(
+        "MultiAgentVectorEnv: the saved state is for {} envs of {} agents, these are {} of {}", n,
+        agents, num_envs(), num_agents()));
+  }
+  for (auto& e : envs_) e->load(in);
+  for (auto* buffer : {&observations_, &final_observations_}) {
+    for (Eigen::Index k = 0; k < buffer->size(); ++k) {
+      buffer->data()[k] = static_cast<float>(read_exact(in));
+    }
+  }
+  for (auto* buffer : {&states_, &final_states_}) {
+    for (Eigen::Index k = 0; k < buffer->size(); ++k) {
+      buffer->data()[k] = static_cast<float>(read_exact(in));
+    }
+  }
+  for (Eigen::Index k = 0; k < final_masks_.size(); ++k) {
+    int mask = 0;
+    in >> mask;
+    final_masks_.data()[k] = static_cast<std::uint8_t>(mask);
+  }
+  for (Eigen::Index k = 0; k < rewards_.size(); ++k) rewards_.data()[k] = read_exact(in);
+  for (int e = 0; e < num_envs(); ++e) {
+    const auto k = static_cast<std::size_t>(e);
+    int terminated = 0, truncated = 0, pending = 0;
+    in >> terminated >> truncated >> pending;
+    terminated_[k] = static_cast<std::uint8_t>(terminated);
+    truncated_[k] = static_cast<std::uint8_t>(truncated);
+    pending_reset_[k] = static_cast<std::uint8_t>(pending);
+    returns_[k] = read_exact(in);
+    in >> lengths_[k];
+  }
+  if (!in) throw std::runtime_error("MultiAgentVectorEnv: the saved state is malformed");
 }
 
 }  // namespace rl

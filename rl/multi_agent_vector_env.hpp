@@ -7,6 +7,7 @@
 // network acts on all of them in one forward pass.
 
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -50,12 +51,20 @@ class MultiAgentVectorEnv {
   bool done(int e) const { return terminated(e) || truncated(e); }
   /// Action masks of every agent of every env, (N * agents) x actions.
   MultiAgentEnv::ActionMasks action_masks() const;
+  /// kSameStep: the masks of the state an env ended in, where it ended this
+  /// step (what a learner bootstrapping from a truncated episode needs).
+  const MultiAgentEnv::ActionMasks& final_action_masks() const { return final_masks_; }
 
-  /// Episodes that ended during the last step(); a return is the mean of the
-  /// agents' returns.
+  /// Episodes that ended during the last step(); a return is the team's, the
+  /// sum of its agents' returns (EPyMARL's measure).
   const std::vector<EpisodeRecord>& finished_episodes() const { return finished_; }
   /// Joint steps taken (autoreset steps excluded).
   std::int64_t steps() const { return steps_; }
+
+  /// Every env's state and the buffers, exactly, for checkpoints.
+  void save(std::ostream& out) const;
+  /// Restores what save() wrote into envs of the same kind and number.
+  void load(std::istream& in);
 
  private:
   void copy_in(int e, const MultiAgentEnv& env);
@@ -64,6 +73,7 @@ class MultiAgentVectorEnv {
   AutoReset mode_;
   Observations observations_, final_observations_;
   States states_, final_states_;
+  MultiAgentEnv::ActionMasks final_masks_;
   Eigen::MatrixXd rewards_;
   std::vector<std::uint8_t> terminated_, truncated_, pending_reset_;
   std::vector<double> returns_;

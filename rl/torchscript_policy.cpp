@@ -8,7 +8,7 @@
 namespace rl {
 
 TorchScriptPolicy::TorchScriptPolicy(const std::filesystem::path& path, int observation_size,
-                                     int num_actions)
+                                     int num_actions, int probe_rows)
     : path_(path), num_actions_(num_actions) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
   try {
@@ -18,7 +18,7 @@ TorchScriptPolicy::TorchScriptPolicy(const std::filesystem::path& path, int obse
                              std::string(error.what_without_backtrace()).substr(0, 200) + ")");
   }
   module_.eval();
-  const auto probe = torch::zeros({2, observation_size});
+  const auto probe = torch::zeros({probe_rows, observation_size});
   torch::Tensor output;
   try {
     torch::NoGradGuard no_grad;
@@ -35,6 +35,21 @@ TorchScriptPolicy::TorchScriptPolicy(const std::filesystem::path& path, int obse
 std::vector<int> TorchScriptPolicy::act(const torch::Tensor& observations) {
   torch::NoGradGuard no_grad;
   return to_actions(module_.forward({observations}).toTensor(), observations.size(0));
+}
+
+std::vector<int> TorchScriptPolicy::act(const torch::Tensor& observations,
+                                        const torch::Tensor& masks) {
+  torch::NoGradGuard no_grad;
+  torch::Tensor output;
+  try {
+    output = module_.forward({observations, masks}).toTensor();
+  } catch (const std::exception& error) {
+    const std::string what = error.what();
+    throw std::runtime_error(
+        fmt::format("{}: forward() does not accept observations and action masks: {}",
+                    path_.string(), what.substr(0, what.find('\n'))));
+  }
+  return to_actions(output, observations.size(0));
 }
 
 std::vector<int> TorchScriptPolicy::to_actions(const torch::Tensor& output,

@@ -14,11 +14,16 @@ namespace rl {
 class TorchScriptPolicy {
  public:
   /// Throws std::runtime_error naming `path` if it cannot be loaded or does not map
-  /// [B, observation_size] float32 to [B] integers in [0, num_actions).
-  TorchScriptPolicy(const std::filesystem::path& path, int observation_size, int num_actions);
+  /// [B, observation_size] float32 to [B] integers in [0, num_actions). The
+  /// probe batch has `probe_rows` rows (a team policy's: its agents).
+  TorchScriptPolicy(const std::filesystem::path& path, int observation_size, int num_actions,
+                    int probe_rows = 2);
 
   /// Actions for a batch [B, observation_size].
   std::vector<int> act(const torch::Tensor& observations);
+  /// Actions for a batch and its action masks [B, num_actions] (bool): for a
+  /// policy whose forward(obs, masks) picks among the valid actions.
+  std::vector<int> act(const torch::Tensor& observations, const torch::Tensor& masks);
 
  private:
   /// Checks forward()'s output for `batch` observations and converts it.

@@ -128,6 +128,19 @@ nlohmann::json dry_run_summary(const Config& binder, const std::vector<std::stri
   return {{"dry_run", true}, {"config", binder.to_yaml()}, {"objectives", keys}};
 }
 
+std::uint64_t persisted_seed(const RunRequest& request, const std::filesystem::path& run_dir,
+                             const std::string& file, const std::string& what) {
+  const auto path = run_dir / file;
+  if (request.resume_dir.empty()) {
+    write_json_file(path, {{"seed", request.options.seed}});
+    return request.options.seed;
+  }
+  if (!std::filesystem::exists(path)) {
+    throw std::invalid_argument(run_dir.string() + " has no " + file + ": not " + what);
+  }
+  return nlohmann::json::parse(read_text_file(path)).at("seed").get<std::uint64_t>();
+}
+
 RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,
                    const std::filesystem::path& run_dir) {
   RunSetup setup;

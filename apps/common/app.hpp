@@ -92,6 +92,13 @@ std::filesystem::path open_run_dir(const RunRequest& request, const std::string&
 /// `app_keys`}.
 nlohmann::json dry_run_summary(const Config& binder, const std::vector<std::string>& app_keys = {});
 
+/// The seed of an app whose run holds many training runs (each of whose
+/// checkpoints keeps its own): the request's, written to run_dir/`file`, and
+/// read back from there by a resumed request. Throws std::invalid_argument
+/// naming the folder when a resumed one has no such file (not this app's run).
+std::uint64_t persisted_seed(const RunRequest& request, const std::filesystem::path& run_dir,
+                             const std::string& file, const std::string& what);
+
 /// The RunSetup of a request: where, which seed, resume and stop-after, quiet.
 RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,
                    const std::filesystem::path& run_dir);

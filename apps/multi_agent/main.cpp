@@ -6,8 +6,9 @@ int main(int argc, char** argv) {
   using namespace rl::app;
   return guarded_main("multi_agent", [&] {
     return run_main(argc, argv,
-                    "multi_agent: independent Q-learners on CoopGoal-v0, team against individual "
-                    "rewards",
+                    "multi_agent: cooperative agents: team against individual rewards and a "
+                    "message channel (tabular IQL on CoopGoal-v0), IQL, VDN and QMIX on "
+                    "Level-Based Foraging",
                     multi_agent::shipped_configs(), multi_agent::run);
   });
 }

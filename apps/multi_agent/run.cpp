@@ -1,7 +1,9 @@
 // multi_agent: the workshop's bonus exercise, cooperative multi-agent RL.
 //
-// Independent Q-learners (one Q-table per agent) on CoopGoal-v0, `seeds`
-// seeds per condition, compared as `compare` says:
+// compare: algorithms runs the deep learners on any multi-agent env
+// (apps/multi_agent/algorithms.hpp). The other comparisons train independent
+// Q-learners (one Q-table per agent) on CoopGoal-v0, `seeds` seeds per
+// condition, as `compare` says:
 //   reward         the team reward (all paid only when all stand on the goal
 //                  together) against individual rewards (each paid for its
 //                  own arrival): "compare individual and team rewards";
@@ -31,6 +33,8 @@
 #include <map>
 
 #include "agents/training/iql_trainee.hpp"
+#include "apps/multi_agent/algorithms.hpp"
+#include "apps/multi_agent/run_config.hpp"
 #include "envs/multi_agent/coop_goal.hpp"
 #include "envs/multi_agent/message_channel.hpp"
 #include "envs/registry.hpp"
@@ -44,47 +48,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-struct RunConfig {
-  std::string env = "CoopGoal-v0";
-  Kwargs env_kwargs;
-  std::string compare = "reward";
-  int messages = 4;  ///< the channel's messages (compare: communication)
-  IqlConfig iql;
-  int seeds = 5;
-  int plot_window = 200;  ///< training episodes in the learning curves' moving mean
-  TrainingRunConfig run;
-
-  RunConfig() { run.eval_episodes = 1000; }
-  void bind(Config& binder) {
-    binder.bind("env", &env, "CoopGoal-v0");
-    binder.bind("env_kwargs", &env_kwargs, "environment keywords (the comparison sets its own)");
-    binder.bind_choice("compare", &compare, {"reward", "communication"},
-                       "reward: team against individual; communication: without and with a "
-                       "message channel, only agent_0 seeing the goal");
-    binder.bind("messages", &messages, "messages of the channel (compare: communication)");
-    iql.bind(binder);
-    binder.bind("seeds", &seeds, "training seeds per condition: seed, seed + 1, ...");
-    binder.bind("plot_window", &plot_window, "episodes in the learning curves' moving mean");
-    run.bind(binder);
-  }
-  void validate() const {
-    if (env != "CoopGoal-v0") {
-      throw std::invalid_argument("env: multi_agent trains on CoopGoal-v0, not " + env);
-    }
-    for (const char* owned : {"reward", "partial"}) {
-      if (env_kwargs.count(owned)) {
-        throw std::invalid_argument(std::string("env_kwargs.") + owned +
-                                    ": the comparison sets it itself");
-      }
-    }
-    if (seeds < 1) throw std::invalid_argument("seeds must be at least 1");
-    if (messages < 2) throw std::invalid_argument("messages must be at least 2");
-    if (plot_window < 1) throw std::invalid_argument("plot_window must be at least 1");
-    iql.validate();
-    run.validate();
-  }
-};
 
 /// One arm of the comparison.
 struct Condition {
@@ -234,20 +197,8 @@ std::string finding(const RunConfig& config, const json& conditions) {
             "is measured above.");
 }
 
-}  // namespace
-
-nlohmann::json run(const RunRequest& request) {
-  RunConfig config;
-  Config binder("multi_agent");
-  config.bind(binder);
-  load_run_config(binder, request, "workshop", shipped_configs(), config.env, config.env_kwargs);
-  config.validate();
-  if (request.dry_run) {
-    return dry_run_summary(binder, {"team_together_iqm", "individual_together_iqm",
-                                    "channel_together_iqm", "no_channel_together_iqm"});
-  }
-  const auto run_dir = open_run_dir(request, "multi_agent", binder);
-
+/// compare: reward or communication, tabular IQL on CoopGoal-v0.
+json compare_tabular(const RunRequest& request, const RunConfig& config, const fs::path& run_dir) {
   json conditions = json::object();
   LinePlot curves{fmt::format("CoopGoal-v0, independent Q-learning: together on the goal in "
                               "training (mean of {} episodes)",
@@ -350,6 +301,32 @@ nlohmann::json run(const RunRequest& request) {
       {"warnings", json::array()}};
   for (const auto& condition : names) {
     summary[condition.name + "_together_iqm"] = conditions[condition.name]["together"]["iqm"];
+  }
+  return summary;
+}
+
+}  // namespace
+
+nlohmann::json run(const RunRequest& request) {
+  RunConfig config;
+  Config binder("multi_agent");
+  config.bind(binder);
+  load_run_config(binder, request, "workshop", shipped_configs(), config.env, config.env_kwargs);
+  config.validate();
+  if (request.dry_run) {
+    return dry_run_summary(
+        binder, {"team_together_iqm", "individual_together_iqm", "channel_together_iqm",
+                 "no_channel_together_iqm", "iql_return_iqm", "vdn_return_iqm", "qmix_return_iqm",
+                 "mappo_return_iqm", "ippo_return_iqm"});
+  }
+  const auto run_dir = open_run_dir(request, "multi_agent", binder);
+  json summary;
+  if (config.tabular()) {
+    summary = compare_tabular(request, config, run_dir);
+  } else {
+    const auto seed = persisted_seed(request, run_dir, "multi_agent.json", "a multi_agent run");
+    summary = compare_algorithms(request, config, run_dir, seed);
+    if (summary.value("stopped", false)) return summary;
   }
   if (request.callbacks.on_finish) request.callbacks.on_finish(summary, nullptr);
   write_json_file(run_dir / "summary.json", summary);

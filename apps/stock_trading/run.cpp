@@ -170,22 +170,6 @@ json trading_warnings(const json& summary) {
   return warnings;
 }
 
-/// The walk-forward's seed: the request's, kept in the run folder, from which
-/// a resumed run reads it back (its training runs' checkpoints each hold
-/// their own, but the folds' seeds and the bootstrap's come from this one).
-std::uint64_t walk_forward_seed(const RunRequest& request, const fs::path& run_dir) {
-  const fs::path file = run_dir / "walk_forward.json";
-  if (request.resume_dir.empty()) {
-    write_json_file(file, {{"seed", request.options.seed}});
-    return request.options.seed;
-  }
-  if (!fs::exists(file)) {
-    throw std::invalid_argument(run_dir.string() +
-                                " has no walk_forward.json: not a stock_trading walk-forward");
-  }
-  return json::parse(read_text_file(file)).at("seed").get<std::uint64_t>();
-}
-
 /// The verdict, then each algorithm on its own and its seeds, in words.
 std::string walk_forward_finding(const json& summary, const RunConfig& config) {
   std::string finding = summary.at("verdict").get<std::string>();
@@ -221,7 +205,9 @@ std::string walk_forward_finding(const json& summary, const RunConfig& config) {
 }
 
 json walk_forward(const RunConfig& config, RunRequest request, const fs::path& run_dir) {
-  request.options.seed = walk_forward_seed(request, run_dir);
+  // The folds' seeds and the bootstrap's come from the walk-forward's seed.
+  request.options.seed =
+      persisted_seed(request, run_dir, "walk_forward.json", "a stock_trading walk-forward");
   WalkForward walk(config, run_dir, request.options.seed, request.quiet);
   if (!walk.run(request.stop_after)) return {{"stopped", true}};
 

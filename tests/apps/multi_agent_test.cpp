@@ -1,5 +1,6 @@
 // multi_agent as a user runs it: the team against individual rewards, the
-// files of every training run, and one-line errors for bad input.
+// deep learners compared on Level-Based Foraging (and resumed after a kill),
+// the files of every training run, and one-line errors for bad input.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -58,6 +59,49 @@ TEST(MultiAgent_App, AMessageChannelIsUsedAndHelpsTheAgentThatCannotSee) {
   EXPECT_FALSE(summary["conditions"]["no_channel"].contains("message_bits"));
 }
 
+// A short comparison of the deep learners: their files, the summary's
+// intervals, and a killed run resumed to exactly the uninterrupted numbers.
+TEST(MultiAgent_App, ComparesDeepLearnersOnForagingAndResumesExactly) {
+  const std::string settings =
+      " --config foraging --env Foraging-5x5-2p-1f-coop-v3 --set algos=mappo,qmix --set seeds=2"
+      " --set team_q.total_steps=3000 --set team_q.learning_starts=500 --set check.every=1000"
+      " --set mappo.total_steps=3000 --set mappo.n_steps=16"
+      " --set check.episodes=10 --set eval_episodes=20 --set log_every=1000"
+      " --set checkpoint_every=1000 --seed 3 --out ";
+  const fs::path whole = rl::testing::scratch_path("multi_agent_test", "foraging");
+  fs::remove_all(whole);
+  const auto result = run_command(kMultiAgent + settings + whole.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  for (const char* file :
+       {"config.yaml", "summary.json", "learning.png", "multi_agent.json", "qmix/seed-3/policy.pt",
+        "qmix/seed-4/progress.csv", "mappo/seed-4/summary.json", "mappo/seed-3/policy.pt"}) {
+    EXPECT_TRUE(fs::exists(whole / file)) << file;
+  }
+  const auto summary = read_json(whole / "summary.json");
+  for (const char* algo : {"mappo", "qmix"}) {
+    const auto& learner = summary["learners"][algo];
+    ASSERT_EQ(learner["eval_return"]["seeds"].size(), 2u) << algo;
+    EXPECT_LE(learner["eval_return"]["low"].get<double>(),
+              learner["eval_return"]["iqm"].get<double>());
+    EXPECT_GE(learner["eval_return"]["high"].get<double>(),
+              learner["eval_return"]["iqm"].get<double>());
+    EXPECT_TRUE(summary.contains(std::string(algo) + "_return_iqm"));
+  }
+  EXPECT_NE(summary["finding"].get<std::string>().find("qmix"), std::string::npos);
+
+  // Killed 2,000 steps into the first training run (MAPPO's), then resumed
+  // from the folder.
+  const fs::path killed = rl::testing::scratch_path("multi_agent_test", "foraging-killed");
+  fs::remove_all(killed);
+  const auto stopped = run_command(kMultiAgent + settings + killed.string() + " --stop-after 2000");
+  ASSERT_EQ(stopped.status, 0) << stopped.output;
+  EXPECT_FALSE(fs::exists(killed / "summary.json"));
+  const auto resumed = run_command(kMultiAgent + " --resume " + killed.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  const auto again = read_json(killed / "summary.json");
+  EXPECT_EQ(again["learners"], summary["learners"]);
+}
+
 TEST(MultiAgent_App, BadInputIsAOneLineError) {
   const fs::path dir = rl::testing::scratch_path("multi_agent_test", "bad");
   for (const auto& [arguments, message] : std::vector<std::pair<std::string, std::string>>{
@@ -65,6 +109,10 @@ TEST(MultiAgent_App, BadInputIsAOneLineError) {
            {" --kw partial=true", "env_kwargs.partial"},
            {" --set compare=talk", "compare"},
            {" --env Foraging-8x8-2p-2f-v3", "CoopGoal-v0"},
+           {" --config foraging --set algos=iql,coma", "coma"},
+           {" --config foraging --set mappo.n_steps=0", "mappo.n_steps"},
+           {" --config foraging --set team_q.tau=2", "team_q.tau"},
+           {" --config foraging --env Foraging-3x3-9p-1f-v3", "Foraging"},
            {" --set seeds=0", "seeds"},
            {" --kw size=1", "size"}}) {
     const auto result = run_command(kMultiAgent + arguments + " --out " + dir.string());

@@ -1,0 +1,76 @@
+#include "agents/multi_agent/team_policy.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "agents/value_based/q_policy_export.hpp"
+#include "rl/files.hpp"
+
+namespace rl {
+
+torch::Tensor with_agent_ids(const torch::Tensor& observations, int num_agents) {
+  if (observations.size(0) % num_agents != 0) {
+    throw std::invalid_argument(fmt::format("{} observation rows are not whole teams of {} agents",
+                                            observations.size(0), num_agents));
+  }
+  const auto teams = observations.size(0) / num_agents;
+  return torch::cat({observations, torch::eye(num_agents).repeat({teams, 1})}, 1);
+}
+
+std::vector<int> best_valid_actions(const torch::Tensor& scores,
+                                    const MultiAgentEnv::ActionMasks& masks) {
+  const auto values = scores.contiguous();
+  const auto rows = values.size(0), actions = values.size(1);
+  if (rows != masks.rows() || actions != masks.cols()) {
+    throw std::invalid_argument("best_valid_actions: scores and masks differ in shape");
+  }
+  std::vector<int> best(static_cast<std::size_t>(rows));
+  for (std::int64_t r = 0; r < rows; ++r) {
+    const float* row = values.data_ptr<float>() + r * actions;
+    int choice = -1;
+    for (int a = 0; a < actions; ++a) {
+      if (masks(r, a) && (choice < 0 || row[a] > row[choice])) choice = a;
+    }
+    // No valid action at all: action 0, which the env's rule for invalid
+    // actions then handles.
+    best[static_cast<std::size_t>(r)] = choice < 0 ? 0 : choice;
+  }
+  return best;
+}
+
+void save_team_policy(const QNetwork& network, int num_agents, const std::filesystem::path& path) {
+  torch::jit::Module module("rl.TeamPolicy");
+  module.register_module("agent", export_q_policy(network));
+  module.register_buffer("ids", torch::eye(num_agents));
+  module.define(fmt::format(
+      "def _inputs(self, obs: Tensor) -> Tensor:\n"
+      "    obs = obs.float()\n"
+      "    if obs.dim() == 1:\n"
+      "        obs = obs.unsqueeze(0)\n"
+      "    assert obs.size(0) % {0} == 0, 'expected a whole number of teams of {0} agents'\n"
+      "    return torch.cat([obs, self.ids.repeat(obs.size(0) // {0}, 1)], 1)\n"
+      "def scores(self, obs: Tensor) -> Tensor:\n"
+      "    return self.agent.q_values(self._inputs(obs))\n"
+      "def forward(self, obs: Tensor, masks: Optional[Tensor] = None) -> Tensor:\n"
+      "    q = self.scores(obs)\n"
+      "    if masks is not None:\n"
+      "        q = q.masked_fill(masks.reshape(q.shape) == 0, -3.0e38)\n"
+      "    return q.argmax(1)\n",
+      num_agents));
+  write_via_temporary(
+      path, [&](const std::filesystem::path& temporary) { module.save(temporary.string()); });
+}
+
+torch::Tensor observation_tensor(const MultiAgentEnv::Observations& observations) {
+  return torch::from_blob(const_cast<float*>(observations.data()),
+                          {observations.rows(), observations.cols()});
+}
+
+torch::Tensor mask_tensor(const MultiAgentEnv::ActionMasks& masks) {
+  return torch::from_blob(const_cast<std::uint8_t*>(masks.data()), {masks.rows(), masks.cols()},
+                          torch::kUInt8)
+      .to(torch::kBool);
+}
+
+}  // namespace rl

@@ -1,0 +1,44 @@
+#pragma once
+// What the cooperative learners share about acting as a team with one network
+// for all agents: the network's input (an agent's observation and its one-hot
+// ID), the best valid action of each agent, and the TorchScript export of that
+// greedy team policy:
+//   forward(obs: Tensor[teams * agents, obs_size],
+//           masks: Optional[Tensor[teams * agents, actions]] = None)
+//       -> Tensor[teams * agents] (int64: each agent's highest-scoring action,
+//          among its valid ones when masks are given)
+//   scores(obs) -> Tensor[teams * agents, actions] (Q-values or logits)
+// Rows are whole teams, each in agent order; observations of any dtype are
+// converted to float32; one observation [obs_size] is a team of one.
+
+#include <torch/script.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <vector>
+
+#include "agents/value_based/q_network.hpp"
+#include "rl/multi_agent_env.hpp"
+
+namespace rl {
+
+/// [rows, obs] -> [rows, obs + agents]: each row's observation and the
+/// one-hot ID of its agent (row r is agent r % agents).
+torch::Tensor with_agent_ids(const torch::Tensor& observations, int num_agents);
+
+/// Each row's best action among its valid ones; ties go to the lowest action,
+/// as argmax does. `scores` is [rows, actions] float32.
+std::vector<int> best_valid_actions(const torch::Tensor& scores,
+                                    const MultiAgentEnv::ActionMasks& masks);
+
+/// The greedy team policy of `network` (input: observation and agent ID), saved
+/// atomically to `path`. `network` must be the built-in QNetwork (as
+/// export_q_policy requires).
+void save_team_policy(const QNetwork& network, int num_agents, const std::filesystem::path& path);
+
+/// Observations and masks as tensors (views of the Eigen buffers; the masks
+/// copied to bool).
+torch::Tensor observation_tensor(const MultiAgentEnv::Observations& observations);
+torch::Tensor mask_tensor(const MultiAgentEnv::ActionMasks& masks);
+
+}  // namespace rl

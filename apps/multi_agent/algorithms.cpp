@@ -1,0 +1,234 @@
+// Each learner's shipped policy (the best greedy check's, as every training
+// run ships) is evaluated for eval_episodes episodes; the team return is the sum
+// of the agents' rewards (EPyMARL's measure, for Level-Based Foraging 1 when
+// the field is cleared). Per learner: the interquartile mean over seeds of
+// that return and of the best greedy check (EPyMARL reports the maximum over
+// training of its evaluations) with 95 % stratified-bootstrap intervals, the
+// env steps and seconds until a check first reached reference_return, and
+// learning.png: the training return (mean of 100 episodes, with exploration)
+// against env steps, the mean over seeds with their range as a band.
+
+#include "apps/multi_agent/algorithms.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "agents/training/team_trainee.hpp"
+#include "envs/registry.hpp"
+#include "rl/files.hpp"
+#include "rl/plot.hpp"
+#include "rl/robust_stats.hpp"
+#include "rl/stats.hpp"
+
+namespace rl::app::multi_agent {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// One learner's training run for one seed: its summary.json, with the
+/// training curve added.
+std::optional<json> train_learner(const RunRequest& request, const RunConfig& config,
+                                  const std::string& algo, std::uint64_t seed,
+                                  const fs::path& dir) {
+  if (fs::exists(dir / "summary.json")) return json::parse(read_text_file(dir / "summary.json"));
+  const auto make_env = [&] { return make_multi_agent(config.env, config.env_kwargs); };
+  const auto probe = make_env();
+  RunSetup setup;
+  setup.app = "multi_agent";
+  setup.title = fmt::format("{} {}", config.env, algo);
+  setup.run_dir = dir;
+  setup.seed = seed;
+  setup.resuming = fs::exists(dir / "checkpoint");
+  setup.stop_after = request.stop_after;
+  setup.quiet = true;
+  setup.plots = false;
+  setup.evaluation_kind = algo == "mappo" || algo == "ippo" ? "deterministic" : "greedy";
+  RunCallbacks callbacks;
+  callbacks.on_finish = [](json& summary, const RunHistory* history) {
+    if (!history) return;
+    summary["learning_curve"] = {{"env_steps", history->progress.column("env_steps")},
+                                 {"mean_return_100", history->progress.column("mean_return_100")}};
+  };
+  fs::create_directories(dir);
+  TrainingRun training(setup, config.run, callbacks);
+  const int agents = probe->num_agents(), observation = probe->observation_space().size(),
+            actions = probe->action_space().n, state = probe->state_space().size();
+  json summary;
+  if (algo == "mappo" || algo == "ippo") {
+    MappoConfig learner = config.mappo;
+    learner.centralised_critic = algo == "mappo";
+    Mappo agent(agents, observation, actions, state, learner, seed);
+    TeamTrainee<Mappo> trainee(agent, make_env, config.num_envs);
+    summary = training.train(trainee);
+  } else {
+    TeamQConfig learner = config.team_q;
+    learner.mixer = algo;
+    TeamQ agent(agents, observation, actions, state, learner, seed);
+    TeamTrainee<TeamQ> trainee(agent, make_env, config.num_envs);
+    summary = training.train(trainee);
+  }
+  if (summary.value("stopped", false)) return std::nullopt;
+  return summary;
+}
+
+json interval_of(const std::vector<double>& values, Rng& rng) {
+  const Interval iqm = iqm_interval({values}, rng);
+  return {{"iqm", iqm.estimate}, {"low", iqm.low}, {"high", iqm.high}, {"seeds", values}};
+}
+
+/// The mean over seeds of the training curves, with their range, on the
+/// steps every seed logged.
+void add_curves(LinePlot& plot, const std::string& name, const std::vector<json>& runs,
+                const std::string& pen) {
+  std::size_t shortest = SIZE_MAX;
+  for (const auto& run : runs) {
+    shortest = std::min(shortest, run["learning_curve"]["env_steps"].size());
+  }
+  std::vector<double> x, mean, low, high;
+  for (std::size_t row = 0; row < shortest; ++row) {
+    std::vector<double> values;
+    for (const auto& run : runs) {
+      values.push_back(run["learning_curve"]["mean_return_100"][row].get<double>());
+    }
+    x.push_back(runs.front()["learning_curve"]["env_steps"][row].get<double>() / 1e6);
+    mean.push_back(mean_std(values).mean);
+    low.push_back(*std::min_element(values.begin(), values.end()));
+    high.push_back(*std::max_element(values.begin(), values.end()));
+  }
+  plot.series.push_back({name + " (mean of seeds)", x, mean, pen + "2"});
+  plot.series.push_back({"", x, low, pen + "1:"});
+  plot.series.push_back({"", x, high, pen + "1:"});
+}
+
+std::string interval_text(const json& interval) {
+  return fmt::format("{:.3f} [{:.3f}, {:.3f}]", interval["iqm"].get<double>(),
+                     interval["low"].get<double>(), interval["high"].get<double>());
+}
+
+std::string finding(const RunConfig& config, const json& learners) {
+  std::string text = fmt::format(
+      "Team return of the shipped policies on {} (IQM over {} seeds, 95 % interval):", config.env,
+      config.seeds);
+  std::string best;
+  double best_iqm = -1e300;
+  for (const auto& algo : config.algo_list()) {
+    const json& learner = learners[algo];
+    text += fmt::format(" {} {}, best check {};", algo, interval_text(learner["eval_return"]),
+                        interval_text(learner["best_check_return"]));
+    if (learner["eval_return"]["iqm"].get<double>() > best_iqm) {
+      best_iqm = learner["eval_return"]["iqm"].get<double>(), best = algo;
+    }
+  }
+  text.back() = '.';
+  text +=
+      " The best check is the highest of many noisy checks (EPyMARL's measure), so it runs above "
+      "what the shipped policy (the best-checked one) gets on fresh episodes.";
+  if (config.reference_return > 0) {
+    for (const auto& algo : config.algo_list()) {
+      const json& learner = learners[algo];
+      const int reached = learner["seeds_reaching_reference"].get<int>();
+      text += fmt::format(" {}: {} of {} seeds reached {:.2f} ({})", algo, reached, config.seeds,
+                          config.reference_return, config.reference);
+      if (reached > 0) {
+        text += fmt::format(", in a median of {:.0f} env steps and {:.0f} s",
+                            learner["median_steps_to_reference"].get<double>(),
+                            learner["median_seconds_to_reference"].get<double>());
+      }
+      text += ".";
+    }
+  }
+  // Intervals that overlap do not separate the learners.
+  const json& top = learners[best]["eval_return"];
+  // Fewer than 3 seeds give no interval worth the name.
+  bool separated = config.algo_list().size() > 1 && config.seeds >= 3;
+  for (const auto& algo : config.algo_list()) {
+    if (algo != best &&
+        learners[algo]["eval_return"]["high"].get<double>() >= top["low"].get<double>()) {
+      separated = false;
+    }
+  }
+  text += separated ? fmt::format(" {} is best, and its interval is clear of the others'.", best)
+          : config.seeds < 3 ? " Too few seeds to rank the learners."
+                             : " The intervals overlap: these seeds do not rank the "
+                               "learners.";
+  return text;
+}
+
+}  // namespace
+
+json compare_algorithms(const RunRequest& request, const RunConfig& config, const fs::path& run_dir,
+                        std::uint64_t seed) {
+  json learners = json::object();
+  LinePlot curves{fmt::format("{}: team return in training (mean of 100 episodes)", config.env),
+                  "env steps (millions)",
+                  "team return",
+                  {}};
+  const char* pens[] = {"b", "r", "g", "m"};
+  std::int64_t env_steps = 0;
+  double train_seconds = 0;
+  std::size_t pen = 0;
+  for (const auto& algo : config.algo_list()) {
+    std::vector<json> runs;
+    std::vector<double> eval, best, steps_to_reference, seconds_to_reference;
+    for (int k = 0; k < config.seeds; ++k) {
+      const std::uint64_t run_seed = seed + static_cast<std::uint64_t>(k);
+      const fs::path dir = run_dir / algo / fmt::format("seed-{}", run_seed);
+      const auto summary = train_learner(request, config, algo, run_seed, dir);
+      if (!summary) return {{"stopped", true}};
+      env_steps += summary->at("env_steps").get<std::int64_t>();
+      train_seconds += summary->at("train_seconds").get<double>();
+      eval.push_back(summary->at("eval_mean_return").get<double>());
+      const json& checks = summary->at("checks");
+      best.push_back(checks.value("best_mean", 0.0));
+      if (checks.value("solved", false)) {
+        steps_to_reference.push_back(checks.at("steps_to_solve").get<double>());
+        seconds_to_reference.push_back(checks.at("seconds_to_solve").get<double>());
+      }
+      if (!request.quiet) {
+        std::fprintf(stderr,
+                     "multi_agent: %s seed %llu: team return %.3f, best check %.3f (%.0f s)\n",
+                     algo.c_str(), static_cast<unsigned long long>(run_seed), eval.back(),
+                     best.back(), summary->at("train_seconds").get<double>());
+      }
+      runs.push_back(*summary);
+    }
+    Rng rng(derive_seed(seed, "bootstrap " + algo));
+    json learner = {{"eval_return", interval_of(eval, rng)},
+                    {"best_check_return", interval_of(best, rng)},
+                    {"seeds_reaching_reference", static_cast<int>(steps_to_reference.size())}};
+    if (!steps_to_reference.empty()) {
+      learner["median_steps_to_reference"] = median(steps_to_reference);
+      learner["median_seconds_to_reference"] = median(seconds_to_reference);
+    }
+    learners[algo] = learner;
+    add_curves(curves, algo, runs, pens[pen++ % 4]);
+  }
+  if (request.plots) save_line_plot(run_dir / "learning.png", curves);
+
+  const auto algos = config.algo_list();
+  const json& first = learners[algos.front()]["eval_return"];
+  json summary = {{"env", config.env},
+                  {"env_kwargs", config.env_kwargs},
+                  {"compare", config.compare},
+                  {"algo", config.algos},
+                  {"learners", learners},
+                  {"reference_return", config.reference_return},
+                  {"reference", config.reference},
+                  {"finding", finding(config, learners)},
+                  {"eval_mean_return", first["iqm"]},
+                  {"eval_std_return", mean_std(first["seeds"].get<std::vector<double>>()).std},
+                  {"eval_episodes", config.run.eval_episodes},
+                  {"env_steps", env_steps},
+                  {"train_seconds", train_seconds},
+                  {"seed", seed},
+                  {"seeds", config.seeds},
+                  {"threads", 1},
+                  {"warnings", json::array()}};
+  for (const auto& algo : algos)
+    summary[algo + "_return_iqm"] = learners[algo]["eval_return"]["iqm"];
+  return summary;
+}
+
+}  // namespace rl::app::multi_agent

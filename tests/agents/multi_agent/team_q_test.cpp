@@ -1,0 +1,192 @@
+// The cooperative value learners (IQL, VDN, QMIX with a shared network): the
+// monotonic mixer, the exported team policy, exact resume, and learning.
+#include "agents/multi_agent/team_q.hpp"
+
+#include <gtest/gtest.h>
+#include <torch/script.h>
+
+#include <cstdio>
+
+#include "envs/registry.hpp"
+#include "tests/support/python_policy.hpp"
+#include "tests/support/scratch.hpp"
+
+namespace rl {
+namespace {
+
+MultiAgentVectorEnv make_envs(const std::string& id, int n, const Kwargs& kwargs = {}) {
+  std::vector<std::unique_ptr<MultiAgentEnv>> envs;
+  for (int e = 0; e < n; ++e) envs.push_back(make_multi_agent(id, kwargs));
+  return MultiAgentVectorEnv(std::move(envs), AutoReset::kSameStep);
+}
+
+/// The team return (the sum of the agents' rewards) of greedy episodes, mean.
+double greedy_team_return(TeamQ& agent, const std::string& id, const Kwargs& kwargs, int episodes,
+                          std::uint64_t seed) {
+  auto envs = make_envs(id, 1, kwargs);
+  envs.reset(seed);
+  double total = 0;
+  int ended = 0;
+  while (ended < episodes) {
+    envs.step(agent.greedy(envs.observations(), envs.action_masks()));
+    total += envs.rewards().sum();
+    if (envs.done(0)) ++ended;
+  }
+  return total / episodes;
+}
+
+TEST(QmixMixer_Unit, TheMixIsMonotonicInEveryAgentsValue) {
+  torch::manual_seed(3);
+  QmixMixerImpl mixer(3, 5);
+  const auto states = torch::randn({16, 5});
+  const auto values = torch::randn({16, 3}, torch::requires_grad());
+  const auto mixed = mixer.forward(values, states);
+  ASSERT_EQ(mixed.sizes(), (std::vector<std::int64_t>{16, 1}));
+  mixed.sum().backward();
+  EXPECT_GE(values.grad().min().item<double>(), 0.0);
+}
+
+TEST(Mixers_Unit, IndependentKeepsTheValuesAndVdnSumsThem) {
+  const auto values = torch::tensor({{1.0f, 2.0f}, {3.0f, -1.0f}});
+  const auto states = torch::zeros({2, 4});
+  EXPECT_TRUE(make_mixer("iql", 2, 4, 8, 8)->forward(values, states).equal(values));
+  EXPECT_TRUE(make_mixer("vdn", 2, 4, 8, 8)
+                  ->forward(values, states)
+                  .equal(torch::tensor({{3.0f}, {2.0f}})));
+  EXPECT_THROW(make_mixer("sum", 2, 4, 8, 8), std::invalid_argument);
+}
+
+const Kwargs kLimitTruncates{{"truncate_at_limit", "true"}};
+
+TeamQ make_team(const MultiAgentVectorEnv& envs, TeamQConfig config, std::uint64_t seed) {
+  const auto& probe = const_cast<MultiAgentVectorEnv&>(envs).env(0);
+  return TeamQ(probe.num_agents(), probe.observation_space().size(), probe.action_space().n,
+               probe.state_space().size(), std::move(config), seed);
+}
+
+TeamQConfig short_config(const std::string& mixer) {
+  TeamQConfig config;
+  config.mixer = mixer;
+  config.total_steps = 4000;
+  config.learning_starts = 500;
+  config.buffer_size = 2000;
+  config.batch_size = 32;
+  config.epsilon = Schedule::linear(1.0, 0.1, 2000, "step");
+  return config;
+}
+
+TEST(TeamQ_Unit, ExportsOneTeamPolicyThatActsAsTheAgentAmongValidActions) {
+  auto envs = make_envs("Foraging-6x6-3p-2f-v3", 4, kLimitTruncates);
+  TeamQ agent = make_team(envs, short_config("qmix"), 5);
+  agent.begin(envs, 5);
+  while (agent.env_steps() < 2000) agent.advance(envs);
+  const auto path = testing::scratch_path("team_q_test", "team.pt");
+  agent.export_policy(path);
+  auto policy = torch::jit::load(path.string());
+  const auto& obs = envs.observations();
+  const auto masks = envs.action_masks();
+  const auto obs_tensor =
+      torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()});
+  const auto mask_tensor = torch::from_blob(const_cast<std::uint8_t*>(masks.data()),
+                                            {masks.rows(), masks.cols()}, torch::kUInt8)
+                               .to(torch::kBool);
+  const auto exported = policy.forward({obs_tensor, mask_tensor}).toTensor();
+  const auto live = agent.greedy(obs, masks);
+  ASSERT_EQ(exported.size(0), 12) << "4 teams of 3 agents";
+  for (int r = 0; r < 12; ++r)
+    EXPECT_EQ(exported[r].item<std::int64_t>(), live[static_cast<std::size_t>(r)]);
+  const auto q = policy.get_method("scores")({obs_tensor}).toTensor();
+  EXPECT_TRUE(q.allclose(agent.q_values(obs_tensor)));
+  EXPECT_THROW(policy.forward({obs_tensor.narrow(0, 0, 2)}), std::exception)
+      << "2 rows are not a whole team of 3";
+}
+
+TEST(TeamQ_Unit, PythonLoadsTheTeamPolicyAndAgrees) {
+  TeamQ agent(2, 6, 4, 6, short_config("vdn"), 21);
+  const auto path = testing::scratch_path("team_q_test", "python.pt");
+  agent.export_policy(path);
+  torch::manual_seed(4);
+  const auto obs = torch::randn({16, 6}) * 2;  // 8 teams of 2
+  const auto python = testing::python_forward(RL_SYSTEM_PYTHON, path, obs, path.parent_path());
+  const auto live = agent.q_values(obs).argmax(1);
+  ASSERT_EQ(python.size(), 16u);
+  for (int r = 0; r < 16; ++r)
+    EXPECT_EQ(python[r].get<long>(), live[r].item<long>()) << "row " << r;
+}
+
+TEST(TeamQ_Unit, RefusesBadConfigsAndMismatchedEnvs) {
+  TeamQConfig config;
+  config.mixer = "sum";
+  auto envs = make_envs("Foraging-5x5-2p-1f-coop-v3", 2, kLimitTruncates);
+  EXPECT_THROW(make_team(envs, config, 1), std::invalid_argument);
+  config = TeamQConfig{};
+  config.tau = 0;
+  EXPECT_THROW(make_team(envs, config, 1), std::invalid_argument);
+  TeamQ agent(3, 15, 6, 15, TeamQConfig{}, 1);
+  EXPECT_THROW(agent.begin(envs, 1), std::invalid_argument) << "two agents, not three";
+  std::vector<std::unique_ptr<MultiAgentEnv>> next_step;
+  next_step.push_back(make_multi_agent("Foraging-5x5-2p-1f-coop-v3", kLimitTruncates));
+  MultiAgentVectorEnv lagging(std::move(next_step), AutoReset::kNextStep);
+  TeamQ team = make_team(lagging, TeamQConfig{}, 1);
+  EXPECT_THROW(team.begin(lagging, 1), std::invalid_argument)
+      << "a kNextStep reset is no transition";
+}
+
+class TeamQResume_Unit : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TeamQResume_Unit, AResumedRunContinuesExactlyAsAnUninterruptedOne) {
+  const std::string id = "Foraging-6x6-2p-2f-v3";
+  auto envs = make_envs(id, 3, kLimitTruncates);
+  TeamQ agent = make_team(envs, short_config(GetParam()), 11);
+  agent.begin(envs, 11);
+  while (agent.env_steps() < 1500) agent.advance(envs);
+  const auto dir = testing::scratch_path("team_q_test", "resume-" + GetParam());
+  agent.save_checkpoint(dir, envs);
+  while (agent.env_steps() < 3000) agent.advance(envs);
+
+  auto resumed_envs = make_envs(id, 3, kLimitTruncates);
+  TeamQ resumed = make_team(resumed_envs, short_config(GetParam()), 999);  // the seed comes back
+  resumed.load_checkpoint(dir, resumed_envs);
+  EXPECT_EQ(resumed.env_steps(), 1500);
+  while (resumed.env_steps() < 3000) resumed.advance(resumed_envs);
+  EXPECT_EQ(resumed.updates(), agent.updates());
+  EXPECT_TRUE(resumed.parameters().values().equal(agent.parameters().values()));
+  EXPECT_TRUE((resumed_envs.observations() == envs.observations()));
+  EXPECT_EQ(resumed.last_loss(), agent.last_loss());
+}
+
+INSTANTIATE_TEST_SUITE_P(Mixers, TeamQResume_Unit, ::testing::Values("iql", "vdn", "qmix"));
+
+struct LearningCase {
+  std::string mixer;
+  std::string id;
+  std::int64_t steps;
+};
+
+class TeamQ_Learning : public ::testing::TestWithParam<LearningCase> {};
+
+// Every food of these fields needs both players loading it at once.
+TEST_P(TeamQ_Learning, TheTeamLearnsToClearTheField) {
+  const LearningCase& c = GetParam();
+  auto envs = make_envs(c.id, 8, kLimitTruncates);
+  TeamQConfig config;
+  config.mixer = c.mixer;
+  config.total_steps = c.steps;
+  config.epsilon = Schedule::linear(1.0, 0.05, static_cast<double>(c.steps) / 4, "step");
+  TeamQ agent = make_team(envs, config, 1);
+  agent.begin(envs, 1);
+  while (agent.env_steps() < config.total_steps) agent.advance(envs);
+  // A cleared field pays the team 1; greedy episodes on starts training never had.
+  EXPECT_GE(greedy_team_return(agent, c.id, kLimitTruncates, 100, 5000), 0.7);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Mixers, TeamQ_Learning,
+    ::testing::Values(LearningCase{"iql", "Foraging-5x5-2p-1f-coop-v3", 80000},
+                      LearningCase{"vdn", "Foraging-5x5-2p-1f-coop-v3", 80000},
+                      // QMIX's mixer starts far above the returns and learns later.
+                      LearningCase{"qmix", "Foraging-4x4-2p-1f-coop-v3", 160000}),
+    [](const ::testing::TestParamInfo<LearningCase>& learning) { return learning.param.mixer; });
+
+}  // namespace
+}  // namespace rl
