@@ -99,7 +99,7 @@ EpisodeRecord IndependentQLearning::train_episode(MultiAgentEnv& env,
       learn(i, {observations.row(i).data(), actions[static_cast<std::size_t>(i)], env.rewards()[i],
                 env.observations().row(i).data(), status.terminated});
     }
-    record.episode_return += env.rewards().mean();
+    record.episode_return += env.rewards().sum();
     ++record.length;
     observations = env.observations();
     if (status.done()) {
@@ -121,7 +121,7 @@ EpisodeRecord IndependentQLearning::play_greedy(MultiAgentEnv& env,
       actions[static_cast<std::size_t>(i)] = greedy(i, env.observations().row(i).data(), rng);
     }
     const auto status = env.step(actions);
-    record.episode_return += env.rewards().mean();
+    record.episode_return += env.rewards().sum();
     ++record.length;
     if (status.done()) {
       record.terminated = status.terminated;

@@ -62,8 +62,9 @@ class IndependentQLearning {
 
   /// One training episode on `env` (reset with `seed`, or continuing its
   /// stream): every agent acts with explore() and learns from each step.
-  /// Returns the mean over agents of their episode returns, the length, and
-  /// whether the task terminated.
+  /// Returns the team's return (the sum of the agents' returns, as every
+  /// multi-agent learner here counts it), the length, and whether the task
+  /// terminated.
   EpisodeRecord train_episode(MultiAgentEnv& env, std::optional<std::uint64_t> seed);
   /// One greedy episode (ties broken by `rng`), as train_episode reports it.
   EpisodeRecord play_greedy(MultiAgentEnv& env, std::optional<std::uint64_t> seed, Rng& rng);

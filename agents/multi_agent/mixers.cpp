@@ -17,6 +17,14 @@ QmixMixerImpl::QmixMixerImpl(int num_agents, int state_size, int embed, int hype
   hyper_b1_ = register_module("hyper_b1", nn::Linear(state_size, embed));
   value_ = register_module(
       "value", nn::Sequential(nn::Linear(state_size, embed), nn::ReLU(), nn::Linear(embed, 1)));
+  // The mix starts at zero wherever the agents' values are zero: the state
+  // terms (the hidden layer's bias and V(s)) start at zero. With their default
+  // initialisation Q_tot starts near 1 on any state, far above the returns of
+  // a sparse task, and bootstrapping (gamma 0.99) sheds such an offset only a
+  // percent per target update, while it keeps growing by overestimation.
+  torch::NoGradGuard no_grad;
+  for (auto& parameter : hyper_b1_->parameters()) parameter.zero_();
+  for (auto& parameter : value_[2]->parameters()) parameter.zero_();
 }
 
 torch::Tensor QmixMixerImpl::forward(const torch::Tensor& agent_values,

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -34,6 +35,8 @@ void TeamQConfig::bind(Config& config, const std::string& p) {
   bind_schedule(config, p + "epsilon", &epsilon);
   config.bind(p + "max_grad_norm", &max_grad_norm, "gradient-norm clip; 0 = off");
   config.bind(p + "double_q", &double_q, "next actions chosen online, valued by the target");
+  config.bind(p + "scale_state", &scale_state,
+              "the mixer's state mapped to [-1, 1] by the state space's bounds");
 }
 
 void TeamQConfig::validate() const {
@@ -187,8 +190,23 @@ void TeamQ::begin(MultiAgentVectorEnv& envs, std::uint64_t seed) {
         envs.env(0).state_space().size(), agents_, observation_size_, actions_, state_size_));
   }
   build();
+  const Box& space = envs.env(0).state_space();
+  state_middle_ = torch::zeros({state_size_});
+  state_half_range_ = torch::ones({state_size_});
+  for (int k = 0; k < state_size_; ++k) {
+    const float low = space.low[k], high = space.high[k];
+    if (config_.scale_state && std::isfinite(low) && std::isfinite(high) && high > low) {
+      state_middle_[k] = (low + high) / 2;
+      state_half_range_[k] = (high - low) / 2;
+    }
+  }
   envs.reset(seed);
   begun_ = true;
+}
+
+torch::Tensor TeamQ::mixer_states(const torch::Tensor& states) const {
+  if (!config_.scale_state) return states;
+  return (states - state_middle_) / state_half_range_;
 }
 
 namespace {
@@ -267,7 +285,7 @@ torch::Tensor TeamQ::compute_loss(const ReplayBatch& batch) {
   (void)masks_unused;
   const auto q = online_->agent->forward(with_ids(observations)).view({b, agents_, actions_});
   const auto chosen = q.gather(2, batch.actions.unsqueeze(2)).squeeze(2);
-  const auto mixed = online_->mixer->forward(chosen, states);
+  const auto mixed = online_->mixer->forward(chosen, mixer_states(states));
   torch::Tensor target;
   {
     torch::NoGradGuard no_grad;
@@ -286,7 +304,7 @@ torch::Tensor TeamQ::compute_loss(const ReplayBatch& batch) {
     } else {
       next_values = std::get<0>(target_q.max(2));
     }
-    const auto next_mixed = target_->mixer->forward(next_values, next_states);
+    const auto next_mixed = target_->mixer->forward(next_values, mixer_states(next_states));
     target = batch.rewards.unsqueeze(1) +
              (batch.discounts * (1.0f - batch.terminated)).unsqueeze(1) * next_mixed;
   }

@@ -68,6 +68,10 @@ struct TeamQConfig {
   Schedule epsilon = Schedule::linear(1.0, 0.05, 100000, "step");
   double max_grad_norm = 10.0;  ///< clip the gradient's global norm; 0 = off
   bool double_q = true;
+  /// The mixer sees the global state mapped to [-1, 1] by its space's finite
+  /// bounds: QMIX's hypernetworks multiply by the state, and on raw grid
+  /// coordinates (up to 7 on an 8x8 field) its values diverge.
+  bool scale_state = true;
 
   void bind(Config& config, const std::string& prefix = "");
   /// Throws std::invalid_argument naming the bad field.
@@ -157,6 +161,8 @@ class TeamQ {
   /// The agent network's input for observation rows: the observation and the
   /// one-hot ID of the agent of each row.
   torch::Tensor with_ids(const torch::Tensor& observations) const;
+  /// States [B, state] as the mixer sees them (scale_state).
+  torch::Tensor mixer_states(const torch::Tensor& states) const;
 
   TeamQConfig config_;
   int agents_, observation_size_, actions_, state_size_;
@@ -166,6 +172,8 @@ class TeamQ {
   ReplayBuffer replay_;
   Rng rng_;  ///< exploration
   at::Generator generator_;
+  /// What metrics() reports; a compute_loss() of a subclass sets the mean Q.
+  double last_loss_ = 0, last_mean_q_ = 0;
 
  private:
   void store(const MultiAgentEnv::Observations& observations,
@@ -174,9 +182,9 @@ class TeamQ {
   int row_size() const;
 
   std::int64_t env_steps_ = 0, updates_ = 0, next_train_ = 0, next_target_update_ = 0;
-  double last_loss_ = 0, last_mean_q_ = 0;
   std::vector<float> row_, next_row_;
   std::vector<EpisodeRecord> finished_;
+  torch::Tensor state_middle_, state_half_range_;  ///< [state]; 0 and 1 where unbounded
   bool begun_ = false;
 };
 

@@ -25,7 +25,7 @@ class IqlTrainee : public EpisodicTrainee {
   std::int64_t updates() const override { return agent_.env_steps(); }
   std::vector<Metric> metrics() const override;
 
-  /// Greedy episodes; each one's return is the mean of the agents' returns.
+  /// Greedy episodes; each one's return is the team's (the agents' sum).
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
   void keep_best() override;
   void restore_best() override;

@@ -13,6 +13,9 @@
 // save_checkpoint(dir, envs, extra), load_checkpoint(dir, envs), and
 // kChecksEachEpisode (whether its policy changes within an advance()).
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -86,7 +89,8 @@ class TeamTrainee : public Trainee {
   void load_checkpoint(const std::filesystem::path& dir) override {
     agent_.load_checkpoint(dir, envs_);
   }
-  /// A loss or statistic that became NaN or infinite.
+  /// A loss or statistic that became NaN or infinite; values (a mean_q
+  /// metric) far above every return seen.
   void diagnose(Diagnostics& diagnostics, const RunFacts& facts) const override {
     if (!facts.trained) return;  // the live agent was not the one evaluated
     for (const Metric& metric : agent_.metrics()) {
@@ -95,6 +99,16 @@ class TeamTrainee : public Trainee {
                                     " became NaN or infinite: lower the learning rate, or clip "
                                     "gradients harder (max_grad_norm).");
         return;
+      }
+      const double seen =
+          std::max({1.0, std::abs(facts.eval_mean_return), std::abs(facts.train_recent_mean)});
+      if (metric.column == "mean_q" && std::abs(metric.value) > 10 * seen) {
+        diagnostics.warn(
+            "q_divergence",
+            fmt::format("the mean value of the last minibatch is {:.1f}, more than ten times any "
+                        "return seen ({:.2f}): overestimation is feeding on itself. Lower gamma "
+                        "(the growth scales with 1 / (1 - gamma)), learning_rate or tau.",
+                        metric.value, seen));
       }
     }
   }

@@ -2,8 +2,9 @@
 // run ships) is evaluated for eval_episodes episodes; the team return is the sum
 // of the agents' rewards (EPyMARL's measure, for Level-Based Foraging 1 when
 // the field is cleared). Per learner: the interquartile mean over seeds of
-// that return and of the best greedy check (EPyMARL reports the maximum over
-// training of its evaluations) with 95 % stratified-bootstrap intervals, the
+// that return, of the best greedy check (EPyMARL reports the maximum over
+// training of its evaluations) and of the last 100 training episodes (with
+// exploration, or sampling) with 95 % stratified-bootstrap intervals, the
 // env steps and seconds until a check first reached reference_return, and
 // learning.png: the training return (mean of 100 episodes, with exploration)
 // against env steps, the mean over seeds with their range as a band.
@@ -123,8 +124,8 @@ std::string finding(const RunConfig& config, const json& learners) {
   }
   text.back() = '.';
   text +=
-      " The best check is the highest of many noisy checks (EPyMARL's measure), so it runs above "
-      "what the shipped policy (the best-checked one) gets on fresh episodes.";
+      " The best check is the highest of many noisy checks (EPyMARL's measure), so it tends to "
+      "run above what the shipped policy (the best-checked one) gets on fresh episodes.";
   if (config.reference_return > 0) {
     for (const auto& algo : config.algo_list()) {
       const json& learner = learners[algo];
@@ -139,20 +140,33 @@ std::string finding(const RunConfig& config, const json& learners) {
       text += ".";
     }
   }
-  // Intervals that overlap do not separate the learners.
+  // A greedy (argmax) policy can deadlock where the exploring or sampling
+  // one that was trained does not: players that block each other repeat the
+  // same state for ever. Say so where training ran clearly above.
+  for (const auto& algo : config.algo_list()) {
+    const json& learner = learners[algo];
+    const double training = learner["train_return"]["iqm"].get<double>();
+    const double shipped = learner["eval_return"]["iqm"].get<double>();
+    if (training > shipped + 0.1) {
+      text += fmt::format(
+          " {}'s training episodes (exploring, or sampling its policy) earn {:.3f}, its "
+          "deterministic policy {:.3f}: without randomness players that block each other repeat "
+          "the same state until the episode's limit.",
+          algo, training, shipped);
+    }
+  }
+  if (config.algo_list().size() < 2) return text;
+  // Intervals that overlap do not separate the learners; fewer than 3 seeds
+  // give no interval worth the name.
+  if (config.seeds < 3) return text + " Too few seeds to rank the learners.";
   const json& top = learners[best]["eval_return"];
-  // Fewer than 3 seeds give no interval worth the name.
-  bool separated = config.algo_list().size() > 1 && config.seeds >= 3;
   for (const auto& algo : config.algo_list()) {
     if (algo != best &&
         learners[algo]["eval_return"]["high"].get<double>() >= top["low"].get<double>()) {
-      separated = false;
+      return text + " The intervals overlap: these seeds do not rank the learners.";
     }
   }
-  text += separated ? fmt::format(" {} is best, and its interval is clear of the others'.", best)
-          : config.seeds < 3 ? " Too few seeds to rank the learners."
-                             : " The intervals overlap: these seeds do not rank the "
-                               "learners.";
+  text += fmt::format(" {} is best, and its interval is clear of the others'.", best);
   return text;
 }
 
@@ -171,7 +185,7 @@ json compare_algorithms(const RunRequest& request, const RunConfig& config, cons
   std::size_t pen = 0;
   for (const auto& algo : config.algo_list()) {
     std::vector<json> runs;
-    std::vector<double> eval, best, steps_to_reference, seconds_to_reference;
+    std::vector<double> eval, best, training, steps_to_reference, seconds_to_reference;
     for (int k = 0; k < config.seeds; ++k) {
       const std::uint64_t run_seed = seed + static_cast<std::uint64_t>(k);
       const fs::path dir = run_dir / algo / fmt::format("seed-{}", run_seed);
@@ -180,6 +194,7 @@ json compare_algorithms(const RunRequest& request, const RunConfig& config, cons
       env_steps += summary->at("env_steps").get<std::int64_t>();
       train_seconds += summary->at("train_seconds").get<double>();
       eval.push_back(summary->at("eval_mean_return").get<double>());
+      training.push_back(summary->at("train_mean_return_100").get<double>());
       const json& checks = summary->at("checks");
       best.push_back(checks.value("best_mean", 0.0));
       if (checks.value("solved", false)) {
@@ -197,6 +212,7 @@ json compare_algorithms(const RunRequest& request, const RunConfig& config, cons
     Rng rng(derive_seed(seed, "bootstrap " + algo));
     json learner = {{"eval_return", interval_of(eval, rng)},
                     {"best_check_return", interval_of(best, rng)},
+                    {"train_return", interval_of(training, rng)},
                     {"seeds_reaching_reference", static_cast<int>(steps_to_reference.size())}};
     if (!steps_to_reference.empty()) {
       learner["median_steps_to_reference"] = median(steps_to_reference);

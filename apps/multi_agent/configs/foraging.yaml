@@ -2,8 +2,8 @@
 # (Papoudakis et al., NeurIPS 2021 Datasets and Benchmarks): 8x8 grid, two
 # players, two foods, every food needing both players (coop), 50-step
 # episodes. IQL, VDN, QMIX and MAPPO with one network shared by the players
-# (agent-ID inputs), 5 seeds each, 2M env steps each (EPyMARL allows its
-# on-policy learners 20M). EPyMARL reports maximum returns of 0.96 for QMIX
+# (agent-ID inputs), 5 seeds each; 1M env steps for the value-based learners
+# and 2M for MAPPO (EPyMARL allows 2M and 20M). EPyMARL reports maximum returns of 0.96 for QMIX
 # and 1.00 for MAPPO on this task: the greedy checks (100 episodes every 50k
 # steps) record when each run first reaches 0.96. The episode limit is
 # reported as a truncation, so that learners bootstrap there.
@@ -15,10 +15,13 @@ num_envs: 8
 team_q:
   hidden: [64, 64]
   learning_rate: 0.0005
-  gamma: 0.99
+  # A 20-step horizon: with 0.99 QMIX's mixed values climb to 20 and more
+  # (overestimation grows as 1 / (1 - gamma)) on returns of at most 1, and it
+  # learns nothing in 2M steps; with 0.95 it clears the field in 400k.
+  gamma: 0.95
   batch_size: 128
   buffer_size: 200000
-  total_steps: 2000000
+  total_steps: 1000000
   learning_starts: 5000
   train_freq: 8
   target_update_interval: 8

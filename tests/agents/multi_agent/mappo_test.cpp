@@ -99,6 +99,7 @@ TEST_P(Mappo_Learning, TheTeamLearnsToClearTheField) {
   const std::string id = "Foraging-5x5-2p-1f-coop-v3";
   MappoConfig config;
   config.centralised_critic = GetParam();
+  torch::set_num_threads(1);  // one thread: the same numbers on every machine
   config.total_steps = 60000;
   auto envs = make_envs(id, 8);
   Mappo agent = make_team(envs, config, 1);

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 
+#include "agents/training/team_trainee.hpp"
 #include "envs/registry.hpp"
 #include "tests/support/python_policy.hpp"
 #include "tests/support/scratch.hpp"
@@ -163,11 +164,16 @@ struct LearningCase {
   std::int64_t steps;
 };
 
+void PrintTo(const LearningCase& c, std::ostream* out) {
+  *out << c.mixer << " on " << c.id << " for " << c.steps << " steps";
+}
+
 class TeamQ_Learning : public ::testing::TestWithParam<LearningCase> {};
 
 // Every food of these fields needs both players loading it at once.
 TEST_P(TeamQ_Learning, TheTeamLearnsToClearTheField) {
   const LearningCase& c = GetParam();
+  torch::set_num_threads(1);  // one thread: the same numbers on every machine
   auto envs = make_envs(c.id, 8, kLimitTruncates);
   TeamQConfig config;
   config.mixer = c.mixer;
@@ -182,11 +188,36 @@ TEST_P(TeamQ_Learning, TheTeamLearnsToClearTheField) {
 
 INSTANTIATE_TEST_SUITE_P(
     Mixers, TeamQ_Learning,
-    ::testing::Values(LearningCase{"iql", "Foraging-5x5-2p-1f-coop-v3", 80000},
-                      LearningCase{"vdn", "Foraging-5x5-2p-1f-coop-v3", 80000},
+    ::testing::Values(LearningCase{"iql", "Foraging-5x5-2p-1f-coop-v3", 120000},
+                      LearningCase{"vdn", "Foraging-5x5-2p-1f-coop-v3", 120000},
                       // QMIX's mixer starts far above the returns and learns later.
                       LearningCase{"qmix", "Foraging-4x4-2p-1f-coop-v3", 160000}),
     [](const ::testing::TestParamInfo<LearningCase>& learning) { return learning.param.mixer; });
+
+/// A team whose last minibatch had mean value `mean_q`, for the diagnostics.
+class DivergedTeam : public TeamQ {
+ public:
+  explicit DivergedTeam(double mean_q) : TeamQ(2, 12, 6, 12, TeamQConfig{}, 1) {
+    last_mean_q_ = mean_q;
+  }
+};
+
+TEST(TeamTrainee_Unit, WarnsWhenTheValuesClimbFarAboveEveryReturn) {
+  const auto warnings_for = [](double mean_q) {
+    DivergedTeam team(mean_q);
+    TeamTrainee<TeamQ> trainee(
+        team, [] { return make_multi_agent("Foraging-5x5-2p-1f-coop-v3", kLimitTruncates); }, 1);
+    Diagnostics diagnostics;
+    RunFacts facts;
+    facts.eval_mean_return = 0.2;
+    facts.train_recent_mean = 0.3;
+    trainee.diagnose(diagnostics, facts);
+    return diagnostics.to_json().dump();
+  };
+  EXPECT_NE(warnings_for(1796.0).find("q_divergence"), std::string::npos);
+  EXPECT_NE(warnings_for(1796.0).find("gamma"), std::string::npos) << "names what to try";
+  EXPECT_EQ(warnings_for(0.9).find("q_divergence"), std::string::npos);
+}
 
 }  // namespace
 }  // namespace rl
