@@ -152,6 +152,15 @@ void Mappo::advance(MultiAgentVectorEnv& envs) {
   std::vector<float> values(static_cast<std::size_t>(steps * rows)), next_values(values.size()),
       rewards(values.size());
   std::vector<std::uint8_t> terminated(values.size()), truncated(values.size());
+  // V(s') of the rows of the step starting at `at` whose episode went on is
+  // the next step's V(s): one critic pass per step serves both.
+  const auto continue_values = [&](const torch::Tensor& value, std::size_t at) {
+    for (std::size_t r = 0; r < static_cast<std::size_t>(rows); ++r) {
+      if (!terminated[at + r] && !truncated[at + r]) {
+        next_values[at + r] = value.data_ptr<float>()[r];
+      }
+    }
+  };
   finished_.clear();
   {
     torch::NoGradGuard no_grad;
@@ -164,31 +173,34 @@ void Mappo::advance(MultiAgentVectorEnv& envs) {
       const auto log_prob = torch::log_softmax(logits, 1).gather(1, chosen).squeeze(1);
       const auto value = networks_->critic->forward(critic).squeeze(1).contiguous();
       const auto joint = chosen.squeeze(1).contiguous();
+      const std::size_t at = static_cast<std::size_t>(t) * rows;
+      std::copy(value.data_ptr<float>(), value.data_ptr<float>() + rows, values.begin() + at);
+      if (t > 0) continue_values(value, at - rows);
       envs.step(
           std::vector<int>(joint.data_ptr<std::int64_t>(), joint.data_ptr<std::int64_t>() + rows));
       for (const auto& episode : envs.finished_episodes()) finished_.push_back(episode);
-      // V of the state each row reached: the final one where its episode ended.
-      MultiAgentEnv::Observations reached_obs = envs.observations();
-      MultiAgentVectorEnv::States reached_states = envs.states();
-      for (int e = 0; e < n; ++e) {
-        if (!envs.done(e)) continue;
-        reached_obs.middleRows(static_cast<Eigen::Index>(e) * agents_, agents_) =
-            envs.final_observations().middleRows(static_cast<Eigen::Index>(e) * agents_, agents_);
-        reached_states.row(e) = envs.final_states().row(e);
-      }
-      const auto next_value = networks_->critic->forward(critic_inputs(reached_obs, reached_states))
-                                  .squeeze(1)
-                                  .contiguous();
-      const std::size_t at = static_cast<std::size_t>(t) * rows;
-      std::copy(value.data_ptr<float>(), value.data_ptr<float>() + rows, values.begin() + at);
-      std::copy(next_value.data_ptr<float>(), next_value.data_ptr<float>() + rows,
-                next_values.begin() + at);
       repeat_per_agent(rewards.data() + at, n, agents_,
                        [&](int e) { return static_cast<float>(envs.rewards().row(e).sum()); });
+      bool any_done = false;
       for (int e = 0; e < n; ++e) {
+        any_done = any_done || envs.done(e);
         for (int i = 0; i < agents_; ++i) {
           terminated[at + e * agents_ + i] = envs.terminated(e);
           truncated[at + e * agents_ + i] = envs.truncated(e);
+        }
+      }
+      // Where an episode ended, V of the state it ended in (the envs have
+      // reset those rows already).
+      if (any_done) {
+        const auto final_values =
+            networks_->critic
+                ->forward(critic_inputs(envs.final_observations(), envs.final_states()))
+                .squeeze(1)
+                .contiguous();
+        for (std::size_t r = 0; r < static_cast<std::size_t>(rows); ++r) {
+          if (terminated[at + r] || truncated[at + r]) {
+            next_values[at + r] = final_values.data_ptr<float>()[r];
+          }
         }
       }
       actor_in.push_back(inputs);
@@ -198,6 +210,14 @@ void Mappo::advance(MultiAgentVectorEnv& envs) {
       log_probs.push_back(log_prob);
       env_steps_ += n;
     }
+  }
+  // The last step's unfinished episodes bootstrap from where they stand.
+  {
+    torch::NoGradGuard no_grad;
+    continue_values(networks_->critic->forward(critic_inputs(envs.observations(), envs.states()))
+                        .squeeze(1)
+                        .contiguous(),
+                    static_cast<std::size_t>(steps - 1) * rows);
   }
   std::vector<float> advantages(values.size()), returns(values.size());
   compute_gae({steps, rows, rewards.data(), values.data(), next_values.data(), terminated.data(),

@@ -89,12 +89,8 @@ TeamQ::TeamQ(int num_agents, int observation_size, int num_actions, int state_si
   if (num_agents < 1 || observation_size < 1 || num_actions < 1 || state_size < 1) {
     throw std::invalid_argument("TeamQ: agents, observation, action and state sizes must be >= 1");
   }
-  row_.resize(static_cast<std::size_t>(row_size()));
+  row_.resize(static_cast<std::size_t>(replay_.observation_size()));
   next_row_.resize(row_.size());
-}
-
-int TeamQ::row_size() const {
-  return agents_ * observation_size_ + state_size_ + agents_ * actions_;
 }
 
 QNetwork TeamQ::make_agent_network() const {
@@ -251,11 +247,11 @@ void TeamQ::advance(MultiAgentVectorEnv& envs) {
   if (!begun_) throw std::logic_error("TeamQ: advance() before begin()");
   const auto masks = envs.action_masks();
   const std::vector<int> actions = explore(envs.observations(), masks);
-  const MultiAgentEnv::Observations observations = envs.observations();
-  const MultiAgentVectorEnv::States states = envs.states();
+  observations_ = envs.observations();  // the step overwrites the envs' own
+  states_ = envs.states();
   envs.step(actions);
   finished_ = envs.finished_episodes();
-  store(observations, states, masks, actions, envs);
+  store(observations_, states_, masks, actions, envs);
   env_steps_ += envs.num_envs();
   if (env_steps_ >= config_.learning_starts) {
     while (next_train_ <= env_steps_) {
@@ -274,22 +270,28 @@ void TeamQ::advance(MultiAgentVectorEnv& envs) {
 torch::Tensor TeamQ::compute_loss(const ReplayBatch& batch) {
   const auto b = batch.observations.size(0);
   const int observation_floats = agents_ * observation_size_;
-  const auto split = [&](const torch::Tensor& rows) {
-    return std::tuple{
-        rows.narrow(1, 0, observation_floats).reshape({b * agents_, observation_size_}),
-        rows.narrow(1, observation_floats, state_size_),
-        rows.narrow(1, observation_floats + state_size_, agents_ * actions_)
-            .reshape({b, agents_, actions_})};
+  // A replay row: every agent's observation, the state, every agent's mask.
+  const auto observations_of = [&](const torch::Tensor& rows) {
+    return rows.narrow(1, 0, observation_floats).reshape({b * agents_, observation_size_});
   };
-  const auto [observations, states, masks_unused] = split(batch.observations);
-  (void)masks_unused;
+  const auto states_of = [&](const torch::Tensor& rows) {
+    return rows.narrow(1, observation_floats, state_size_);
+  };
+  const auto masks_of = [&](const torch::Tensor& rows) {
+    return rows.narrow(1, observation_floats + state_size_, agents_ * actions_)
+        .reshape({b, agents_, actions_});
+  };
+  const auto observations = observations_of(batch.observations);
+  const auto states = states_of(batch.observations);
   const auto q = online_->agent->forward(with_ids(observations)).view({b, agents_, actions_});
   const auto chosen = q.gather(2, batch.actions.unsqueeze(2)).squeeze(2);
   const auto mixed = online_->mixer->forward(chosen, mixer_states(states));
   torch::Tensor target;
   {
     torch::NoGradGuard no_grad;
-    const auto [next_observations, next_states, next_masks] = split(batch.next_observations);
+    const auto next_observations = observations_of(batch.next_observations);
+    const auto next_states = states_of(batch.next_observations);
+    const auto next_masks = masks_of(batch.next_observations);
     const auto invalid = next_masks.eq(0);
     const auto next_inputs = with_ids(next_observations);
     const auto target_q = target_->agent->forward(next_inputs)

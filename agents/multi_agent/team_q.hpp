@@ -179,10 +179,11 @@ class TeamQ {
   void store(const MultiAgentEnv::Observations& observations,
              const MultiAgentVectorEnv::States& states, const MultiAgentEnv::ActionMasks& masks,
              const std::vector<int>& actions, const MultiAgentVectorEnv& envs);
-  int row_size() const;
 
   std::int64_t env_steps_ = 0, updates_ = 0, next_train_ = 0, next_target_update_ = 0;
   std::vector<float> row_, next_row_;
+  MultiAgentEnv::Observations observations_;  ///< what the agents saw before the step
+  MultiAgentVectorEnv::States states_;
   std::vector<EpisodeRecord> finished_;
   torch::Tensor state_middle_, state_half_range_;  ///< [state]; 0 and 1 where unbounded
   bool begun_ = false;

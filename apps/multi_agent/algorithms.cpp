@@ -16,6 +16,7 @@
 #include <algorithm>
 
 #include "agents/training/team_trainee.hpp"
+#include "apps/multi_agent/seed_interval.hpp"
 #include "envs/registry.hpp"
 #include "rl/files.hpp"
 #include "rl/plot.hpp"
@@ -72,11 +73,6 @@ std::optional<json> train_learner(const RunRequest& request, const RunConfig& co
   }
   if (summary.value("stopped", false)) return std::nullopt;
   return summary;
-}
-
-json interval_of(const std::vector<double>& values, Rng& rng) {
-  const Interval iqm = iqm_interval({values}, rng);
-  return {{"iqm", iqm.estimate}, {"low", iqm.low}, {"high", iqm.high}, {"seeds", values}};
 }
 
 /// The mean over seeds of the training curves, with their range, on the
@@ -210,9 +206,9 @@ json compare_algorithms(const RunRequest& request, const RunConfig& config, cons
       runs.push_back(*summary);
     }
     Rng rng(derive_seed(seed, "bootstrap " + algo));
-    json learner = {{"eval_return", interval_of(eval, rng)},
-                    {"best_check_return", interval_of(best, rng)},
-                    {"train_return", interval_of(training, rng)},
+    json learner = {{"eval_return", seed_interval(eval, rng)},
+                    {"best_check_return", seed_interval(best, rng)},
+                    {"train_return", seed_interval(training, rng)},
                     {"seeds_reaching_reference", static_cast<int>(steps_to_reference.size())}};
     if (!steps_to_reference.empty()) {
       learner["median_steps_to_reference"] = median(steps_to_reference);

@@ -35,6 +35,7 @@
 #include "agents/training/iql_trainee.hpp"
 #include "apps/multi_agent/algorithms.hpp"
 #include "apps/multi_agent/run_config.hpp"
+#include "apps/multi_agent/seed_interval.hpp"
 #include "envs/multi_agent/coop_goal.hpp"
 #include "envs/multi_agent/message_channel.hpp"
 #include "envs/registry.hpp"
@@ -153,11 +154,6 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
   return played;
 }
 
-json interval_json(const std::vector<double>& values, Rng& rng) {
-  const Interval iqm = iqm_interval({values}, rng);
-  return {{"iqm", iqm.estimate}, {"low", iqm.low}, {"high", iqm.high}, {"seeds", values}};
-}
-
 std::string percent_interval(const json& together) {
   return fmt::format("{:.1f} % [{:.1f}, {:.1f}]", 100 * together["iqm"].get<double>(),
                      100 * together["low"].get<double>(), 100 * together["high"].get<double>());
@@ -253,7 +249,7 @@ json compare_tabular(const RunRequest& request, const RunConfig& config, const f
       }
     }
     Rng rng(derive_seed(request.options.seed, "bootstrap " + condition.name));
-    conditions[condition.name] = {{"together", interval_json(together, rng)},
+    conditions[condition.name] = {{"together", seed_interval(together, rng)},
                                   {"every_agent_arrives", every_arrives},
                                   {"mean_length", lengths}};
     if (condition.messages > 0) {

@@ -92,6 +92,37 @@ TEST(Mappo_Unit, ExportsTheDeterministicTeamPolicy) {
   EXPECT_THROW(make_team(envs, config, 2), std::invalid_argument);
 }
 
+/// A MAPPO with its own actor and critic widths that counts its losses.
+class NarrowMappo : public Mappo {
+ public:
+  using Mappo::Mappo;
+  int losses = 0;
+  QNetwork make_actor() const override { return QNetwork(QNetworkOptions{12 + 2, 6, {8}, false}); }
+  QNetwork make_critic() const override {
+    return QNetwork(QNetworkOptions{12 + 2, 1, {4}, false});  // the state and the ID
+  }
+  torch::Tensor compute_loss(const TeamRollout& batch) override {
+    ++losses;
+    return Mappo::compute_loss(batch);
+  }
+};
+
+TEST(Mappo_Unit, EveryHookIsWhatTheAgentUses) {
+  auto envs = make_envs("Foraging-6x6-2p-2f-v3", 2);
+  MappoConfig config;
+  config.n_steps = 8;
+  NarrowMappo agent(2, 12, 6, 12, config, 3);
+  agent.begin(envs, 3);
+  agent.advance(envs);
+  EXPECT_EQ(agent.losses, config.n_epochs * config.minibatches);
+  EXPECT_EQ(agent.parameters().size(), (14 * 8 + 8) + (8 * 6 + 6) + (14 * 4 + 4) + (4 + 1));
+  const auto path = testing::scratch_path("mappo_test", "hooked.pt");
+  agent.export_policy(path);
+  const auto scores =
+      torch::jit::load(path.string()).get_method("scores")({torch::zeros({2, 12})}).toTensor();
+  EXPECT_EQ(scores.size(1), 6);
+}
+
 class Mappo_Learning : public ::testing::TestWithParam<bool> {};
 
 // Both players must load the food at once; a cleared field pays the team 1.

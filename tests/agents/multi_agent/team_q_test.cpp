@@ -133,6 +133,60 @@ TEST(TeamQ_Unit, RefusesBadConfigsAndMismatchedEnvs) {
       << "a kNextStep reset is no transition";
 }
 
+/// A VDN that counts its mixes, stands still, and counts its losses.
+class CountingMixer : public VdnMixerImpl {
+ public:
+  explicit CountingMixer(int* calls) : calls_(calls) {}
+  torch::Tensor forward(const torch::Tensor& values, const torch::Tensor& states) override {
+    ++*calls_;
+    return VdnMixerImpl::forward(values, states);
+  }
+
+ private:
+  int* calls_;
+};
+
+class StandingTeam : public TeamQ {
+ public:
+  using TeamQ::TeamQ;
+  mutable int mixes = 0;
+  int losses = 0;
+  QNetwork make_agent_network() const override {
+    return QNetwork(QNetworkOptions{12 + 2, 6, {8}, false});
+  }
+  std::shared_ptr<MixerImpl> make_mixer() const override {
+    return std::make_shared<CountingMixer>(&mixes);
+  }
+  std::vector<int> explore(const MultiAgentEnv::Observations& observations,
+                           const MultiAgentEnv::ActionMasks&) override {
+    return std::vector<int>(static_cast<std::size_t>(observations.rows()), 0);  // NONE
+  }
+  torch::Tensor compute_loss(const ReplayBatch& batch) override {
+    ++losses;
+    return TeamQ::compute_loss(batch);
+  }
+};
+
+TEST(TeamQ_Unit, EveryHookIsWhatTheAgentUses) {
+  auto envs = make_envs("Foraging-6x6-2p-2f-v3", 2, kLimitTruncates);
+  StandingTeam team(2, 12, 6, 12, short_config("vdn"), 3);
+  team.begin(envs, 3);
+  const MultiAgentEnv::Observations start = envs.observations();
+  while (team.env_steps() < 60) team.advance(envs);  // within the first episode
+  EXPECT_TRUE((envs.observations() == start)) << "explore(): nobody moved";
+  while (team.env_steps() < 1000) team.advance(envs);
+  EXPECT_GT(team.losses, 0);
+  EXPECT_GE(team.mixes, 2 * team.losses) << "online and target mixes of every loss";
+  EXPECT_EQ(team.parameters().size(), (14 * 8 + 8) + (8 * 6 + 6)) << "make_agent_network()'s";
+  const auto path = testing::scratch_path("team_q_test", "hooked.pt");
+  team.export_policy(path);
+  EXPECT_EQ(torch::jit::load(path.string())
+                .get_method("scores")({torch::zeros({2, 12})})
+                .toTensor()
+                .size(1),
+            6);
+}
+
 class TeamQResume_Unit : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TeamQResume_Unit, AResumedRunContinuesExactlyAsAnUninterruptedOne) {
