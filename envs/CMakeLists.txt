@@ -20,6 +20,7 @@ add_library(rl_envs
   finance/performance.cpp
   finance/backtest.cpp
   multi_agent/coop_goal.cpp
+  multi_agent/grid_picture.cpp
   multi_agent/level_based_foraging.cpp
   multi_agent/message_channel.cpp
   multi_agent/multi_agent_registration.cpp

@@ -72,6 +72,8 @@ void MultiAgentEnv::set_episode_limit(int steps) {
   limit_ = steps > 0 ? std::optional<int>(steps) : std::nullopt;
 }
 
+RgbFrame MultiAgentEnv::render() const { throw unsupported("render()"); }
+
 std::vector<double> MultiAgentEnv::state() const { throw unsupported("state()"); }
 
 void MultiAgentEnv::set_state(const std::vector<double>&) { throw unsupported("set_state()"); }

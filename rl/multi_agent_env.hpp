@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "rl/env.hpp"
+#include "rl/render/rgb_frame.hpp"
 #include "rl/spaces.hpp"
 
 namespace rl {
@@ -81,6 +82,10 @@ class MultiAgentEnv {
   /// Joint steps since the reset.
   int elapsed_steps() const { return elapsed_; }
   bool needs_reset() const { return needs_reset_; }
+
+  /// The env now as a picture (Gymnasium's render_mode="rgb_array"); drawn
+  /// only when asked. Throws NotSupported for an env that does not draw.
+  virtual RgbFrame render() const;
 
   /// The physical state, for tests and replays (positions, levels, ...).
   virtual std::vector<double> state() const;

@@ -19,6 +19,9 @@ namespace rl {
 /// until the last one ends.
 using TeamAct = std::function<std::vector<int>(const MultiAgentEnv::Observations&,
                                                const MultiAgentEnv::ActionMasks&)>;
-Evaluation evaluate_team_batched(MultiAgentVectorEnv& envs, std::uint64_t seed, const TeamAct& act);
+/// Sees the envs after the reset and after every step (to film an episode).
+using TeamWatch = std::function<void(const MultiAgentVectorEnv&)>;
+Evaluation evaluate_team_batched(MultiAgentVectorEnv& envs, std::uint64_t seed, const TeamAct& act,
+                                 const TeamWatch& watch = {});
 
 }  // namespace rl

@@ -47,7 +47,7 @@ rl_add_test(rl_core_tests
           rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
           rl/normalize_test.cpp rl/numpy/random_state_test.cpp
           rl/numpy/generator_test.cpp
-          rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp
+          rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp rl/render_test.cpp
   LIBS rl::envs)
 # A real PostgreSQL server for the storage tests: started before the first test
 # that needs it (the fixture postgres), stopped after the last; its URL is in
@@ -74,7 +74,7 @@ rl_add_test(rl_envs_tests
           envs/finance/stock_trading_test.cpp envs/finance/performance_test.cpp
           envs/finance/backtest_test.cpp envs/multi_agent/level_based_foraging_test.cpp
           envs/multi_agent/coop_goal_test.cpp envs/multi_agent/message_channel_test.cpp
-          envs/multi_agent/multi_agent_vector_env_test.cpp
+          envs/multi_agent/multi_agent_vector_env_test.cpp envs/multi_agent/grid_render_test.cpp
   LIBS rl::envs)
 target_compile_definitions(rl_envs_tests PRIVATE RL_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            RL_ENVS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/envs")

@@ -9,4 +9,16 @@ MultiAgentVectorEnv multi_agent_vector_of(const MultiAgentEnvMaker& make, int co
   return MultiAgentVectorEnv(std::move(envs), mode);
 }
 
+TeamAct policy_file_actor(TorchScriptPolicy& policy, const TeamEvaluation& evaluation, Rng& rng,
+                          torch::Tensor& memory) {
+  return [&policy, evaluation, &rng, &memory](const MultiAgentEnv::Observations& observations,
+                                              const MultiAgentEnv::ActionMasks& masks) {
+    if (evaluation.deterministic_policy()) {
+      return policy.act(observation_tensor(observations), mask_tensor(masks), memory);
+    }
+    return team_actions(policy.scores(observation_tensor(observations), memory), masks, evaluation,
+                        rng);
+  };
+}
+
 }  // namespace rl

@@ -39,6 +39,14 @@ using MultiAgentEnvMaker = std::function<std::unique_ptr<MultiAgentEnv>()>;
 MultiAgentVectorEnv multi_agent_vector_of(const MultiAgentEnvMaker& make, int count,
                                           AutoReset mode);
 
+/// How a team's policy file acts under `evaluation`: the deterministic policy
+/// is the file's own forward(obs, masks); otherwise team_actions() on its
+/// scores, drawing from `rng`. A policy with memory carries `memory` (its
+/// initial_memory() of every row) from step to step. The references must
+/// outlive the actor.
+TeamAct policy_file_actor(TorchScriptPolicy& policy, const TeamEvaluation& evaluation, Rng& rng,
+                          torch::Tensor& memory);
+
 template <class Agent>
 class TeamTrainee : public Trainee {
  public:
@@ -86,17 +94,8 @@ class TeamTrainee : public Trainee {
     Rng rng(derive_seed(seed, "evaluation actions"));
     auto& envs = envs_of(evaluation_envs_, episodes);
     torch::Tensor memory = policy.initial_memory(envs.num_envs() * envs.num_agents());
-    return evaluate_team_batched(
-        envs, seed,
-        [&](const MultiAgentEnv::Observations& observations,
-            const MultiAgentEnv::ActionMasks& masks) {
-          // The deterministic policy is the file's own forward(obs, masks).
-          if (agent_.evaluation().deterministic_policy()) {
-            return policy.act(observation_tensor(observations), mask_tensor(masks), memory);
-          }
-          return team_actions(policy.scores(observation_tensor(observations), memory), masks,
-                              agent_.evaluation(), rng);
-        });
+    return evaluate_team_batched(envs, seed,
+                                 policy_file_actor(policy, agent_.evaluation(), rng, memory));
   }
 
   void save_checkpoint(const std::filesystem::path& dir,

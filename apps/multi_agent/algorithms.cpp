@@ -20,6 +20,7 @@
 
 #include "agents/multi_agent/recurrent_team_q.hpp"
 #include "agents/training/team_trainee.hpp"
+#include "apps/multi_agent/episode.hpp"
 #include "apps/multi_agent/seed_interval.hpp"
 #include "envs/multi_agent/message_channel.hpp"
 #include "envs/registry.hpp"
@@ -48,17 +49,22 @@ TeamEvaluation evaluation_of(const RunConfig& config, const std::string& algo) {
   return TeamEvaluation::epsilon_greedy(config.team_q.evaluation_epsilon);
 }
 
+/// The env of every run: config.env, on a message channel with config.channel.
+MultiAgentEnvMaker env_maker(const RunConfig& config) {
+  return [&config]() -> std::unique_ptr<MultiAgentEnv> {
+    auto env = make_multi_agent(config.env, config.env_kwargs);
+    if (!config.channel) return env;
+    return std::make_unique<MessageChannel>(std::move(env), config.messages);
+  };
+}
+
 /// One learner's training run for one seed: its summary.json, with the
 /// training curve added.
 std::optional<json> train_learner(const RunRequest& request, const RunConfig& config,
                                   const std::string& algo, std::uint64_t seed,
                                   const fs::path& dir) {
   if (fs::exists(dir / "summary.json")) return json::parse(read_text_file(dir / "summary.json"));
-  const auto make_env = [&]() -> std::unique_ptr<MultiAgentEnv> {
-    auto env = make_multi_agent(config.env, config.env_kwargs);
-    if (!config.channel) return env;
-    return std::make_unique<MessageChannel>(std::move(env), config.messages);
-  };
+  const MultiAgentEnvMaker make_env = env_maker(config);
   const auto probe = make_env();
   RunSetup setup;
   setup.app = "multi_agent";
@@ -244,6 +250,15 @@ json compare_algorithms(const RunRequest& request, const RunConfig& config, cons
     if (!steps_to_reference.empty()) {
       learner["median_steps_to_reference"] = median(steps_to_reference);
       learner["median_seconds_to_reference"] = median(seconds_to_reference);
+    }
+    if (request.plots) {
+      // The first seed's shipped policy, playing as it was evaluated.
+      const fs::path episode = run_dir / algo / "episode.png";
+      learner["episode"] = (fs::path(algo) / "episode.png").string();
+      learner["episode_return"] = write_policy_episode(
+          episode, fmt::format("{} {}, seed {}", config.env, algo, seed), env_maker(config),
+          run_dir / algo / fmt::format("seed-{}", seed) / "policy.pt", evaluation_of(config, algo),
+          derive_seed(seed, "rendered episode"));
     }
     learners[algo] = learner;
     add_curves(curves, algo, runs, pens[pen++ % 4]);

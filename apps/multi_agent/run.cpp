@@ -34,6 +34,7 @@
 
 #include "agents/training/iql_trainee.hpp"
 #include "apps/multi_agent/algorithms.hpp"
+#include "apps/multi_agent/episode.hpp"
 #include "apps/multi_agent/run_config.hpp"
 #include "apps/multi_agent/seed_interval.hpp"
 #include "envs/multi_agent/coop_goal.hpp"
@@ -80,6 +81,8 @@ struct Played {
   /// With a channel: I(agent_0's message; the goal's and agent_1's cells), in
   /// bits, and the same with the messages shuffled (the estimate's bias).
   double message_bits = 0, shuffled_bits = 0;
+  bool first_together = false;  ///< the first episode's end, for its sheet's title
+  int first_length = 0;
 };
 
 /// The plug-in mutual information of the two values of `pairs`, in bits.
@@ -96,8 +99,9 @@ double mutual_information(const std::vector<std::pair<int, int>>& pairs) {
   return bits;
 }
 
+/// `film`, when given, gets the first episode's frames.
 Played play_policy(const RunConfig& config, const Condition& condition, const fs::path& tables,
-                   std::uint64_t seed) {
+                   std::uint64_t seed, EpisodeFilm* film = nullptr) {
   auto env = make_condition_env(config, condition);
   auto* channel = dynamic_cast<MessageChannel*>(env.get());
   const auto& task = dynamic_cast<const CoopGoal&>(channel ? channel->inner() : *env);
@@ -112,6 +116,8 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
   const int episodes = config.run.eval_episodes;
   for (int e = 0; e < episodes; ++e) {
     env->reset(derive_seed(seed, "evaluation") + static_cast<std::uint64_t>(e));
+    EpisodeFilm* filming = e == 0 ? film : nullptr;
+    if (filming) film_step(*filming, *env);
     std::vector<bool> arrived(actions.size(), false);
     MultiAgentStepStatus status;
     int length = 0;
@@ -122,6 +128,7 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
                          env->observations().row(static_cast<Eigen::Index>(i)).data(), ties);
       }
       status = env->step(actions);
+      if (filming) film_step(*filming, *env);
       ++length;
       for (std::size_t i = 0; i < actions.size(); ++i) {
         arrived[i] = arrived[i] || task.positions()[i] == task.goal();
@@ -132,6 +139,7 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
                            task.goal() * task.rows() * task.cols() + task.positions()[1]);
       }
     }
+    if (e == 0) played.first_together = status.terminated, played.first_length = length;
     played.together += status.terminated;
     played.mean_length += length;
     played.every_agent_arrives +=
@@ -232,7 +240,18 @@ json compare_tabular(const RunRequest& request, const RunConfig& config, const f
       const json summary = training.train(trainee);
       env_steps += summary.at("env_steps").get<std::int64_t>();
       train_seconds += summary.at("train_seconds").get<double>();
-      const Played played = play_policy(config, condition, dir / trainee.policy_file_name(), seed);
+      EpisodeFilm film;
+      const bool filmed = request.plots && k == 0;  // the first seed's first episode
+      const Played played = play_policy(config, condition, dir / trainee.policy_file_name(), seed,
+                                        filmed ? &film : nullptr);
+      if (filmed) {
+        film.write_sheet(
+            run_dir / condition.name / "episode.png",
+            fmt::format(
+                "CoopGoal-v0 IQL, {}, seed {}: {} in {} steps", condition.name, seed,
+                played.first_together ? "together on the goal" : "never together on the goal",
+                played.first_length));
+      }
       together.push_back(played.together);
       every_arrives.push_back(played.every_agent_arrives);
       lengths.push_back(played.mean_length);

@@ -236,7 +236,7 @@ std::vector<Entry> exercises() {
        0.95,
        "",
        false,
-       {"learning.png"}},
+       {"learning.png", "team/episode.png"}},
       {bonus,
        "multi_agent_foraging",
        "Level-Based Foraging 8x8-2p-2f-coop (EPyMARL's task), MAPPO, 300k env steps, 5 seeds: "
@@ -247,7 +247,7 @@ std::vector<Entry> exercises() {
        0.96,
        "",
        false,
-       {"learning.png"}},
+       {"learning.png", "mappo/episode.png"}},
   };
 }
 

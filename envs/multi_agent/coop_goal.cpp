@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "envs/multi_agent/grid_picture.hpp"
+
 namespace rl {
 namespace {
 
@@ -148,6 +150,22 @@ void CoopGoal::observe(Observations& out) const {
     }
     put_cell(goal_, row + column);
   }
+}
+
+RgbFrame CoopGoal::render() const {
+  constexpr Color kWall{64, 64, 64}, kGoal{200, 235, 200};
+  GridPicture picture(rows_, cols_);
+  for (int row = 0; row < rows_; ++row) {
+    for (int col = 0; col < cols_; ++col) {
+      if (wall(row, col)) picture.fill_cell(row, col, kWall);
+    }
+  }
+  picture.fill_cell(goal_ / cols_, goal_ % cols_, kGoal);
+  picture.flag(goal_ / cols_, goal_ % cols_);
+  std::vector<std::pair<int, int>> agents;
+  for (const int cell : positions_) agents.emplace_back(cell / cols_, cell % cols_);
+  picture.agents(agents);
+  return picture.frame();
 }
 
 Eigen::VectorXf CoopGoal::global_state() const {

@@ -69,6 +69,9 @@ class CoopGoal final : public MultiAgentEnv {
   bool all_on_goal() const;
 
   Eigen::VectorXf global_state() const override;
+  /// The grid (envs/multi_agent/grid_picture.hpp): walls dark, the goal a
+  /// flag, each agent a disc.
+  RgbFrame render() const override;
   /// [row_0, col_0, ..., goal_row, goal_col, paid_0, ...] (paid: the
   /// individual reward already given).
   std::vector<double> state() const override;

@@ -8,6 +8,8 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "envs/multi_agent/grid_picture.hpp"
+
 namespace rl {
 namespace {
 
@@ -311,6 +313,23 @@ void LevelBasedForaging::index_food() {
   for (std::size_t k = 0; k < field_.size(); ++k) {
     if (field_[k] > 0) food_cells_.push_back(static_cast<int>(k));
   }
+}
+
+RgbFrame LevelBasedForaging::render() const {
+  GridPicture picture(params_.rows, params_.cols);
+  for (const int cell : food_cells_) picture.apple(cell / params_.cols, cell % params_.cols);
+  std::vector<std::pair<int, int>> players;
+  for (int i = 0; i < num_agents(); ++i) {
+    if (player_row(i) >= 0) players.emplace_back(player_row(i), player_col(i));
+  }
+  picture.agents(players);
+  for (const int cell : food_cells_) {
+    picture.badge(cell / params_.cols, cell % params_.cols, field_[static_cast<std::size_t>(cell)]);
+  }
+  for (int i = 0; i < static_cast<int>(players.size()); ++i) {
+    picture.badge(player_row(i), player_col(i), player_level(i));
+  }
+  return picture.frame();
 }
 
 Eigen::VectorXf LevelBasedForaging::global_state() const {

@@ -95,6 +95,9 @@ class LevelBasedForaging final : public MultiAgentEnv {
   Eigen::VectorXf global_state() const override;
   ActionMasks action_masks() const override;
   /// [row, col, level of each player, then the field's food levels row-major].
+  /// lbforaging's picture (envs/multi_agent/grid_picture.hpp): food with
+  /// its level, players with theirs.
+  RgbFrame render() const override;
   std::vector<double> state() const override;
   void set_state(const std::vector<double>& state) override;
 

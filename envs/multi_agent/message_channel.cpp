@@ -75,6 +75,8 @@ bool MessageChannel::do_step(const std::vector<int>& actions, Observations& out,
   return status.terminated;
 }
 
+RgbFrame MessageChannel::render() const { return inner_->render(); }
+
 Eigen::VectorXf MessageChannel::global_state() const {
   const Eigen::VectorXf inner = inner_->global_state();
   Eigen::VectorXf state(inner.size() + num_agents());

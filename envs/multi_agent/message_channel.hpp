@@ -25,6 +25,8 @@ class MessageChannel final : public MultiAgentEnv {
   /// The message each agent sent last (-1: none yet).
   const std::vector<int>& last_messages() const { return sent_; }
 
+  /// The inner env's picture.
+  RgbFrame render() const override;
   Eigen::VectorXf global_state() const override;
   ActionMasks action_masks() const override;
 

@@ -3,7 +3,9 @@
 // the files of every training run, and one-line errors for bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/app_process.hpp"
@@ -15,6 +17,17 @@ using rl::testing::read_json;
 using rl::testing::run_command;
 
 const std::string kMultiAgent = MULTI_AGENT_BIN;
+
+/// A PNG file's width, from its header; 0 if it is not a PNG file.
+std::uint32_t png_width(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[24] = {};
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!in || !std::equal(signature, signature + 8, head)) return 0;
+  return std::uint32_t{head[16]} << 24 | std::uint32_t{head[17]} << 16 |
+         std::uint32_t{head[18]} << 8 | std::uint32_t{head[19]};
+}
 
 TEST(MultiAgent_App, TeamRewardCoordinatesWhereIndividualRewardsDoNot) {
   const fs::path dir = rl::testing::scratch_path("multi_agent_test", "compare");
@@ -35,6 +48,13 @@ TEST(MultiAgent_App, TeamRewardCoordinatesWhereIndividualRewardsDoNot) {
             summary["team_together_iqm"].get<double>() - 0.2);
   EXPECT_EQ(summary["conditions"]["team"]["together"]["seeds"].size(), 2u);
   EXPECT_FALSE(summary["finding"].get<std::string>().empty());
+  // The first seed's first evaluation episode, rendered: 4x4 frames of 205
+  // pixels, a row of them between 8-pixel margins.
+  for (const char* condition : {"team", "individual"}) {
+    const std::uint32_t width = png_width(dir / condition / "episode.png");
+    EXPECT_GE(width, 16u + 2 * 205 + 6) << condition;
+    EXPECT_LE(width, 16u + 8 * 205 + 7 * 6) << condition;
+  }
 }
 
 TEST(MultiAgent_App, AMessageChannelIsUsedAndHelpsTheAgentThatCannotSee) {
@@ -86,6 +106,11 @@ TEST(MultiAgent_App, ComparesDeepLearnersOnForagingAndResumesExactly) {
     EXPECT_GE(learner["eval_return"]["high"].get<double>(),
               learner["eval_return"]["iqm"].get<double>());
     EXPECT_TRUE(summary.contains(std::string(algo) + "_return_iqm"));
+    // The first seed's shipped policy playing one episode: 5x5 frames of 256 pixels.
+    EXPECT_EQ(learner["episode"], std::string(algo) + "/episode.png");
+    const double played = learner["episode_return"].get<double>();
+    EXPECT_TRUE(played >= 0 && played <= 1) << played;
+    EXPECT_GE(png_width(whole / algo / "episode.png"), 16u + 2 * 256 + 6) << algo;
   }
   EXPECT_NE(summary["finding"].get<std::string>().find("qmix"), std::string::npos);
 
