@@ -1,9 +1,17 @@
 add_library(rl_envs
   classic_control/cart_pole.cpp
+  classic_control/cart_pole_render.cpp
+  classic_control/flipped_picture.cpp
+  classic_control/mountain_car_picture.cpp
+  classic_control/windy_mountain_car_render.cpp
+  classic_control/pendulum_render.cpp
+  classic_control/acrobot_render.cpp
+  toy_text/frozen_lake_render.cpp
   classic_control/cart_pole_registration.cpp
   toy_text/frozen_lake.cpp
   toy_text/frozen_lake_registration.cpp
   box2d/lunar_lander.cpp
+  box2d/lunar_lander_render.cpp
   box2d/lunar_lander_registration.cpp
   classic_control/mountain_car.cpp
   classic_control/mountain_car_registration.cpp

@@ -27,6 +27,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "rl/render/rgb_frame.hpp"
 #include "rl/spaces.hpp"
 #include "rl/tabular_model.hpp"
 
@@ -89,6 +90,10 @@ class AnyEnv {
   virtual std::vector<double> state() const { throw unsupported("state()"); }
   /// Overwrites the physical state after a reset; throws if `state` is invalid.
   virtual void set_state(const std::vector<double>& /*state*/) { throw unsupported("set_state()"); }
+  /// The env now as a picture (Gymnasium's render_mode="rgb_array", its frame
+  /// size and colours where it has a twin); drawn only when asked. Throws
+  /// NotSupported for an env that does not draw.
+  virtual RgbFrame render() const { throw unsupported("render()"); }
   /// The full transition model, for envs that have one (FrozenLake); else nullptr.
   virtual const TabularModel* model() const { return nullptr; }
   /// The episode limit a TimeLimit wrapper imposes, if any.
@@ -230,6 +235,7 @@ class Wrapper : public Env<Obs, Act> {
 
   std::vector<double> state() const override { return inner_->state(); }
   void set_state(const std::vector<double>& state) override { inner_->set_state(state); }
+  RgbFrame render() const override { return inner_->render(); }
   const TabularModel* model() const override { return inner_->model(); }
   std::optional<int> max_episode_steps() const override { return inner_->max_episode_steps(); }
   const AnyEnv& unwrapped() const override { return inner_->unwrapped(); }

@@ -75,6 +75,7 @@ rl_add_test(rl_envs_tests
           envs/finance/backtest_test.cpp envs/multi_agent/level_based_foraging_test.cpp
           envs/multi_agent/coop_goal_test.cpp envs/multi_agent/message_channel_test.cpp
           envs/multi_agent/multi_agent_vector_env_test.cpp envs/multi_agent/grid_render_test.cpp
+          envs/render_test.cpp
   LIBS rl::envs)
 target_compile_definitions(rl_envs_tests PRIVATE RL_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            RL_ENVS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/envs")

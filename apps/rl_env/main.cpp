@@ -7,18 +7,24 @@
 //   rl_env reset ID [--kw k=v]... --seed N [--times T]
 //   rl_env replay ID [--kw k=v]... [--seed N] [--state v1,v2,...] --actions a1,a2,...
 //   rl_env model ID [--kw k=v]...
+//   rl_env render ID [--kw k=v]... [--seed N] [--state v1,...] [--actions a1,...] --out F.png
+//   [--sheet]
 //
 // Output is JSON (one object, or one per line for replay), except for list and
 // check, which print lines for people. Exit status 0 on success, 1 with a one-line
 // reason on stderr otherwise. Multi-agent IDs (CoopGoal-v0, Level-Based
 // Foraging) take joint actions written a:b per step, one action per agent, and
-// print `obs` and `rewards` as a list per agent.
+// print `obs` and `rewards` as a list per agent. render writes the env's frame
+// (Gymnasium's rgb_array) after the actions as a PNG file, or with --sheet
+// every step's frame on one sheet.
 
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -27,6 +33,8 @@
 #include "rl/env_checker.hpp"
 #include "rl/multi_agent_env_checker.hpp"
 #include "rl/random.hpp"
+#include "rl/render/canvas.hpp"
+#include "rl/render/episode_film.hpp"
 
 namespace {
 
@@ -146,22 +154,26 @@ int run_multi_agent_reset(const std::string& id, const rl::Kwargs& kwargs, std::
   return 0;
 }
 
+std::vector<int> parse_joint_action(const std::string& text) {
+  std::vector<int> joint;
+  for (const auto& part : rl::split_list(text, ':')) {
+    auto value = rl::parse_double(part);
+    if (!value || !std::isfinite(*value) || std::abs(*value) > 1e9 ||
+        *value != static_cast<int>(*value)) {
+      throw std::invalid_argument("--actions: '" + text + "' is not a joint action a:b:...");
+    }
+    joint.push_back(static_cast<int>(*value));
+  }
+  return joint;
+}
+
 int run_multi_agent_replay(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed,
                            const std::string& state_text, const std::string& actions_text) {
   auto env = rl::make_multi_agent(id, kwargs);
   env->reset(seed);
   if (!state_text.empty()) env->set_state(parse_state(state_text));
   for (const auto& text : rl::split_list(actions_text)) {
-    std::vector<int> joint;
-    for (const auto& part : rl::split_list(text, ':')) {
-      auto value = rl::parse_double(part);
-      if (!value || !std::isfinite(*value) || std::abs(*value) > 1e9 ||
-          *value != static_cast<int>(*value)) {
-        throw std::invalid_argument("--actions: '" + text + "' is not a joint action a:b:...");
-      }
-      joint.push_back(static_cast<int>(*value));
-    }
-    const auto status = env->step(joint);
+    const auto status = env->step(parse_joint_action(text));
     json rewards = json::array();
     for (Eigen::Index i = 0; i < env->rewards().size(); ++i) rewards.push_back(env->rewards()[i]);
     json line{{"obs", observation_lists(*env)},
@@ -293,6 +305,89 @@ int run_reset(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t see
   return 0;
 }
 
+/// What `rl_env render` draws: after the reset (and --state), then after
+/// each action until the episode ends.
+struct RenderRequest {
+  std::string state, actions;
+  std::filesystem::path out;
+  bool sheet = false;
+
+  void check() const {
+    if (out.extension() != ".png") {
+      throw std::invalid_argument("--out: '" + out.string() +
+                                  "' must end in .png (videos are not written yet)");
+    }
+  }
+  /// The last frame, or with --sheet every frame on a sheet titled `title`.
+  void write(const rl::EpisodeFilm& film, rl::RgbFrame last, const std::string& title) const {
+    if (sheet) {
+      film.write_sheet(out, title);
+    } else {
+      rl::write_png(out, last);
+    }
+  }
+};
+
+std::string step_caption(int step, double reward) {
+  return reward == 0 ? fmt::format("step {}", step) : fmt::format("step {}: {:+.2f}", step, reward);
+}
+
+/// One action played: the reward it paid (the team's, for many agents) and
+/// whether the episode ended.
+struct Played {
+  double reward;
+  bool done;
+};
+
+/// Draws with `render` after the reset and after each of request.actions,
+/// played by `play`, and writes the picture.
+int render_actions(const std::string& title, const RenderRequest& request,
+                   const std::function<rl::RgbFrame()>& render,
+                   const std::function<Played(const std::string&)>& play) {
+  rl::EpisodeFilm film;
+  rl::RgbFrame frame = render();
+  if (request.sheet) film.add(frame, "start");
+  int steps = 0;
+  const auto actions =
+      request.actions.empty() ? std::vector<std::string>{} : rl::split_list(request.actions);
+  for (const auto& text : actions) {
+    const Played played = play(text);
+    frame = render();
+    if (request.sheet) film.add(frame, step_caption(++steps, played.reward));
+    if (played.done) break;
+  }
+  request.write(film, std::move(frame), title);
+  return 0;
+}
+
+int run_render(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed,
+               const RenderRequest& request) {
+  request.check();
+  auto env = rl::make(id, kwargs);
+  env->reset_flat(seed);
+  if (!request.state.empty()) env->set_state(parse_state(request.state));
+  return render_actions(
+      fmt::format("{}, seed {}", id, seed), request, [&] { return env->render(); },
+      [&](const std::string& text) {
+        const auto step = env->step_flat(parse_action(text, env->action_space()));
+        return Played{step.reward, step.done()};
+      });
+}
+
+int run_multi_agent_render(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t seed,
+                           const RenderRequest& request) {
+  request.check();
+  auto env = rl::make_multi_agent(id, kwargs);
+  env->reset(seed);
+  if (!request.state.empty()) env->set_state(parse_state(request.state));
+  return render_actions(
+      fmt::format("{}, seed {}", id, seed), request, [&] { return env->render(); },
+      [&](const std::string& text) {
+        const auto status = env->step(parse_joint_action(text));
+        return Played{env->rewards().sum(), status.done()};
+      });
+}
+
 int run_model(const std::string& id, const rl::Kwargs& kwargs) {
   auto env = rl::make(id, kwargs);
   const rl::TabularModel* model = env->model();
@@ -346,6 +441,13 @@ int main(int argc, char** argv) {
   replay->add_option("--state", state, "physical state to set after reset: v1,v2,...");
   replay->add_option("--actions", actions, "actions a1,a2,... (vector actions as x:y)")->required();
   auto* model = with_env(app.add_subcommand("model", "the transition table as JSON"));
+  RenderRequest picture;
+  auto* render = with_env(app.add_subcommand("render", "the env's frame as a PNG file"));
+  render->add_option("--seed", seed, "reset seed");
+  render->add_option("--state", picture.state, "physical state to set after reset: v1,v2,...");
+  render->add_option("--actions", picture.actions, "actions to play first: a1,a2,...");
+  render->add_option("--out", picture.out, "the PNG file to write")->required();
+  render->add_flag("--sheet", picture.sheet, "every step's frame on one sheet, not the last only");
 
   try {
     app.parse(argc, argv);
@@ -361,6 +463,7 @@ int main(int argc, char** argv) {
       if (*bench) return run_multi_agent_bench(id, kwargs, steps, seed);
       if (*reset) return run_multi_agent_reset(id, kwargs, seed, times);
       if (*replay) return run_multi_agent_replay(id, kwargs, seed, state, actions);
+      if (*render) return run_multi_agent_render(id, kwargs, seed, picture);
       throw std::invalid_argument(id + " is a multi-agent env: it has no transition model");
     }
     if (*info) return run_info(id, kwargs);
@@ -369,6 +472,7 @@ int main(int argc, char** argv) {
     if (*reset) return run_reset(id, kwargs, seed, times);
     if (*replay) return run_replay(id, kwargs, seed, state, actions);
     if (*model) return run_model(id, kwargs);
+    if (*render) return run_render(id, kwargs, seed, picture);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "rl_env: %s\n", error.what());
     return 1;

@@ -74,6 +74,23 @@ LunarLanderWorld::LunarLanderWorld(LunarLanderParams params) : params_(params) {
 
 LunarLanderWorld::~LunarLanderWorld() = default;
 
+std::vector<std::vector<std::array<double, 2>>> LunarLanderWorld::lander_parts() const {
+  std::vector<std::vector<std::array<double, 2>>> parts;
+  if (!bodies_) return parts;
+  for (const b2Body* body : {bodies_->hull, bodies_->legs[0], bodies_->legs[1]}) {
+    for (const b2Fixture* f = body->GetFixtureList(); f; f = f->GetNext()) {
+      const auto* polygon = static_cast<const b2PolygonShape*>(f->GetShape());
+      std::vector<std::array<double, 2>> corners;
+      for (int k = 0; k < polygon->m_count; ++k) {
+        const b2Vec2 corner = b2Mul(body->GetTransform(), polygon->m_vertices[k]);
+        corners.push_back({corner.x, corner.y});
+      }
+      parts.push_back(std::move(corners));
+    }
+  }
+  return parts;
+}
+
 void LunarLanderWorld::reset(numpy::Generator& rng, Eigen::Ref<Eigen::VectorXf> out) {
   built_ = true;
   rng_at_reset_ = rng;
@@ -263,19 +280,22 @@ StepStatus LunarLanderWorld::step(const LunarLanderThrust& thrust, numpy::Genera
         b2Vec2(static_cast<float>(-ox * power), static_cast<float>(-oy * power)),
         b2Vec2(static_cast<float>(point_x), static_cast<float>(point_y)), true);
   };
+  flames_.clear();
   if (thrust.main_power > 0.0) {
     const double along = kMainEngineY / kScale + 2 * dispersion[0];
     const double ox = tip[0] * along + side[0] * dispersion[1];
     const double oy = -tip[1] * along - side[1] * dispersion[1];
     push(ox, oy, position.x + ox, position.y + oy, kMainEnginePower * thrust.main_power);
+    flames_.push_back({position.x + ox, position.y + oy, ox, oy, thrust.main_power});
   }
   if (thrust.side_power > 0.0) {
     const double across = 3 * dispersion[1] + thrust.side_direction * kSideEngineAway / kScale;
     const double ox = tip[0] * dispersion[0] + side[0] * across;
     const double oy = -tip[1] * dispersion[0] - side[1] * across;
-    push(ox, oy, position.x + ox - tip[0] * 17 / kScale,
-         position.y + oy + tip[1] * kSideEngineHeight / kScale,
-         kSideEnginePower * thrust.side_power);
+    const double x = position.x + ox - tip[0] * 17 / kScale;
+    const double y = position.y + oy + tip[1] * kSideEngineHeight / kScale;
+    push(ox, oy, x, y, kSideEnginePower * thrust.side_power);
+    flames_.push_back({x, y, ox, oy, thrust.side_power});
   }
 
   b.world.Step(static_cast<float>(1.0 / kFps), 6 * 30, 2 * 30);

@@ -97,6 +97,18 @@ class LunarLanderWorld {
   std::array<double, 2> leg_joint_angles() const;
   const LunarLanderParams& params() const { return params_; }
 
+  /// One engine firing in the last step: where its impulse acted (metres),
+  /// the direction its exhaust leaves in, and its power (0.5-1).
+  struct Flame {
+    double x, y, dx, dy, power;
+  };
+  /// Each part of the lander (the hull, then the legs) as its polygon's
+  /// corners in metres, for pictures.
+  std::vector<std::vector<std::array<double, 2>>> lander_parts() const;
+  const std::vector<Flame>& flames() const { return flames_; }
+  /// Gymnasium's frame (envs/box2d/lunar_lander_render.cpp).
+  RgbFrame render() const;
+
   /// Box2D's state cannot be written out, but an episode is a function of the
   /// generator's state at its reset and the thrusts since: save() writes those,
   /// load() rebuilds the world and replays them, checking that the replay
@@ -109,6 +121,7 @@ class LunarLanderWorld {
   LunarLanderParams params_;
   std::unique_ptr<Bodies> bodies_;
   std::vector<double> terrain_;
+  std::vector<Flame> flames_;
   double previous_shaping_ = 0.0;
   bool has_previous_shaping_ = false;
   int wind_step_ = 0;
@@ -124,6 +137,7 @@ class LunarLander final : public Env<Eigen::VectorXf, int> {
  public:
   explicit LunarLander(LunarLanderParams params = {});
   const LunarLanderWorld& world() const { return world_; }
+  RgbFrame render() const override { return world_.render(); }
 
  protected:
   void save_state(std::ostream& out) const override;
@@ -141,6 +155,7 @@ class LunarLanderContinuous final : public Env<Eigen::VectorXf, Eigen::VectorXf>
  public:
   explicit LunarLanderContinuous(LunarLanderParams params = {});
   const LunarLanderWorld& world() const { return world_; }
+  RgbFrame render() const override { return world_.render(); }
 
  protected:
   void save_state(std::ostream& out) const override;

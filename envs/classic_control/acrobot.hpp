@@ -41,6 +41,8 @@ class Acrobot final : public Env<Eigen::VectorXf, int> {
   explicit Acrobot(AcrobotParams params = {});
 
   /// [theta1, theta2, theta1_dot, theta2_dot].
+  /// Gymnasium's picture (500 x 500: the two links, their joints, the line to swing above).
+  RgbFrame render() const override;
   std::vector<double> state() const override { return {state_.begin(), state_.end()}; }
   void set_state(const std::vector<double>& state) override;
 

@@ -7,6 +7,7 @@
 #include <istream>
 #include <ostream>
 
+#include "envs/classic_control/mountain_car_picture.hpp"
 #include "rl/serialize.hpp"
 
 namespace rl {
@@ -51,6 +52,13 @@ bool MountainCarBase<Act>::move(double thrust, Eigen::Ref<Eigen::VectorXf> out) 
   state_ = mountain_car::advance(state_, thrust, /*stop_at_left_wall=*/true);
   out << static_cast<float>(state_.position), static_cast<float>(state_.velocity);
   return state_.position >= goal_position_ && state_.velocity >= goal_velocity_;
+}
+
+template <class Act>
+RgbFrame MountainCarBase<Act>::render() const {
+  FlippedPicture picture(kMountainCarWidth, kMountainCarHeight);
+  draw_mountain_car(picture, state_.position, goal_position_);
+  return picture.frame();
 }
 
 template <class Act>

@@ -59,6 +59,8 @@ Box observation_box();
 template <class Act>
 class MountainCarBase : public Env<Eigen::VectorXf, Act> {
  public:
+  /// Gymnasium's picture (600 x 400: the hill, the car, the flag at the goal).
+  RgbFrame render() const override;
   std::vector<double> state() const override { return {state_.position, state_.velocity}; }
   void set_state(const std::vector<double>& state) override;
 

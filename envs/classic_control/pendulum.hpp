@@ -43,6 +43,8 @@ class Pendulum final : public Env<Eigen::VectorXf, Eigen::VectorXf> {
   explicit Pendulum(PendulumParams params = {});
 
   /// [theta, theta_dot].
+  /// Gymnasium's picture (500 x 500: the rod from its pivot).
+  RgbFrame render() const override;
   std::vector<double> state() const override { return {theta_, theta_dot_}; }
   void set_state(const std::vector<double>& state) override;
 

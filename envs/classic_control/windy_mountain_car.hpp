@@ -74,6 +74,8 @@ class WindyMountainCar final : public Env<Eigen::VectorXf, int> {
   explicit WindyMountainCar(WindyMountainCarParams params = {});
 
   /// {position, velocity, wind}.
+  /// Gymnasium's picture (MountainCar's 600 x 400, and the last step's wind as an arrow).
+  RgbFrame render() const override;
   std::vector<double> state() const override;
   void set_state(const std::vector<double>& state) override;
   const WindyMountainCarParams& params() const { return params_; }

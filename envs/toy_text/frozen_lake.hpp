@@ -58,6 +58,9 @@ class FrozenLake final : public DiscreteEnv {
 
   const TabularModel* model() const override { return &model_; }
   /// The physical state is the position index: {s}.
+  /// Gymnasium's picture (64-pixel tiles, at most 512 pixels a side: ice, holes, the goal, the
+  /// start, the player).
+  RgbFrame render() const override;
   std::vector<double> state() const override { return {static_cast<double>(position_)}; }
   void set_state(const std::vector<double>& state) override;
 

@@ -95,6 +95,13 @@ void Canvas::fill_rect(double x, double y, double w, double h, Color color) {
   cairo_fill(cairo_);
 }
 
+void Canvas::stroke_rect(double x, double y, double w, double h, Color color, double line_width) {
+  set_color(color);
+  cairo_set_line_width(cairo_, line_width);
+  cairo_rectangle(cairo_, x, y, w, h);
+  cairo_stroke(cairo_);
+}
+
 void Canvas::line(double x0, double y0, double x1, double y1, Color color, double line_width) {
   set_color(color);
   cairo_set_line_width(cairo_, line_width);

@@ -50,6 +50,8 @@ class Canvas {
   int height() const { return height_; }
 
   void fill_rect(double x, double y, double w, double h, Color color);
+  /// A rectangle's outline, centred on its edges (x + 0.5 for a crisp 1-pixel line).
+  void stroke_rect(double x, double y, double w, double h, Color color, double line_width = 1);
   void line(double x0, double y0, double x1, double y1, Color color, double line_width = 1);
   void fill_circle(double cx, double cy, double radius, Color color);
   void stroke_circle(double cx, double cy, double radius, Color color, double line_width = 1);

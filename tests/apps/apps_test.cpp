@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "envs/registry.hpp"
+#include "rl/render/canvas.hpp"
 #include "rl/tensorboard.hpp"
 #include "tests/support/app_process.hpp"
 #include "tests/support/scratch.hpp"
@@ -72,6 +73,46 @@ TEST(RlEnv_App, ModelEqualsTheLibrarysTable) {
       }
     }
   }
+}
+
+TEST(RlEnv_App, RenderWritesTheFrameAfterTheActionsOrTheirSheet) {
+  const fs::path dir = scratch("render");
+  fs::create_directories(dir);
+  const auto frame = run(kRlEnv + " render CartPole-v1 --seed 3 --actions 1,1,1 --out " +
+                         (dir / "cart_pole.png").string());
+  ASSERT_EQ(frame.status, 0) << frame.output;
+  const rl::RgbFrame picture = rl::read_png(dir / "cart_pole.png");
+  EXPECT_EQ(picture.width, 600);
+  EXPECT_EQ(picture.height, 400);
+  // The same state through the library: the same pixels.
+  auto env = rl::make("CartPole-v1");
+  env->reset_flat(3);
+  for (int k = 0; k < 3; ++k) env->step_flat(Eigen::VectorXf::Constant(1, 1));
+  EXPECT_EQ(picture.pixels, env->render().pixels);
+
+  // A sheet of every step, stopping where FrozenLake's episode ends (at G,
+  // after six of the eight actions): seven frames, a row of at most eight.
+  const auto sheet = run(kRlEnv +
+                         " render FrozenLake-v1 --kw is_slippery=false --actions 2,2,1,1,1,2,0,0"
+                         " --sheet --out " +
+                         (dir / "lake.png").string());
+  ASSERT_EQ(sheet.status, 0) << sheet.output;
+  EXPECT_EQ(rl::read_png(dir / "lake.png").width, 8 + 7 * 256 + 6 * 6 + 8);
+  const auto team = run(kRlEnv + " render Foraging-8x8-2p-2f-v3 --seed 1 --actions 1:2,5:5 --out " +
+                        (dir / "foraging.png").string());
+  ASSERT_EQ(team.status, 0) << team.output;
+  EXPECT_EQ(rl::read_png(dir / "foraging.png").width, 1 + 8 * 51);
+
+  for (const std::string& bad :
+       {" render CartPole-v1 --out " + (dir / "cart_pole.gif").string(),
+        " render WorkshopStockTrading-v0 --out " + (dir / "trading.png").string(),
+        " render CartPole-v1 --actions 7 --out " + (dir / "bad_action.png").string()}) {
+    const auto refused = run(kRlEnv + bad);
+    EXPECT_EQ(refused.status, 1) << bad;
+    EXPECT_EQ(std::count(refused.output.begin(), refused.output.end(), '\n'), 1) << refused.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "trading.png"));
+  EXPECT_FALSE(fs::exists(dir / "bad_action.png"));
 }
 
 TEST(RlEnv_App, ReplayStopsAtTermination) {
