@@ -20,6 +20,7 @@ add_library(rl_core
   render/canvas.cpp
   render/episode_film.cpp
   render/frame_sheet.cpp
+  render/video_writer.cpp
   schedule.cpp
   spaces.cpp
   normalize.cpp
@@ -51,7 +52,7 @@ target_include_directories(rl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR
                                           $<INSTALL_INTERFACE:${RL_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rl_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp MathGL::mgl Cairo::Cairo SQLite::SQLite3 Libpqxx::pqxx OpenMP::OpenMP_CXX)
+  PRIVATE yaml-cpp MathGL::mgl Cairo::Cairo FFmpeg::FFmpeg SQLite::SQLite3 Libpqxx::pqxx OpenMP::OpenMP_CXX)
 target_compile_features(rl_core PUBLIC cxx_std_17)
 rl_target_warnings(rl_core)
 

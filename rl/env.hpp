@@ -94,6 +94,9 @@ class AnyEnv {
   /// size and colours where it has a twin); drawn only when asked. Throws
   /// NotSupported for an env that does not draw.
   virtual RgbFrame render() const { throw unsupported("render()"); }
+  /// Frames a second a video of the env plays at (Gymnasium's
+  /// metadata["render_fps"]).
+  virtual int render_fps() const { return 30; }
   /// The full transition model, for envs that have one (FrozenLake); else nullptr.
   virtual const TabularModel* model() const { return nullptr; }
   /// The episode limit a TimeLimit wrapper imposes, if any.
@@ -236,6 +239,7 @@ class Wrapper : public Env<Obs, Act> {
   std::vector<double> state() const override { return inner_->state(); }
   void set_state(const std::vector<double>& state) override { inner_->set_state(state); }
   RgbFrame render() const override { return inner_->render(); }
+  int render_fps() const override { return inner_->render_fps(); }
   const TabularModel* model() const override { return inner_->model(); }
   std::optional<int> max_episode_steps() const override { return inner_->max_episode_steps(); }
   const AnyEnv& unwrapped() const override { return inner_->unwrapped(); }

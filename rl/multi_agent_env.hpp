@@ -86,6 +86,8 @@ class MultiAgentEnv {
   /// The env now as a picture (Gymnasium's render_mode="rgb_array"); drawn
   /// only when asked. Throws NotSupported for an env that does not draw.
   virtual RgbFrame render() const;
+  /// Frames a second a video of the env plays at: 4, a grid's moves readable.
+  virtual int render_fps() const { return 4; }
 
   /// The physical state, for tests and replays (positions, levels, ...).
   virtual std::vector<double> state() const;

@@ -16,7 +16,8 @@
 // Foraging) take joint actions written a:b per step, one action per agent, and
 // print `obs` and `rewards` as a list per agent. render writes the env's frame
 // (Gymnasium's rgb_array) after the actions as a PNG file, or with --sheet
-// every step's frame on one sheet.
+// every step's frame on one sheet; to .mp4 or .gif, every frame as a video at
+// the env's frames a second.
 
 #include <fmt/format.h>
 
@@ -35,6 +36,7 @@
 #include "rl/random.hpp"
 #include "rl/render/canvas.hpp"
 #include "rl/render/episode_film.hpp"
+#include "rl/render/video_writer.hpp"
 
 namespace {
 
@@ -312,15 +314,21 @@ struct RenderRequest {
   std::filesystem::path out;
   bool sheet = false;
 
+  bool video() const { return rl::VideoWriter::writes(out); }
   void check() const {
-    if (out.extension() != ".png") {
-      throw std::invalid_argument("--out: '" + out.string() +
-                                  "' must end in .png (videos are not written yet)");
+    if (out.extension() != ".png" && !video()) {
+      throw std::invalid_argument("--out: '" + out.string() + "' must end in .png, .mp4 or .gif");
     }
   }
-  /// The last frame, or with --sheet every frame on a sheet titled `title`.
-  void write(const rl::EpisodeFilm& film, rl::RgbFrame last, const std::string& title) const {
-    if (sheet) {
+  /// A video of every frame at `fps`; else the last frame, or with --sheet
+  /// every frame on a sheet titled `title`.
+  void write(const rl::EpisodeFilm& film, rl::RgbFrame last, const std::string& title,
+             int fps) const {
+    if (video()) {
+      rl::VideoWriter writer(out, fps);
+      for (const rl::RgbFrame& frame : film.frames()) writer.add(frame);
+      writer.finish();
+    } else if (sheet) {
       film.write_sheet(out, title);
     } else {
       rl::write_png(out, last);
@@ -341,22 +349,23 @@ struct Played {
 
 /// Draws with `render` after the reset and after each of request.actions,
 /// played by `play`, and writes the picture.
-int render_actions(const std::string& title, const RenderRequest& request,
+int render_actions(const std::string& title, int fps, const RenderRequest& request,
                    const std::function<rl::RgbFrame()>& render,
                    const std::function<Played(const std::string&)>& play) {
   rl::EpisodeFilm film;
+  const bool every_frame = request.sheet || request.video();
   rl::RgbFrame frame = render();
-  if (request.sheet) film.add(frame, "start");
+  if (every_frame) film.add(frame, "start");
   int steps = 0;
   const auto actions =
       request.actions.empty() ? std::vector<std::string>{} : rl::split_list(request.actions);
   for (const auto& text : actions) {
     const Played played = play(text);
     frame = render();
-    if (request.sheet) film.add(frame, step_caption(++steps, played.reward));
+    if (every_frame) film.add(frame, step_caption(++steps, played.reward));
     if (played.done) break;
   }
-  request.write(film, std::move(frame), title);
+  request.write(film, std::move(frame), title, fps);
   return 0;
 }
 
@@ -367,7 +376,8 @@ int run_render(const std::string& id, const rl::Kwargs& kwargs, std::uint64_t se
   env->reset_flat(seed);
   if (!request.state.empty()) env->set_state(parse_state(request.state));
   return render_actions(
-      fmt::format("{}, seed {}", id, seed), request, [&] { return env->render(); },
+      fmt::format("{}, seed {}", id, seed), env->render_fps(), request,
+      [&] { return env->render(); },
       [&](const std::string& text) {
         const auto step = env->step_flat(parse_action(text, env->action_space()));
         return Played{step.reward, step.done()};
@@ -381,7 +391,8 @@ int run_multi_agent_render(const std::string& id, const rl::Kwargs& kwargs, std:
   env->reset(seed);
   if (!request.state.empty()) env->set_state(parse_state(request.state));
   return render_actions(
-      fmt::format("{}, seed {}", id, seed), request, [&] { return env->render(); },
+      fmt::format("{}, seed {}", id, seed), env->render_fps(), request,
+      [&] { return env->render(); },
       [&](const std::string& text) {
         const auto status = env->step(parse_joint_action(text));
         return Played{env->rewards().sum(), status.done()};
@@ -446,7 +457,8 @@ int main(int argc, char** argv) {
   render->add_option("--seed", seed, "reset seed");
   render->add_option("--state", picture.state, "physical state to set after reset: v1,v2,...");
   render->add_option("--actions", picture.actions, "actions to play first: a1,a2,...");
-  render->add_option("--out", picture.out, "the PNG file to write")->required();
+  render->add_option("--out", picture.out, "the file: .png (a frame or --sheet), .mp4 or .gif")
+      ->required();
   render->add_flag("--sheet", picture.sheet, "every step's frame on one sheet, not the last only");
 
   try {

@@ -138,6 +138,7 @@ class LunarLander final : public Env<Eigen::VectorXf, int> {
   explicit LunarLander(LunarLanderParams params = {});
   const LunarLanderWorld& world() const { return world_; }
   RgbFrame render() const override { return world_.render(); }
+  int render_fps() const override { return 50; }
 
  protected:
   void save_state(std::ostream& out) const override;
@@ -156,6 +157,7 @@ class LunarLanderContinuous final : public Env<Eigen::VectorXf, Eigen::VectorXf>
   explicit LunarLanderContinuous(LunarLanderParams params = {});
   const LunarLanderWorld& world() const { return world_; }
   RgbFrame render() const override { return world_.render(); }
+  int render_fps() const override { return 50; }
 
  protected:
   void save_state(std::ostream& out) const override;

@@ -43,6 +43,7 @@ class Acrobot final : public Env<Eigen::VectorXf, int> {
   /// [theta1, theta2, theta1_dot, theta2_dot].
   /// Gymnasium's picture (500 x 500: the two links, their joints, the line to swing above).
   RgbFrame render() const override;
+  int render_fps() const override { return 15; }
   std::vector<double> state() const override { return {state_.begin(), state_.end()}; }
   void set_state(const std::vector<double>& state) override;
 

@@ -43,6 +43,7 @@ class CartPole final : public Env<Eigen::VectorXf, int> {
   /// {x, x_dot, theta, theta_dot} in double.
   /// Gymnasium's picture (600 x 400: the track, the cart, the pole).
   RgbFrame render() const override;
+  int render_fps() const override { return 50; }
   std::vector<double> state() const override { return {state_.begin(), state_.end()}; }
   void set_state(const std::vector<double>& state) override;
 

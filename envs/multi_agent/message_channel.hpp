@@ -27,6 +27,7 @@ class MessageChannel final : public MultiAgentEnv {
 
   /// The inner env's picture.
   RgbFrame render() const override;
+  int render_fps() const override { return inner_->render_fps(); }
   Eigen::VectorXf global_state() const override;
   ActionMasks action_masks() const override;
 

@@ -61,6 +61,7 @@ class FrozenLake final : public DiscreteEnv {
   /// Gymnasium's picture (64-pixel tiles, at most 512 pixels a side: ice, holes, the goal, the
   /// start, the player).
   RgbFrame render() const override;
+  int render_fps() const override { return 4; }
   std::vector<double> state() const override { return {static_cast<double>(position_)}; }
   void set_state(const std::vector<double>& state) override;
 

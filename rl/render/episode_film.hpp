@@ -20,6 +20,7 @@ class EpisodeFilm {
   void add(RgbFrame frame, std::string caption);
   std::size_t size() const { return frames_.size(); }
   bool empty() const { return frames_.empty(); }
+  const std::vector<RgbFrame>& frames() const { return frames_; }
 
   /// All frames, eight to a row, each shown about 256 pixels wide (never
   /// enlarged), under `title`; written atomically. Throws

@@ -103,8 +103,18 @@ TEST(RlEnv_App, RenderWritesTheFrameAfterTheActionsOrTheirSheet) {
   ASSERT_EQ(team.status, 0) << team.output;
   EXPECT_EQ(rl::read_png(dir / "foraging.png").width, 1 + 8 * 51);
 
+  // Every frame as a video, at the env's frames a second.
+  for (const char* video : {"lander.mp4", "lander.gif"}) {
+    const auto recorded =
+        run(kRlEnv + " render LunarLander-v3 --seed 5 --actions 0,2,2,3,1 --out " +
+            (dir / video).string());
+    ASSERT_EQ(recorded.status, 0) << recorded.output;
+    EXPECT_TRUE(recorded.output.empty()) << "FFmpeg's notes: " << recorded.output;
+    EXPECT_GT(fs::file_size(dir / video), 100u) << video;
+  }
+
   for (const std::string& bad :
-       {" render CartPole-v1 --out " + (dir / "cart_pole.gif").string(),
+       {" render CartPole-v1 --out " + (dir / "cart_pole.avi").string(),
         " render WorkshopStockTrading-v0 --out " + (dir / "trading.png").string(),
         " render CartPole-v1 --actions 7 --out " + (dir / "bad_action.png").string()}) {
     const auto refused = run(kRlEnv + bad);

@@ -6,6 +6,7 @@
 
 #include "rl/render/canvas.hpp"
 #include "rl/render/frame_sheet.hpp"
+#include "rl/render/video_writer.hpp"
 
 namespace rl {
 namespace {
@@ -128,6 +129,56 @@ TEST(FrameSheet_Unit, RefusesWhatItCannotLayOut) {
   EXPECT_THROW(frame_sheet("t", {frame, plain(12, 10, colors::kWhite)}, {"a", "b"}),
                std::invalid_argument);
   EXPECT_THROW(frame_sheet("t", {frame}, {"a"}, {0, 0.5}), std::invalid_argument);
+}
+
+std::string file_head(const fs::path& path, std::size_t bytes) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(bytes, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(bytes));
+  return head;
+}
+
+/// A 33 x 17 frame (odd sides: MP4 pads them) with a dot at column `x`.
+RgbFrame moving_dot(int x) {
+  Canvas canvas(33, 17, colors::kWhite);
+  canvas.fill_circle(x, 8, 4, {31, 119, 180});
+  return canvas.frame();
+}
+
+TEST(VideoWriter_Unit, WritesMp4AndGifWholeOrNotAtAll) {
+  const fs::path dir = scratch("video");
+  for (const char* name : {"dot.mp4", "dot.gif"}) {
+    VideoWriter video(dir / name, 10);
+    for (int x = 2; x < 31; x += 2) video.add(moving_dot(x));
+    EXPECT_FALSE(fs::exists(dir / name)) << "visible before it is whole";
+    video.finish();
+    EXPECT_EQ(video.frames(), 15);
+    ASSERT_TRUE(fs::exists(dir / name)) << name;
+    EXPECT_GT(fs::file_size(dir / name), 100u) << name;
+  }
+  EXPECT_EQ(file_head(dir / "dot.gif", 6), "GIF89a");
+  const std::string mp4 = file_head(dir / "dot.mp4", fs::file_size(dir / "dot.mp4"));
+  EXPECT_EQ(mp4.substr(4, 4), "ftyp");
+  // faststart: the index (moov) before the data (mdat), so a browser plays it as it loads.
+  ASSERT_NE(mp4.find("moov"), std::string::npos);
+  EXPECT_LT(mp4.find("moov"), mp4.find("mdat"));
+  {
+    VideoWriter abandoned(dir / "abandoned.gif", 10);
+    abandoned.add(moving_dot(3));
+  }
+  // Nothing but the two finished videos.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+}
+
+TEST(VideoWriter_Unit, RefusesWhatItCannotWrite) {
+  const fs::path dir = scratch("bad_video");
+  EXPECT_THROW(VideoWriter(dir / "dot.avi", 10), std::invalid_argument);
+  EXPECT_THROW(VideoWriter(dir / "dot.mp4", 0), std::invalid_argument);
+  VideoWriter video(dir / "dot.gif", 10);
+  EXPECT_THROW(video.finish(), std::runtime_error);  // no frames
+  video.add(moving_dot(3));
+  EXPECT_THROW(video.add(plain(20, 20, colors::kWhite)), std::invalid_argument);
+  EXPECT_THROW(video.add(RgbFrame{}), std::invalid_argument);
 }
 
 }  // namespace
