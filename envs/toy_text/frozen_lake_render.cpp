@@ -16,9 +16,11 @@ RgbFrame FrozenLake::render() const {
   constexpr Color kIce{214, 234, 248}, kHole{30, 60, 110}, kEdge{180, 200, 230};
   constexpr Color kGold{230, 180, 30}, kRibbon{200, 40, 40}, kWood{140, 90, 45};
   constexpr Color kPlayer{40, 150, 60}, kCrack{220, 30, 30};
-  const int cell_width = std::min(64 * cols(), 512) / cols();
-  const int cell_height = std::min(64 * rows(), 512) / rows();
-  Canvas canvas(cell_width * cols(), cell_height * rows(), colors::kWhite);
+  // Gymnasium's window is min(64 n, 512) a side and its tiles that // n, so
+  // a map wider than 8 leaves a white strip at the right and bottom.
+  const int width = std::min(64 * cols(), 512), height = std::min(64 * rows(), 512);
+  const int cell_width = width / cols(), cell_height = height / rows();
+  Canvas canvas(width, height, colors::kWhite);
   const double w = cell_width, h = cell_height;
   for (int row = 0; row < rows(); ++row) {
     for (int col = 0; col < cols(); ++col) {

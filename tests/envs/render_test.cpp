@@ -15,13 +15,14 @@ struct Expected {
   const char* id;
   int width, height;
   std::vector<double> state, other_state;
+  Kwargs kwargs = {};
 };
 
 class EnvRender_Unit : public ::testing::TestWithParam<Expected> {};
 
 TEST_P(EnvRender_Unit, DrawsAFrameOfGymnasiumsSizeThatFollowsTheState) {
   const Expected& expected = GetParam();
-  auto env = make(expected.id);
+  auto env = make(expected.id, expected.kwargs);
   env->reset_flat(0);
   env->set_state(expected.state);
   const RgbFrame first = env->render();
@@ -37,16 +38,18 @@ TEST_P(EnvRender_Unit, DrawsAFrameOfGymnasiumsSizeThatFollowsTheState) {
 
 INSTANTIATE_TEST_SUITE_P(
     Envs, EnvRender_Unit,
-    ::testing::Values(Expected{"CartPole-v1", 600, 400, {0, 0, 0, 0}, {1, 0, 0.1, 0}},
-                      Expected{"MountainCar-v0", 600, 400, {-0.5, 0}, {0.2, 0}},
-                      Expected{"MountainCarContinuous-v0", 600, 400, {-0.5, 0}, {-1, 0}},
-                      Expected{"WindyMountainCar-v0", 600, 400, {-0.5, 0, 0}, {-0.5, 0, 0.1}},
-                      Expected{"Pendulum-v1", 500, 500, {0, 0}, {1, 0}},
-                      Expected{"Acrobot-v1", 500, 500, {0, 0, 0, 0}, {0.5, 0.5, 0, 0}},
-                      Expected{"FrozenLake-v1", 256, 256, {0}, {5}},
-                      Expected{"FrozenLake8x8-v1", 512, 512, {0}, {9}}),
+    ::testing::Values(
+        Expected{"CartPole-v1", 600, 400, {0, 0, 0, 0}, {1, 0, 0.1, 0}},
+        Expected{"MountainCar-v0", 600, 400, {-0.5, 0}, {0.2, 0}},
+        Expected{"MountainCarContinuous-v0", 600, 400, {-0.5, 0}, {-1, 0}},
+        Expected{"WindyMountainCar-v0", 600, 400, {-0.5, 0, 0}, {-0.5, 0, 0.1}},
+        Expected{"Pendulum-v1", 500, 500, {0, 0}, {1, 0}},
+        Expected{"Acrobot-v1", 500, 500, {0, 0, 0, 0}, {0.5, 0.5, 0, 0}},
+        Expected{"FrozenLake-v1", 256, 256, {0}, {5}},
+        Expected{"FrozenLake8x8-v1", 512, 512, {0}, {9}},
+        Expected{"FrozenLake-v1", 512, 512, {0}, {11}, {{"map_name", "random"}, {"size", "10"}}}),
     [](const auto& test) {
-      std::string name = test.param.id;
+      std::string name = std::string(test.param.id) + (test.param.kwargs.empty() ? "" : "_random");
       for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
       return name;
     });
