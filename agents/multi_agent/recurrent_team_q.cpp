@@ -32,11 +32,6 @@ RecurrentAgentNetwork RecurrentTeamQ::make_agent_network() const {
       RecurrentAgentNetworkOptions{observation_size_ + agents_, actions_, config_.rnn_hidden});
 }
 
-std::shared_ptr<MixerImpl> RecurrentTeamQ::make_mixer() const {
-  return rl::make_mixer(config_.mixer, agents_, state_size_, config_.mixing_embed,
-                        config_.hypernet_hidden);
-}
-
 void RecurrentTeamQ::build() {
   if (optimizer_) return;  // the last thing built: a failed build is tried again
   with_generator(generator_, [&] {

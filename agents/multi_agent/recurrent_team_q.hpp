@@ -78,8 +78,6 @@ class RecurrentTeamQ : public TeamValueLearner {
   /// The shared agent network: inputs [T, rows, obs + agents] -> values. The
   /// built-in export needs the built-in RecurrentAgentNetwork.
   virtual RecurrentAgentNetwork make_agent_network() const;
-  /// The mixer (built-in: the one config.mixer names).
-  virtual std::shared_ptr<MixerImpl> make_mixer() const;
   /// The behaviour policy, given this step's values [rows, actions] (the
   /// memory has already moved on): epsilon-greedy among the valid actions.
   virtual std::vector<int> explore(const torch::Tensor& values,

@@ -42,11 +42,6 @@ QNetwork TeamQ::make_agent_network() const {
   return QNetwork(QNetworkOptions{observation_size_ + agents_, actions_, config_.hidden, false});
 }
 
-std::shared_ptr<MixerImpl> TeamQ::make_mixer() const {
-  return rl::make_mixer(config_.mixer, agents_, state_size_, config_.mixing_embed,
-                        config_.hypernet_hidden);
-}
-
 void TeamQ::build() {
   if (optimizer_) return;  // the last thing built: a failed build is tried again
   with_generator(generator_, [&] {

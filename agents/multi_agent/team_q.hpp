@@ -94,8 +94,6 @@ class TeamQ : public TeamValueLearner {
   /// The shared agent network: [rows, obs + agents] -> [rows, actions]. The
   /// built-in export needs the built-in QNetwork.
   virtual QNetwork make_agent_network() const;
-  /// The mixer (built-in: the one config.mixer names).
-  virtual std::shared_ptr<MixerImpl> make_mixer() const;
   /// The behaviour policy: epsilon-greedy among the valid actions.
   virtual std::vector<int> explore(const MultiAgentEnv::Observations& observations,
                                    const MultiAgentEnv::ActionMasks& masks);

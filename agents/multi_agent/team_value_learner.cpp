@@ -11,6 +11,11 @@
 
 namespace rl {
 
+std::shared_ptr<MixerImpl> TeamValueLearner::make_mixer() const {
+  return rl::make_mixer(config_.mixer, agents_, state_size_, config_.mixing_embed,
+                        config_.hypernet_hidden);
+}
+
 void TeamQConfig::bind(Config& config, const std::string& p) {
   config.bind_choice(p + "mixer", &mixer, {"iql", "vdn", "qmix"},
                      "how the agents' values are mixed: independent, summed, QMIX");

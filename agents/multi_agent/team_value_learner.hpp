@@ -110,6 +110,10 @@ class TeamValueLearner {
   torch::Tensor parameters_snapshot() { return parameters().snapshot(); }
   void restore_parameters(const torch::Tensor& snapshot) { parameters().restore(snapshot); }
 
+  /// Hook: the mixer (built-in: the one config.mixer names), whichever agent
+  /// network it mixes.
+  virtual std::shared_ptr<MixerImpl> make_mixer() const;
+
  protected:
   /// Builds the networks on first use (the hooks are virtual) and hands them
   /// to adopt_networks(); again after a build that failed.

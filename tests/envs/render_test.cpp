@@ -71,6 +71,7 @@ TEST(EnvRenderParts_Unit, EachPartIsWhereGymnasiumDrawsIt) {
   EXPECT_TRUE(near(frame, 300, 400 - 100 - 8 - 60, {202, 152, 101}));
   EXPECT_TRUE(near(frame, 20, 299, colors::kBlack));  // pygame's row 100, flipped
   EXPECT_TRUE(near(frame, 20, 250, colors::kWhite));
+  EXPECT_EQ(cart_pole->render_fps(), 50);  // Gymnasium's metadata, through the wrappers
 
   // Pendulum upright: the rod (204, 77, 77) straight up from the centre.
   auto pendulum = make("Pendulum-v1");
@@ -102,6 +103,7 @@ TEST(EnvRenderParts_Unit, EachPartIsWhereGymnasiumDrawsIt) {
   frame = lake->render();
   EXPECT_TRUE(near(frame, 32 - 10, 32, {40, 150, 60}));
   EXPECT_TRUE(near(frame, 64 + 32, 64 + 32, {30, 60, 110}));  // the hole at (1, 1)
+  EXPECT_EQ(lake->render_fps(), 4);
 }
 
 int reddish_pixels(const RgbFrame& frame) {
