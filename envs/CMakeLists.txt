@@ -25,6 +25,7 @@ add_library(rl_envs
   finance/workshop_stock_trading.cpp
   finance/finance_registration.cpp
   finance/stock_trading.cpp
+  finance/trading_chart.cpp
   finance/performance.cpp
   finance/backtest.cpp
   multi_agent/coop_goal.cpp

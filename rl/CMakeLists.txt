@@ -20,6 +20,8 @@ add_library(rl_core
   render/canvas.cpp
   render/episode_film.cpp
   render/frame_sheet.cpp
+  render/record_video.cpp
+  render/rgb_frame.cpp
   render/video_writer.cpp
   schedule.cpp
   spaces.cpp

@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rl/diagnostics.hpp"
 #include "rl/evaluation.hpp"
+#include "rl/render/record_video.hpp"
 #include "rl/wrappers.hpp"
 
 namespace rl {
@@ -84,6 +86,11 @@ class Trainee {
   /// `seed + i`: what is shipped is what is measured.
   virtual Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
                                           std::uint64_t seed) = 0;
+  /// Films the first episodes of every evaluate_policy_file() that follows
+  /// (an app's --video N); nullopt stops filming.
+  void film_evaluations(std::optional<VideoRecording> recording) {
+    filming_ = std::move(recording);
+  }
 
   /// A whole checkpoint into `dir`, atomically: the agent, its envs, and the
   /// run's own files written by `extra` into the new folder.
@@ -100,6 +107,20 @@ class Trainee {
   /// evaluation alone too (facts.trained false). A warning given here takes
   /// the place of the run's own warning with the same code.
   virtual void diagnose(Diagnostics& /*diagnostics*/, const RunFacts& /*facts*/) const {}
+
+ protected:
+  /// The env an evaluate_policy_file() plays on: `env` itself, or `env` in a
+  /// RecordVideo wrapper while film_evaluations() asks. Every override passes
+  /// its env through here (the run reports one that does not).
+  template <class Obs, class Act>
+  std::unique_ptr<Env<Obs, Act>> filmed(std::unique_ptr<Env<Obs, Act>> env) const {
+    if (!filming_) return env;
+    return std::make_unique<RecordVideo<Obs, Act>>(std::move(env), *filming_);
+  }
+  const std::optional<VideoRecording>& filming() const { return filming_; }
+
+ private:
+  std::optional<VideoRecording> filming_;
 };
 
 }  // namespace rl

@@ -234,8 +234,14 @@ nlohmann::json TrainingRun::evaluate_only(Trainee& trainee, const std::filesyste
 
 nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
                                                 const std::filesystem::path& policy, bool trained) {
+  std::optional<VideoRecording> recording;
+  if (setup_.video_episodes > 0) {
+    recording = VideoRecording{setup_.run_dir / "videos", "evaluation", setup_.video_episodes};
+  }
+  trainee.film_evaluations(recording);
   const auto evaluation = trainee.evaluate_policy_file(policy, config_.eval_episodes,
                                                        derive_seed(setup_.seed, "evaluation"));
+  trainee.film_evaluations(std::nullopt);
   const MeanStd eval_return = mean_std(evaluation.returns);
   const double terminated_share =
       static_cast<double>(
@@ -246,6 +252,17 @@ nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
   const RunFacts facts{trained, eval_return.mean, trailing_mean(returns_, 20),
                        trained ? trainee.env_steps() : 0};
   trainee.diagnose(diagnostics, facts);
+  nlohmann::json videos = nlohmann::json::array();
+  if (recording) {
+    videos = recording->record->relative_to(setup_.run_dir);
+    if (videos.empty()) {
+      diagnostics.warn("no_video", recording->record->failure.empty()
+                                       ? "--video filmed nothing: this trainee's "
+                                         "evaluate_policy_file() does not play its env through "
+                                         "Trainee::filmed()."
+                                       : "--video filmed nothing: " + recording->record->failure);
+    }
+  }
   if (trained) {
     // "Far below": under half of a positive training mean, or half as much
     // again below a negative one.
@@ -291,6 +308,7 @@ nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
       {"resumed", setup_.resuming},
       {"checks", checks_},
       {"warnings", diagnostics.to_json()},
+      {"videos", videos},
   };
   if (callbacks_.on_finish) {
     if (trained) {
@@ -308,6 +326,9 @@ nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
     if (trained) {
       fmt::print("  trained {} env steps ({} updates) in {:.2f} s on {} thread(s)\n",
                  trainee.env_steps(), trainee.updates(), train_seconds_, setup_.threads);
+    }
+    if (!videos.empty()) {
+      fmt::print("  {} video(s) in {}\n", videos.size(), (setup_.run_dir / "videos").string());
     }
     fmt::print("  results in {}\n", setup_.run_dir.string());
     diagnostics.print(setup_.app);

@@ -71,6 +71,9 @@ struct RunSetup {
   std::string evaluation_kind = "deterministic";  ///< "greedy" for value-based agents
   bool quiet = false;  ///< no progress line and no printed report (in-process trials)
   bool plots = true;   ///< returns.png (and the app's own plots, which check it too)
+  /// Film the first this many episodes of the final evaluation into
+  /// run_dir/videos (Trainee::film_evaluations); 0 = none.
+  int video_episodes = 0;
 };
 
 /// What the run has seen, for the callbacks.

@@ -48,7 +48,8 @@ rl_add_test(rl_core_tests
           rl/normalize_test.cpp rl/numpy/random_state_test.cpp
           rl/numpy/generator_test.cpp
           rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp rl/render_test.cpp
-  LIBS rl::envs)
+          rl/record_video_test.cpp
+  LIBS rl::envs FFmpeg::FFmpeg)
 # A real PostgreSQL server for the storage tests: started before the first test
 # that needs it (the fixture postgres), stopped after the last; its URL is in
 # $RL_TEST_POSTGRES/url.
@@ -99,7 +100,7 @@ target_compile_definitions(rl_torch_tests PRIVATE RL_SYSTEM_PYTHON="${RL_SYSTEM_
 if(RL_BUILD_APPS)
   rl_add_test(rl_apps_tests
     SOURCES apps/apps_test.cpp apps/stock_trading_test.cpp apps/multi_agent_test.cpp
-    LIBS rl::envs)
+    LIBS rl::envs FFmpeg::FFmpeg)
   target_compile_definitions(rl_apps_tests PRIVATE
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
     CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>"
@@ -108,6 +109,16 @@ if(RL_BUILD_APPS)
     MULTI_AGENT_BIN="$<TARGET_FILE:multi_agent>")
   add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car
                    stock_trading multi_agent)
+  # The workshop's report page, opened in headless Chromium where it is
+  # installed (the test says so and skips where it is not).
+  rl_add_test(rl_workshop_report_tests
+    SOURCES apps/workshop_report_test.cpp
+    LIBS rl_app_workshop rl::core)
+  find_program(RL_CHROMIUM chromium)
+  if(NOT RL_CHROMIUM)
+    set(RL_CHROMIUM "")
+  endif()
+  target_compile_definitions(rl_workshop_report_tests PRIVATE RL_CHROMIUM="${RL_CHROMIUM}")
   rl_add_test(rl_app_runs_tests
     SOURCES apps/app_runs_test.cpp
     LIBS rl_app_runs)

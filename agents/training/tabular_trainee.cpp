@@ -72,7 +72,7 @@ void TabularTrainee::export_policy(const std::filesystem::path& path) {
 Evaluation TabularTrainee::evaluate_policy_file(const std::filesystem::path& path, int episodes,
                                                 std::uint64_t seed) {
   agent_.set_q_table(load_q_table(path));
-  const auto env = make_env_();
+  const auto env = filmed(make_env_());
   return play_greedy(*env, episodes, seed);
 }
 

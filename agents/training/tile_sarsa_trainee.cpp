@@ -53,7 +53,7 @@ void TileSarsaTrainee::load_best(const std::filesystem::path& dir) {
 Evaluation TileSarsaTrainee::evaluate_policy_file(const std::filesystem::path& path, int episodes,
                                                   std::uint64_t seed) {
   agent_.load(path);
-  const auto env = make_env_();
+  const auto env = filmed(make_env_());
   return play_greedy(*env, episodes, seed);
 }
 

@@ -68,7 +68,7 @@ Evaluation DqnTrainee::greedy_check(int episodes, std::uint64_t seed) {
 
 Evaluation DqnTrainee::evaluate_policy_file(const std::filesystem::path& path, int episodes,
                                             std::uint64_t seed) {
-  const auto env = make_evaluation_env();
+  const auto env = filmed(make_evaluation_env());
   const int obs_size = agent_.observation_size();
   TorchScriptPolicy policy(path, obs_size, agent_.num_actions());
   return evaluate<Eigen::VectorXf, int>(*env, episodes, seed, [&](const Eigen::VectorXf& obs) {
@@ -184,7 +184,7 @@ void PolicyGradientTrainee<Act, Agent>::export_policy(const std::filesystem::pat
 template <class Act, class Agent>
 Evaluation PolicyGradientTrainee<Act, Agent>::evaluate_policy_file(
     const std::filesystem::path& path, int episodes, std::uint64_t seed) {
-  const auto env = this->make_evaluation_env();
+  const auto env = this->filmed(this->make_evaluation_env());
   auto policy = torch::jit::load(path.string());
   const auto& actions = this->agent_.actions();
   const int obs_size = this->agent_.observation_size();

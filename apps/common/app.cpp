@@ -94,6 +94,14 @@ void add_run_options(CLI::App& cli, RunRequest& request, const ShippedConfigs& s
                  "continue the killed run in this folder from its last checkpoint");
   cli.add_option("--stop-after", request.stop_after,
                  "stop after this many env steps as if killed (to try --resume)");
+  add_video_option(cli, request);
+}
+
+void add_video_option(CLI::App& cli, RunRequest& request) {
+  cli.add_option("--video", request.video,
+                 "film the first N evaluation episodes of the final policy as MP4 and GIF "
+                 "(videos/ in the run folder)")
+      ->check(CLI::Range(0, 1000));
 }
 
 void load_run_config(Config& binder, const RunRequest& request, const std::string& default_name,
@@ -152,6 +160,7 @@ RunSetup run_setup(const RunRequest& request, const std::string& app, std::strin
   setup.stop_after = request.stop_after;
   setup.quiet = request.quiet;
   setup.plots = request.plots;
+  setup.video_episodes = request.video;
   return setup;
 }
 

@@ -62,6 +62,9 @@ struct RunRequest {
   /// --config, its shipped config is the default.
   std::string algo;
   std::string eval_policy;  ///< evaluate this TorchScript policy instead of training
+  /// Film the first this many evaluation episodes of the final policy
+  /// (videos/evaluation-episode-<k>.mp4 and .gif); 0 = none.
+  int video = 0;
   /// Only load and check the config (keys, values, ranges): no run folder, no
   /// training; the summary is dry_run_summary()'s. The study checks a study
   /// file's parameters with it before any trial runs.
@@ -74,8 +77,10 @@ struct RunRequest {
 /// ConfigError) on a bad request.
 using AppRun = std::function<nlohmann::json(const RunRequest&)>;
 
-/// Adds --resume and --stop-after, and the common options, to `cli`.
+/// Adds --resume, --stop-after and --video, and the common options, to `cli`.
 void add_run_options(CLI::App& cli, RunRequest& request, const ShippedConfigs& shipped);
+/// Adds --video alone, for an app that does not resume.
+void add_video_option(CLI::App& cli, RunRequest& request);
 
 /// The config of a request: a resumed run's own config.yaml (and nothing else
 /// may be given with --resume), or --config (default `default_name`) and every

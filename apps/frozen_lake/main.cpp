@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
         "frozen_lake: tabular Q-learning (and SARSA, Expected SARSA, Double Q) on FrozenLake"};
     RunRequest request;
     add_common_options(cli, request.options, /*with_env=*/true, frozen_lake::shipped_configs());
+    add_video_option(cli, request);
     bool eval_only = false;
     cli.add_flag("--eval-only", eval_only, "evaluate a saved Q-table instead of training");
     cli.add_option("--qtable", request.eval_policy, "Q-table CSV to evaluate (with --eval-only)");

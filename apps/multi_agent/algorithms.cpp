@@ -216,6 +216,7 @@ json compare_algorithms(const RunRequest& request, const RunConfig& config, cons
   std::int64_t env_steps = 0;
   double train_seconds = 0;
   std::size_t pen = 0;
+  std::vector<std::string> videos;
   for (const auto& algo : config.algo_list()) {
     std::vector<json> runs;
     std::vector<double> eval, best, training, steps_to_reference, seconds_to_reference;
@@ -251,14 +252,16 @@ json compare_algorithms(const RunRequest& request, const RunConfig& config, cons
       learner["median_steps_to_reference"] = median(steps_to_reference);
       learner["median_seconds_to_reference"] = median(seconds_to_reference);
     }
-    if (request.plots) {
+    if (request.plots || request.video > 0) {
       // The first seed's shipped policy, playing as it was evaluated.
       const fs::path episode = run_dir / algo / "episode.png";
+      const VideoRecording recording{run_dir / algo / "videos", "evaluation", request.video};
       learner["episode"] = (fs::path(algo) / "episode.png").string();
       learner["episode_return"] = write_policy_episode(
           episode, fmt::format("{} {}, seed {}", config.env, algo, seed), env_maker(config),
           run_dir / algo / fmt::format("seed-{}", seed) / "policy.pt", evaluation_of(config, algo),
-          derive_seed(seed, "rendered episode"));
+          derive_seed(seed, "rendered episode"), request.video > 0 ? &recording : nullptr);
+      for (auto& video : recording.record->relative_to(run_dir)) videos.push_back(video);
     }
     learners[algo] = learner;
     add_curves(curves, algo, runs, pens[pen++ % 4]);
@@ -283,7 +286,8 @@ json compare_algorithms(const RunRequest& request, const RunConfig& config, cons
                   {"seed", seed},
                   {"seeds", config.seeds},
                   {"threads", 1},
-                  {"warnings", json::array()}};
+                  {"warnings", json::array()},
+                  {"videos", videos}};
   for (const auto& algo : algos)
     summary[algo + "_return_iqm"] = learners[algo]["eval_return"]["iqm"];
   return summary;

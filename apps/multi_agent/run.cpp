@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "agents/training/iql_trainee.hpp"
 #include "apps/multi_agent/algorithms.hpp"
@@ -42,6 +43,7 @@
 #include "envs/registry.hpp"
 #include "rl/files.hpp"
 #include "rl/plot.hpp"
+#include "rl/render/record_video.hpp"
 #include "rl/robust_stats.hpp"
 #include "rl/stats.hpp"
 
@@ -99,9 +101,11 @@ double mutual_information(const std::vector<std::pair<int, int>>& pairs) {
   return bits;
 }
 
-/// `film`, when given, gets the first episode's frames.
+/// `film`, when given, gets the first episode's frames; `recorder`, when
+/// given, films the episodes it is asked for.
 Played play_policy(const RunConfig& config, const Condition& condition, const fs::path& tables,
-                   std::uint64_t seed, EpisodeFilm* film = nullptr) {
+                   std::uint64_t seed, EpisodeFilm* film = nullptr,
+                   EpisodeRecorder* recorder = nullptr) {
   auto env = make_condition_env(config, condition);
   auto* channel = dynamic_cast<MessageChannel*>(env.get());
   const auto& task = dynamic_cast<const CoopGoal&>(channel ? channel->inner() : *env);
@@ -118,6 +122,7 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
     env->reset(derive_seed(seed, "evaluation") + static_cast<std::uint64_t>(e));
     EpisodeFilm* filming = e == 0 ? film : nullptr;
     if (filming) film_step(*filming, *env);
+    if (recorder) recorder->start(*env);
     std::vector<bool> arrived(actions.size(), false);
     MultiAgentStepStatus status;
     int length = 0;
@@ -129,6 +134,7 @@ Played play_policy(const RunConfig& config, const Condition& condition, const fs
       }
       status = env->step(actions);
       if (filming) film_step(*filming, *env);
+      if (recorder) recorder->step(*env, status.done());
       ++length;
       for (std::size_t i = 0; i < actions.size(); ++i) {
         arrived[i] = arrived[i] || task.positions()[i] == task.goal();
@@ -214,6 +220,7 @@ json compare_tabular(const RunRequest& request, const RunConfig& config, const f
   std::int64_t env_steps = 0;
   double train_seconds = 0;
   int style = 0;
+  std::vector<std::string> videos;
   for (const Condition& condition : conditions_of(config)) {
     std::vector<double> together, every_arrives, lengths, bits, shuffled_bits;
     std::vector<std::vector<double>> seed_curves;
@@ -242,8 +249,16 @@ json compare_tabular(const RunRequest& request, const RunConfig& config, const f
       train_seconds += summary.at("train_seconds").get<double>();
       EpisodeFilm film;
       const bool filmed = request.plots && k == 0;  // the first seed's first episode
+      // --video films the first seed's first episodes.
+      std::optional<EpisodeRecorder> recorder;
+      VideoRecording recording{run_dir / condition.name / "videos", "evaluation", request.video};
+      if (k == 0 && request.video > 0) recorder.emplace(recording);
       const Played played = play_policy(config, condition, dir / trainee.policy_file_name(), seed,
-                                        filmed ? &film : nullptr);
+                                        filmed ? &film : nullptr, recorder ? &*recorder : nullptr);
+      if (recorder) {
+        recorder->close();
+        for (auto& video : recording.record->relative_to(run_dir)) videos.push_back(video);
+      }
       if (filmed) {
         film.write_sheet(
             run_dir / condition.name / "episode.png",
@@ -313,7 +328,8 @@ json compare_tabular(const RunRequest& request, const RunConfig& config, const f
       {"seed", request.options.seed},
       {"seeds", config.seeds},
       {"threads", 1},
-      {"warnings", json::array()}};
+      {"warnings", json::array()},
+      {"videos", videos}};
   for (const auto& condition : names) {
     summary[condition.name + "_together_iqm"] = conditions[condition.name]["together"]["iqm"];
   }

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     RunRequest request;
     add_common_options(cli, request.options, /*with_env=*/true,
                        windy_mountain_car::shipped_configs());
+    add_video_option(cli, request);
     bool sweep = false;
     cli.add_flag("--sweep", sweep, "train and score at every wind strength of sweep_strengths");
     try {

@@ -1,5 +1,7 @@
 // workshop: runs every exercise with its default settings and writes
-// runs/<time>/REPORT.md, a results table (metric, target, reached?) with the plots.
+// runs/<time>/REPORT.md and report.html (apps/workshop/report.hpp): a results
+// table (metric, target, reached?) with the plots and a video of each
+// exercise's final policy.
 //
 // Each exercise is run by its own app, as a user would run it, into a folder of
 // the report; the table is read back from the apps' summary.json files.
@@ -12,12 +14,16 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/common/app.hpp"
+#include "apps/workshop/report.hpp"
 #include "rl/files.hpp"
 
 namespace rl::app {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
+using workshop::Report;
+using workshop::ResultRow;
+using workshop::RunSection;
 
 // One run of one app, and what its summary must show.
 struct Entry {
@@ -267,6 +273,16 @@ std::string quoted(const std::string& text) {
   return out + "'";
 }
 
+/// The run's first filmed episode: its GIF and its MP4, as the summary lists them.
+void add_video(RunSection& section, const json& summary, const std::string& folder) {
+  for (const auto& video : summary.value("videos", json::array())) {
+    const auto name = video.get<std::string>();
+    const auto extension = fs::path(name).extension();
+    if (extension == ".gif" && section.gif.empty()) section.gif = folder + "/" + name;
+    if (extension == ".mp4" && section.mp4.empty()) section.mp4 = folder + "/" + name;
+  }
+}
+
 int run(int argc, char** argv) {
   CLI::App cli{"workshop: run every exercise with its default settings and write REPORT.md"};
   std::uint64_t seed = 0;
@@ -282,22 +298,23 @@ int run(int argc, char** argv) {
   if (report_dir.empty()) report_dir = prepare_run_dir("", "workshop");
   fs::create_directories(report_dir);
 
-  std::string table =
-      "| exercise | run | metric | value | target | reached? | train s |\n"
-      "| --- | --- | --- | --- | --- | --- | --- |\n";
-  std::string details;
+  Report report;
+  report.seed = seed;
   int missed = 0;
   for (const Entry& entry : exercises()) {
     const fs::path run_dir = report_dir / entry.name;
     std::string command = quoted(find_app(entry.app).string());
     for (const auto& arg : entry.args) command += " " + quoted(arg);
     command += fmt::format(" --seed {} --out {}", seed, quoted(run_dir.string()));
+    // A video of the final policy's first evaluation episode; the study
+    // compares configurations and ships no policy of its own.
+    if (entry.app != "hyperparameter_study") command += " --video 1";
     std::fprintf(stderr, "workshop: %s: %s\n", entry.name.c_str(), command.c_str());
     const int status =
         std::system((command + " > " + quoted(run_dir.string() + ".log") + " 2>&1").c_str());
     if (status != 0 || !fs::exists(run_dir / "summary.json")) {
-      table += fmt::format("| {} | {} | {} | failed to run (see {}.log) | | no | |\n",
-                           entry.exercise, entry.description, entry.metric, entry.name);
+      report.rows.push_back({entry.exercise, entry.description, entry.metric,
+                             fmt::format("failed to run (see {}.log)", entry.name), "", "no", ""});
       ++missed;
       continue;
     }
@@ -315,39 +332,39 @@ int run(int argc, char** argv) {
         : entry.threshold_key.empty() ? fmt::format(">= {:.3f}", threshold)
                                       : fmt::format(">= {:.3f} ({} {:+.2f})", threshold,
                                                     entry.threshold_key, entry.threshold);
-    table += fmt::format("| {} | {} | {} | {:.4f} | {} | {} | {:.3f} |\n", entry.exercise,
-                         entry.description, entry.metric, value, target,
-                         entry.report_only ? "n/a"
-                         : reached         ? "yes"
-                                           : "**no**",
-                         summary.value("train_seconds", 0.0));
-    details +=
-        fmt::format("\n### {}\n\nCommand: `{}`\n\n", entry.description,
-                    fmt::format("{} {} --seed {}", entry.app, fmt::join(entry.args, " "), seed));
+    report.rows.push_back({entry.exercise, entry.description, entry.metric,
+                           fmt::format("{:.4f}", value), target,
+                           entry.report_only ? "n/a"
+                           : reached         ? "yes"
+                                             : "no",
+                           fmt::format("{:.3f}", summary.value("train_seconds", 0.0))});
+    RunSection section;
+    section.title = entry.description;
+    section.command = fmt::format("{} {} --seed {}", entry.app, fmt::join(entry.args, " "), seed);
     for (const char* key : {"finding", "hold_bonus"}) {
-      if (summary.contains(key))
-        details += fmt::format("{}\n\n", summary.at(key).get<std::string>());
+      if (summary.contains(key)) section.paragraphs.push_back(summary.at(key).get<std::string>());
     }
     for (const auto& row : summary.value("sweep", json::array())) {
-      details += fmt::format("- wind {}: {}\n", row.at("wind_strength").get<double>(),
-                             row.at("finding").get<std::string>());
+      section.bullets.push_back(fmt::format("wind {}: {}", row.at("wind_strength").get<double>(),
+                                            row.at("finding").get<std::string>()));
     }
     for (const auto& warning : summary.value("warnings", json::array())) {
-      details += fmt::format("> warning: {}\n\n", warning.at("message").get<std::string>());
+      section.warnings.push_back(warning.at("message").get<std::string>());
     }
     for (const auto& plot : entry.plots) {
-      if (fs::exists(run_dir / plot))
-        details += fmt::format("![{}]({}/{})\n", plot, entry.name, plot);
+      if (fs::exists(run_dir / plot)) section.images.push_back(entry.name + "/" + plot);
     }
+    add_video(section, summary, entry.name);
+    report.sections.push_back(std::move(section));
   }
 
-  const std::string report = fmt::format(
-      "# Workshop report\n\nEvery exercise with its default settings, seed {}. Each run's files "
-      "(config.yaml, progress.csv, summary.json, plots, saved policy) are in the folder named in "
-      "its section.\n\n{}\n## Runs\n{}",
-      seed, table, details);
-  write_file_atomically(report_dir / "REPORT.md", report);
-  std::printf("%s\nworkshop: report written to %s\n", table.c_str(),
+  write_file_atomically(report_dir / "REPORT.md", to_markdown(report));
+  write_file_atomically(report_dir / "report.html", to_html(report));
+  for (const ResultRow& row : report.rows) {
+    std::printf("%s | %s: %s %s (target %s): %s\n", row.exercise.c_str(), row.run.c_str(),
+                row.metric.c_str(), row.value.c_str(), row.target.c_str(), row.reached.c_str());
+  }
+  std::printf("workshop: report written to %s and report.html beside it\n",
               (report_dir / "REPORT.md").c_str());
   if (missed > 0) std::fprintf(stderr, "workshop: %d run(s) missed their target\n", missed);
   return missed == 0 ? 0 : 2;

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "envs/finance/trading_chart.hpp"
 #include "rl/serialize.hpp"
 
 namespace rl {
@@ -186,6 +187,21 @@ void StockTrading<Act>::observe(Eigen::Ref<Eigen::VectorXf> out) const {
   for (int k = 0; k < 6; ++k)
     out[k] = static_cast<float>(features_(static_cast<Eigen::Index>(t_), k));
   out[6] = static_cast<float>(position_);
+}
+
+template <class Act>
+RgbFrame StockTrading<Act>::render() const {
+  if (!seeded_) throw ResetNeeded(this->name() + ": render() before the first reset()");
+  TradingChart chart;
+  chart.prices.assign(series_.prices.begin() + static_cast<std::ptrdiff_t>(first_),
+                      series_.prices.begin() + static_cast<std::ptrdiff_t>(last_) + 1);
+  chart.now = t_ - first_;
+  chart.invested = position_;
+  chart.caption = fmt::format("{}: position {:.2f}, equity {:.3f}", series_.dates[t_].text(),
+                              position_, equity_);
+  chart.first_label = series_.dates[first_].text();
+  chart.last_label = series_.dates[last_].text();
+  return draw_trading_chart(chart);
 }
 
 template <class Act>

@@ -85,6 +85,9 @@ class StockTrading final : public Env<Eigen::VectorXf, Act> {
   /// [period, position, equity].
   std::vector<double> state() const override;
   void set_state(const std::vector<double>& state) override;
+  /// The episode's prices as a chart (envs/finance/trading_chart.hpp): the
+  /// date, the position and the equity. Throws ResetNeeded before a reset.
+  RgbFrame render() const override;
 
  protected:
   void do_reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXf> out) override;

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "envs/finance/trading_chart.hpp"
 #include "rl/random.hpp"
 #include "rl/serialize.hpp"
 
@@ -63,6 +64,18 @@ WorkshopStockTrading::WorkshopStockTrading(WorkshopStockTradingParams params)
   numpy::RandomState rng(params_.path_seed);
   prices_ = workshop_price_path(params_, rng);
   balance_ = params_.initial_balance;
+}
+
+RgbFrame WorkshopStockTrading::render() const {
+  TradingChart chart;
+  chart.prices = prices_;
+  chart.now = static_cast<std::size_t>(step_);
+  const double value = portfolio_value();
+  chart.invested = value > 0 ? static_cast<double>(shares_) * prices_[chart.now] / value : 0;
+  chart.caption = fmt::format("step {}: {} shares, portfolio ${:.0f}", step_, shares_, value);
+  chart.first_label = "step 0";
+  chart.last_label = fmt::format("step {}", prices_.size() - 1);
+  return draw_trading_chart(chart);
 }
 
 double WorkshopStockTrading::portfolio_value() const {

@@ -75,6 +75,9 @@ class WorkshopStockTrading final : public Env<Eigen::VectorXf, int> {
   /// [step, balance, shares].
   std::vector<double> state() const override;
   void set_state(const std::vector<double>& state) override;
+  /// The path as a chart (envs/finance/trading_chart.hpp): the step, the
+  /// shares held and the portfolio's value.
+  RgbFrame render() const override;
 
  protected:
   void do_reset(std::optional<std::uint64_t> seed, Eigen::Ref<Eigen::VectorXf> out) override;

@@ -22,4 +22,10 @@ struct RgbFrame {
   }
 };
 
+/// `frame` made `factor` times smaller each way, each pixel the mean of the
+/// factor x factor block it replaces (a partial block at the right or bottom
+/// edge is dropped). Throws std::invalid_argument for a factor below 1 or
+/// larger than the frame.
+RgbFrame shrunk(const RgbFrame& frame, int factor);
+
 }  // namespace rl

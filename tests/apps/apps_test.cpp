@@ -15,6 +15,7 @@
 #include "rl/tensorboard.hpp"
 #include "tests/support/app_process.hpp"
 #include "tests/support/scratch.hpp"
+#include "tests/support/video_probe.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -31,6 +32,31 @@ fs::path scratch(const std::string& name) {
 }
 
 using rl::testing::read_json;
+
+/// The frames of each evaluation episode a run filmed (--video): the summary
+/// lists an MP4 and a GIF per episode, in order, and the two hold the same
+/// frames (the one after reset and one per step) at `size` and shrunk to at
+/// most 300 pixels wide.
+std::vector<int> filmed_frames(const fs::path& dir, int episodes, std::array<int, 2> size) {
+  const auto videos = read_json(dir / "summary.json")["videos"];
+  std::vector<int> frames;
+  EXPECT_EQ(videos.size(), 2u * static_cast<std::size_t>(episodes)) << videos;
+  for (int k = 0; k < episodes && 2u * k + 1 < videos.size(); ++k) {
+    const std::string name = "videos/evaluation-episode-" + std::to_string(k);
+    EXPECT_EQ(videos[2 * k], name + ".mp4");
+    EXPECT_EQ(videos[2 * k + 1], name + ".gif");
+    const auto mp4 = rl::testing::probe_video(dir / (name + ".mp4"));
+    const auto gif = rl::testing::probe_video(dir / (name + ".gif"));
+    EXPECT_EQ(mp4.width, size[0]);
+    EXPECT_EQ(mp4.height, size[1]);
+    EXPECT_LE(gif.width, 300);
+    EXPECT_EQ(gif.width * size[1], gif.height * size[0]) << "the GIF keeps the frame's shape";
+    EXPECT_EQ(mp4.frames, gif.frames);
+    EXPECT_GE(mp4.frames, 2);
+    frames.push_back(mp4.frames);
+  }
+  return frames;
+}
 
 const std::string kRlEnv = RL_ENV_BIN;
 const std::string kFrozenLake = FROZEN_LAKE_BIN;
@@ -206,9 +232,12 @@ TEST(FrozenLake_App, WritesTheContractFilesAndEvaluatesItsSavedTable) {
   const auto dir = scratch("train");
   const auto train =
       run(kFrozenLake +
-          " --kw is_slippery=false --set episodes=500 --set eval_episodes=200 --seed 4 --out " +
+          " --kw is_slippery=false --set episodes=500 --set eval_episodes=200 --seed 4 --video 2"
+          " --out " +
           dir.string());
   ASSERT_EQ(train.status, 0) << train.output;
+  // The solved lake's shortest path takes six steps: seven frames of 256 x 256.
+  EXPECT_EQ(filmed_frames(dir, 2, {256, 256}), std::vector<int>({7, 7}));
   for (const char* file : {"config.yaml", "progress.csv", "summary.json", "learning_curve.png",
                            "q_table.png", "policy.png", "q_table.csv"}) {
     EXPECT_TRUE(fs::exists(dir / file)) << file;
@@ -277,11 +306,13 @@ TEST(FrozenLake_App, BadInputIsAOneLineError) {
 
 TEST(CartPoleDqn_App, TrainsExportsAndEvaluatesItsPolicyAgain) {
   const auto dir = scratch("dqn");
-  const auto train = run(
-      kCartPoleDqn +
-      " --set total_steps=3000 --set learning_starts=500 --set eval_episodes=5 --seed 2 --out " +
-      dir.string());
+  const auto train =
+      run(kCartPoleDqn +
+          " --set total_steps=3000 --set learning_starts=500 --set eval_episodes=5 --seed 2"
+          " --video 1 --out " +
+          dir.string());
   ASSERT_EQ(train.status, 0) << train.output;
+  EXPECT_EQ(filmed_frames(dir, 1, {600, 400}).size(), 1u);
   for (const char* file :
        {"config.yaml", "progress.csv", "summary.json", "returns.png", "loss.png", "policy.pt"}) {
     EXPECT_TRUE(fs::exists(dir / file)) << file;
@@ -379,9 +410,10 @@ TEST(LunarLander_App, PpoOnCartPoleWritesTheContractFiles) {
   const auto dir = scratch("ppo_cartpole");
   const auto train = run(kLunarLander +
                          " --config ppo_cartpole --set total_steps=2048 --set eval_episodes=3"
-                         " --seed 4 --out " +
+                         " --seed 4 --video 3 --out " +
                          dir.string());
   ASSERT_EQ(train.status, 0) << train.output;
+  EXPECT_EQ(filmed_frames(dir, 3, {600, 400}).size(), 3u);
   for (const char* file :
        {"config.yaml", "progress.csv", "summary.json", "returns.png", "policy.pt"}) {
     EXPECT_TRUE(fs::exists(dir / file)) << file;
@@ -486,9 +518,10 @@ TEST(WindyMountainCar_App, ScoresTheLearnedPolicyAgainstBothBaselines) {
   const auto dir = scratch("windy");
   const auto train = run(kWindyMountainCar +
                          " --set episodes=60 --set eval_episodes=50 --kw wind_strength=0.05"
-                         " --out " +
+                         " --video 1 --out " +
                          dir.string());
   ASSERT_EQ(train.status, 0) << train.output;
+  EXPECT_EQ(filmed_frames(dir, 1, {600, 400}).size(), 1u);
   for (const char* file : {"config.yaml", "progress.csv", "summary.json", "returns.png",
                            "policy.png", "trajectory.png", "policy.txt", "tensorboard"}) {
     EXPECT_TRUE(fs::exists(dir / file)) << file;

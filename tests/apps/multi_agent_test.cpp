@@ -10,6 +10,7 @@
 
 #include "tests/support/app_process.hpp"
 #include "tests/support/scratch.hpp"
+#include "tests/support/video_probe.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -29,14 +30,39 @@ std::uint32_t png_width(const fs::path& path) {
          std::uint32_t{head[18]} << 8 | std::uint32_t{head[19]};
 }
 
+/// Checks the videos a run's summary lists (--video): for each of `folders`,
+/// `episodes` episodes as an MP4 and a GIF of the same frames, `width` pixels
+/// wide.
+void expect_videos(const fs::path& dir, const std::vector<std::string>& folders, int episodes,
+                   int width) {
+  const auto videos = read_json(dir / "summary.json")["videos"];
+  ASSERT_EQ(videos.size(), folders.size() * 2 * static_cast<std::size_t>(episodes)) << videos;
+  std::size_t k = 0;
+  for (const auto& folder : folders) {
+    for (int e = 0; e < episodes; ++e) {
+      const std::string name = folder + "/videos/evaluation-episode-" + std::to_string(e);
+      EXPECT_EQ(videos[k++], name + ".mp4");
+      EXPECT_EQ(videos[k++], name + ".gif");
+      const auto mp4 = rl::testing::probe_video(dir / (name + ".mp4"));
+      const auto gif = rl::testing::probe_video(dir / (name + ".gif"));
+      EXPECT_EQ(mp4.width, width + width % 2) << name << ": H.264 pads an odd width";
+      EXPECT_EQ(gif.width, width) << name;
+      EXPECT_EQ(mp4.frames, gif.frames) << name;
+      EXPECT_GE(mp4.frames, 2) << name;
+      EXPECT_NEAR(mp4.fps, 4, 0.01) << "lbforaging's render_fps";
+    }
+  }
+}
+
 TEST(MultiAgent_App, TeamRewardCoordinatesWhereIndividualRewardsDoNot) {
   const fs::path dir = rl::testing::scratch_path("multi_agent_test", "compare");
   fs::remove_all(dir);
   const auto result = run_command(kMultiAgent +
                                   " --kw size=4 --set seeds=2 --set episodes=6000"
-                                  " --set eval_episodes=200 --seed 1 --out " +
+                                  " --set eval_episodes=200 --seed 1 --video 1 --out " +
                                   dir.string());
   ASSERT_EQ(result.status, 0) << result.output;
+  expect_videos(dir, {"team", "individual"}, 1, 205);
   for (const char* file :
        {"config.yaml", "summary.json", "learning.png", "team/seed-1/q_tables.txt",
         "team/seed-2/progress.csv", "individual/seed-1/summary.json"}) {
@@ -90,8 +116,9 @@ TEST(MultiAgent_App, ComparesDeepLearnersOnForagingAndResumesExactly) {
       " --set checkpoint_every=1000 --seed 3 --out ";
   const fs::path whole = rl::testing::scratch_path("multi_agent_test", "foraging");
   fs::remove_all(whole);
-  const auto result = run_command(kMultiAgent + settings + whole.string());
+  const auto result = run_command(kMultiAgent + settings + whole.string() + " --video 2");
   ASSERT_EQ(result.status, 0) << result.output;
+  expect_videos(whole, {"mappo", "qmix"}, 2, 256);
   for (const char* file :
        {"config.yaml", "summary.json", "learning.png", "multi_agent.json", "qmix/seed-3/policy.pt",
         "qmix/seed-4/progress.csv", "mappo/seed-4/summary.json", "mappo/seed-3/policy.pt"}) {

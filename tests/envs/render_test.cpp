@@ -47,7 +47,9 @@ INSTANTIATE_TEST_SUITE_P(
         Expected{"Acrobot-v1", 500, 500, {0, 0, 0, 0}, {0.5, 0.5, 0, 0}},
         Expected{"FrozenLake-v1", 256, 256, {0}, {5}},
         Expected{"FrozenLake8x8-v1", 512, 512, {0}, {9}},
-        Expected{"FrozenLake-v1", 512, 512, {0}, {11}, {{"map_name", "random"}, {"size", "10"}}}),
+        Expected{"FrozenLake-v1", 512, 512, {0}, {11}, {{"map_name", "random"}, {"size", "10"}}},
+        Expected{"WorkshopStockTrading-v0", 600, 400, {0, 10000, 0}, {500, 100, 40}},
+        Expected{"StockTrading-v0", 600, 400, {12, 0, 1}, {400, 1, 2.5}}),
     [](const auto& test) {
       std::string name = std::string(test.param.id) + (test.param.kwargs.empty() ? "" : "_random");
       for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -140,10 +142,23 @@ TEST(EnvRenderParts_Unit, LunarLanderShowsTheLanderItsSkyAndItsFlames) {
   EXPECT_NE(lander->render().pixels, frame.pixels);
 }
 
-TEST(EnvRenderParts_Unit, AnEnvThatDoesNotDrawSaysSo) {
+TEST(EnvRenderParts_Unit, TheTradingChartFillsItsBarWithTheShareHeld) {
   auto trading = make("WorkshopStockTrading-v0");
   trading->reset_flat(0);
-  EXPECT_THROW(trading->render(), NotSupported);
+  constexpr Color kHeld{44, 160, 44}, kCash{200, 200, 200};
+  // The bar spans y 48-360 beside the chart: the bottom fills first.
+  const RgbFrame flat = trading->render();
+  EXPECT_TRUE(near(flat, 571, 350, kCash));
+  EXPECT_TRUE(near(flat, 571, 60, kCash));
+  trading->set_state({10, 0, 100});  // everything in shares
+  const RgbFrame all_in = trading->render();
+  EXPECT_TRUE(near(all_in, 571, 350, kHeld));
+  EXPECT_TRUE(near(all_in, 571, 60, kHeld));
+  const double price = trading->reset_flat(0)[0];  // the observation starts with the price
+  trading->set_state({0, 100 * price, 100});       // half the value in shares
+  const RgbFrame half = trading->render();
+  EXPECT_TRUE(near(half, 571, 350, kHeld));
+  EXPECT_TRUE(near(half, 571, 60, kCash));
 }
 
 }  // namespace
