@@ -12,6 +12,7 @@ add_library(rl_core
   multi_agent_evaluation.cpp
   files.cpp
   gae.cpp
+  heatmap_plot.cpp
   greedy_checks.cpp
   parse.cpp
   plot.cpp

@@ -69,20 +69,6 @@ mglData to_data(const std::vector<double>& values) {
 
 // Viridis at five stops, interpolated linearly: readable in grey and for the
 // colour-blind, like matplotlib's default.
-const char* kViridisScheme = "{x440154}{x3B528B}{x21918C}{x5EC962}{xFDE725}";
-std::string viridis(double t) {
-  static const double stops[5][3] = {
-      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
-  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4.0;
-  const int i = std::min(static_cast<int>(t), 3);
-  const double f = t - i;
-  int rgb[3];
-  for (int k = 0; k < 3; ++k) {
-    rgb[k] = static_cast<int>(std::lround(stops[i][k] + f * (stops[i + 1][k] - stops[i][k])));
-  }
-  return fmt::format("{{x{:02X}{:02X}{:02X}}}", rgb[0], rgb[1], rgb[2]);
-}
-
 void fill_cell(mglGraph& graph, double x0, double y0, double x1, double y1,
                const std::string& colour) {
   graph.Face(mglPoint(x0, y0), mglPoint(x1, y0), mglPoint(x0, y1), mglPoint(x1, y1),
@@ -366,39 +352,6 @@ void save_grouped_bar_chart(const std::filesystem::path& path, const GroupedBarC
   graph.Label('y', plain(chart.y_label).c_str(), 0, "value 0.12");
   graph.SetCut(false);
   graph.Legend(1.38, 1.0, "#");
-  write_png(graph, path);
-}
-
-void save_heatmaps(const std::filesystem::path& path, const std::vector<Heatmap>& panels,
-                   int columns) {
-  if (panels.empty() || columns <= 0) throw std::invalid_argument("save_heatmaps: nothing to draw");
-  const int rows_of_panels = (static_cast<int>(panels.size()) + columns - 1) / columns;
-  mglGraph graph(0, 560 * columns, 520 * rows_of_panels + 40);
-  graph.SetFontSize(2.6);
-  for (std::size_t p = 0; p < panels.size(); ++p) {
-    const Heatmap& panel = panels[p];
-    const auto rows = static_cast<int>(panel.values.rows());
-    const auto cols = static_cast<int>(panel.values.cols());
-    graph.SubPlot(columns, rows_of_panels, static_cast<int>(p), "_>");
-    graph.Title(plain(panel.title).c_str(), "", 4);
-    double low = panel.values.minCoeff(), high = panel.values.maxCoeff();
-    if (high - low < 1e-12) high = low + 1.0;
-    graph.SetRanges(0, cols, 0, rows);
-    graph.SetRange('c', low, high);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) {
-        const double value = panel.values(r, c);
-        const double y0 = rows - r - 1;  // row 0 at the top, as a map is read
-        fill_cell(graph, c, y0, c + 1, y0 + 1, viridis((value - low) / (high - low)));
-        const bool light = (value - low) / (high - low) > 0.6;
-        const double size = cols > 6 ? 2.0 : 3.0;
-        graph.Puts(mglPoint(c + 0.5, y0 + 0.5), fmt::format("{:.2f}", value).c_str(),
-                   light ? "k:C" : "w:C", size * (rows > 6 ? 0.8 : 1.0));
-      }
-    }
-    graph.Box("k", false);
-    graph.Colorbar(kViridisScheme);
-  }
   write_png(graph, path);
 }
 

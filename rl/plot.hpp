@@ -1,6 +1,6 @@
 #pragma once
-// PNG plots drawn with MathGL, headless: learning curves, annotated heatmaps and
-// grid-world policies. Each function writes its file atomically and throws
+// PNG plots, headless: learning curves and grid-world policies drawn with
+// MathGL, annotated heatmaps with Cairo. Each function writes its file atomically and throws
 // std::runtime_error naming the file if it cannot.
 
 #include <Eigen/Core>
@@ -71,9 +71,15 @@ struct Heatmap {
   Eigen::MatrixXd values;
 };
 
-/// Draws `panels` in a grid of `columns` columns, one colour bar per panel.
-void save_heatmaps(const std::filesystem::path& path, const std::vector<Heatmap>& panels,
-                   int columns);
+/// Heatmaps of one shape under one title, in a grid of `columns` columns, all
+/// on one colour scale (so that the panels compare) shown by one colour bar at
+/// the right. Drawn with Cairo (rl/heatmap_plot.cpp).
+struct HeatmapFigure {
+  std::string title;
+  std::vector<Heatmap> panels;
+  int columns = 2;
+};
+void save_heatmaps(const std::filesystem::path& path, const HeatmapFigure& figure);
 
 /// A grid world: each tile letter in `tiles` gets a fixed colour (S start, F free,
 /// H hole, G goal, W wall; other letters grey), and cells with a direction in

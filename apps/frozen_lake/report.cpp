@@ -22,13 +22,13 @@ void plot_learning_curve(const std::filesystem::path& path, const CsvLog& progre
 void plot_q_table(const std::filesystem::path& path, const Eigen::MatrixXd& q, int rows, int cols,
                   const std::string& title) {
   static const char* kActionNames[] = {"Left", "Down", "Right", "Up"};
-  std::vector<Heatmap> panels;
+  HeatmapFigure figure{"Q-values: " + title, {}, 2};
   for (int a = 0; a < q.cols() && a < 4; ++a) {
     Eigen::MatrixXd grid(rows, cols);
     for (int s = 0; s < rows * cols; ++s) grid(s / cols, s % cols) = q(s, a);
-    panels.push_back({fmt::format("Q(s, {}): {}", kActionNames[a], title), grid});
+    figure.panels.push_back({fmt::format("Q(s, {})", kActionNames[a]), grid});
   }
-  save_heatmaps(path, panels, 2);
+  save_heatmaps(path, figure);
 }
 
 void plot_policy(const std::filesystem::path& path, const std::vector<std::string>& desc,

@@ -234,6 +234,10 @@ json walk_forward(const RunConfig& config, RunRequest request, const fs::path& r
   const fs::path last_policy = selection.back()["agent"]["policy"].get<std::string>();
   fs::copy_file(last_policy, run_dir / "policy.pt.tmp", fs::copy_options::overwrite_existing);
   fs::rename(run_dir / "policy.pt.tmp", run_dir / "policy.pt");
+  if (request.video > 0) {
+    // What the shipped policy did on the last test period, its one episode.
+    summary["videos"] = walk.film_last_test(last_policy, run_dir / "videos").relative_to(run_dir);
+  }
 
   std::int64_t env_steps = 0;
   double train_seconds = 0;

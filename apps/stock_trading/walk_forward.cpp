@@ -116,6 +116,20 @@ Backtest WalkForward::play_test(const Fold& fold, const ObservationPolicy& polic
   return run_backtest(*env, policy, seed);
 }
 
+RecordedVideos WalkForward::film_last_test(const fs::path& positions_file,
+                                           const fs::path& folder) const {
+  if (results_.empty()) throw std::logic_error("film_last_test() before run()");
+  const Fold& fold = results_.back().fold;
+  VideoRecording recording{folder, "evaluation", 1};
+  EpisodeRecorder recorder(recording);
+  PositionPolicy policy(positions_file);
+  const auto env = make_backtest_env(fold_kwargs(fold.test_start, fold.test_end, 0, "box"));
+  run_backtest(
+      *env, [&](const Eigen::VectorXf& obs) { return policy(obs); }, seed_, &recorder);
+  recorder.close();
+  return *recording.record;
+}
+
 std::optional<TrainedPolicy> WalkForward::train(const Fold& fold, const std::string& algo,
                                                 std::uint64_t seed, std::int64_t stop_after) {
   const fs::path dir = run_dir_ / "folds" / fold.label / algo / fmt::format("seed-{}", seed);

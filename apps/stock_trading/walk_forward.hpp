@@ -62,6 +62,10 @@ class WalkForward {
   bool run(std::int64_t stop_after);
 
   const std::vector<FoldResult>& results() const { return results_; }
+  /// Films the position policy `positions_file` trading the last fold's test
+  /// period (one episode) into `folder`, after run(); what it wrote.
+  RecordedVideos film_last_test(const std::filesystem::path& positions_file,
+                                const std::filesystem::path& folder) const;
   const MarketSeries& series() const { return series_; }
 
  private:

@@ -64,8 +64,9 @@ Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const PositionRule& ru
 }
 
 Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const ObservationPolicy& policy,
-                      std::uint64_t seed) {
+                      std::uint64_t seed, EpisodeRecorder* recorder) {
   Eigen::VectorXf observation = env.reset(seed);
+  if (recorder) recorder->start(env);
   Backtest result;
   const auto& series = env.series();
   result.dates.push_back(series.dates[env.period()]);
@@ -84,6 +85,7 @@ Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const ObservationPolic
     result.positions.push_back(static_cast<double>(action[0]));
     result.dates.push_back(series.dates[env.period()]);
     result.equity.push_back(env.equity());
+    if (recorder) recorder->step(env, step.done());
     if (step.done()) break;
   }
   result.risk_free = risk_free_returns(series, env.first_period(), env.period());

@@ -23,6 +23,7 @@
 
 #include "envs/finance/performance.hpp"
 #include "envs/finance/stock_trading.hpp"
+#include "rl/render/record_video.hpp"
 
 namespace rl {
 
@@ -59,8 +60,9 @@ Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const PositionRule& ru
 /// the past only).
 using ObservationPolicy = std::function<double(const Eigen::VectorXf& observation)>;
 
-/// Resets `env` with `seed` and plays `policy` to the episode's end.
+/// Resets `env` with `seed` and plays `policy` to the episode's end; with a
+/// `recorder`, the episode is filmed too (rl/render/record_video.hpp).
 Backtest run_backtest(StockTrading<Eigen::VectorXf>& env, const ObservationPolicy& policy,
-                      std::uint64_t seed);
+                      std::uint64_t seed, EpisodeRecorder* recorder = nullptr);
 
 }  // namespace rl

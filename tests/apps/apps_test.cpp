@@ -139,15 +139,21 @@ TEST(RlEnv_App, RenderWritesTheFrameAfterTheActionsOrTheirSheet) {
     EXPECT_GT(fs::file_size(dir / video), 100u) << video;
   }
 
+  // The trading envs draw their chart.
+  const auto chart = run(kRlEnv + " render WorkshopStockTrading-v0 --actions 1,0,0 --out " +
+                         (dir / "trading.png").string());
+  ASSERT_EQ(chart.status, 0) << chart.output;
+  EXPECT_EQ(rl::read_png(dir / "trading.png").width, 600);
+
   for (const std::string& bad :
        {" render CartPole-v1 --out " + (dir / "cart_pole.avi").string(),
-        " render WorkshopStockTrading-v0 --out " + (dir / "trading.png").string(),
+        " render CartPole-v1 --state 1,2 --out " + (dir / "bad_state.png").string(),
         " render CartPole-v1 --actions 7 --out " + (dir / "bad_action.png").string()}) {
     const auto refused = run(kRlEnv + bad);
     EXPECT_EQ(refused.status, 1) << bad;
     EXPECT_EQ(std::count(refused.output.begin(), refused.output.end(), '\n'), 1) << refused.output;
   }
-  EXPECT_FALSE(fs::exists(dir / "trading.png"));
+  EXPECT_FALSE(fs::exists(dir / "bad_state.png"));
   EXPECT_FALSE(fs::exists(dir / "bad_action.png"));
 }
 

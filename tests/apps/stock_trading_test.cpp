@@ -11,6 +11,7 @@
 
 #include "tests/support/app_process.hpp"
 #include "tests/support/scratch.hpp"
+#include "tests/support/video_probe.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -53,8 +54,18 @@ std::string text_of(const fs::path& path) {
 
 TEST(StockTrading_App, WalkForwardReportsSelectsOnValidationAndItsPolicyBacktestsTheSame) {
   const auto dir = scratch("walk_forward");
-  const auto trained = run_command(kStockTrading + kSmall + " --seed 3 --out " + dir.string());
+  const auto trained =
+      run_command(kStockTrading + kSmall + " --seed 3 --video 1 --out " + dir.string());
   ASSERT_EQ(trained.status, 0) << trained.output;
+  // The shipped policy trading the last test period: a frame a month of its
+  // decade (2000-2009), and one before the first decision.
+  const auto videos = read_json(dir / "summary.json")["videos"];
+  ASSERT_EQ(videos, json({"videos/evaluation-episode-0.mp4", "videos/evaluation-episode-0.gif"}));
+  const auto mp4 = rl::testing::probe_video(dir / "videos/evaluation-episode-0.mp4");
+  EXPECT_EQ(mp4.width, 600);
+  EXPECT_GE(mp4.frames, 12 * 10);
+  EXPECT_LE(mp4.frames, 12 * 10 + 2);
+  EXPECT_EQ(rl::testing::probe_video(dir / "videos/evaluation-episode-0.gif").frames, mp4.frames);
   for (const char* file : {"config.yaml", "metrics.csv", "trades.csv", "equity.png", "position.png",
                            "folds.png", "policy.pt", "summary.json"}) {
     EXPECT_TRUE(fs::exists(dir / file)) << file;
