@@ -146,6 +146,11 @@ void draw_line_plot(mglGraph& graph, const LinePlot& plot, bool with_title, bool
     x_min -= x_pad, x_max += x_pad;
   }
   if (with_title) graph.Title(fitted_title(plot.title).c_str(), "", 4.5);
+  // Values in their own units: MathGL would write -1200 as -1.2 under a
+  // "x10^3" tucked in a corner.
+  graph.SetTuneTicks(0);
+  // Whole numbers where the span allows, so that -1000 is not written 1e3.
+  if (!plot.log_y && y_high - y_low >= 20) graph.SetTickTempl('y', "%.0f");
   graph.SetRanges(x_min, x_max, y_low, y_high);
   graph.SetFunc("", plot.log_y ? "lg(y)" : "");
   graph.SetOrigin(x_min, y_low);
@@ -154,7 +159,8 @@ void draw_line_plot(mglGraph& graph, const LinePlot& plot, bool with_title, bool
   graph.Box();
   if (with_x_label) graph.Label('x', plain(plot.x_label).c_str(), 0);
   // Shifted left, clear of tick labels as wide as "-0.06", which it crossed.
-  graph.Label('y', plain(plot.y_label).c_str(), 0, "value 0.12");
+  graph.Label('y', plain(plot.y_label).c_str(), 0,
+              y_high - y_low >= 20 ? "value 0.2" : "value 0.12");
   bool any_entry = false;
   for (const auto& s : plot.series) {
     if (s.x.empty()) continue;
@@ -177,6 +183,7 @@ void draw_line_plot(mglGraph& graph, const LinePlot& plot, bool with_title, bool
   }
   graph.ClearLegend();
   graph.SetFunc("", "");
+  graph.SetTickTempl('y', "");
 }
 
 /// Large x values (env steps) in thousands or millions, said in the label:
