@@ -274,11 +274,17 @@ std::string quoted(const std::string& text) {
 }
 
 /// The run's first filmed episode: its GIF and its MP4, as the summary lists them.
-void add_video(RunSection& section, const json& summary, const std::string& folder) {
+void add_video(RunSection& section, const json& summary, const std::string& folder,
+               const fs::path& run_dir) {
   for (const auto& video : summary.value("videos", json::array())) {
     const auto name = video.get<std::string>();
     const auto extension = fs::path(name).extension();
-    if (extension == ".gif" && section.gif.empty()) section.gif = folder + "/" + name;
+    if (extension == ".gif" && section.gif.empty()) {
+      section.gif = folder + "/" + name;
+      std::error_code unknown;
+      const auto bytes = fs::file_size(run_dir / name, unknown);
+      section.gif_bytes = unknown ? 0 : bytes;
+    }
     if (extension == ".mp4" && section.mp4.empty()) section.mp4 = folder + "/" + name;
   }
 }
@@ -354,7 +360,7 @@ int run(int argc, char** argv) {
     for (const auto& plot : entry.plots) {
       if (fs::exists(run_dir / plot)) section.images.push_back(entry.name + "/" + plot);
     }
-    add_video(section, summary, entry.name);
+    add_video(section, summary, entry.name, run_dir);
     report.sections.push_back(std::move(section));
   }
 

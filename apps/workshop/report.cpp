@@ -10,6 +10,9 @@ constexpr const char* kIntro =
     "progress.csv, summary.json, plots, saved policy, videos) are in the folder named in its "
     "section.";
 
+/// GIFs up to this size are shown inline in REPORT.md; larger ones linked.
+constexpr std::uintmax_t kInlineGifBytes = 2'000'000;
+
 std::string escaped(const std::string& text) {
   std::string out;
   for (const char c : text) {
@@ -98,8 +101,12 @@ std::string to_markdown(const Report& report) {
     for (const auto& image : section.images) {
       text += fmt::format("![{}]({})\n", file_name(image), image);
     }
-    if (!section.gif.empty()) {
+    if (!section.gif.empty() && section.gif_bytes <= kInlineGifBytes) {
       text += fmt::format("\n![the final policy's first evaluation episode]({})\n", section.gif);
+    } else if (!section.gif.empty()) {
+      text +=
+          fmt::format("\n[the final policy's first evaluation episode as a GIF ({:.1f} MB)]({})\n",
+                      section.gif_bytes / 1e6, section.gif);
     }
     if (!section.mp4.empty()) text += fmt::format("\n[the same episode as MP4]({})\n", section.mp4);
   }

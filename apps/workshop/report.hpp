@@ -9,6 +9,7 @@
 // data-broken-media attributes say the same to a headless browser.
 
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct RunSection {
   std::vector<std::string> warnings;
   std::vector<std::string> images;  ///< paths inside the report folder
   std::string gif, mp4;             ///< the filmed episode, if any
+  /// The GIF's size: one too large to load with the page (a long episode's)
+  /// is linked rather than shown inline.
+  std::uintmax_t gif_bytes = 0;
 };
 
 struct Report {

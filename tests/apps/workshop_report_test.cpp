@@ -75,6 +75,18 @@ TEST(WorkshopReport_App, MarkdownHasTheTableAndLinksEveryFile) {
   }
 }
 
+TEST(WorkshopReport_App, AGifTooLargeForThePageIsLinkedNotShown) {
+  const fs::path dir = testing::scratch_path("workshop_report", "large_gif");
+  Report report = sample_report(dir);
+  report.sections[0].gif_bytes = 4'600'000;
+  const std::string text = to_markdown(report);
+  EXPECT_EQ(text.find("![the final policy's first evaluation episode]"), std::string::npos);
+  EXPECT_NE(text.find("[the final policy's first evaluation episode as a GIF (4.6 MB)]"
+                      "(lake/videos/episode.gif)"),
+            std::string::npos)
+      << text;
+}
+
 TEST(WorkshopReport_App, ThePageLoadsEveryPictureAndVideoInChromium) {
   if (kChromium.empty())
     GTEST_SKIP() << "chromium is not installed (third_party/debian-packages.txt)";
