@@ -117,7 +117,6 @@ class Trainee {
     if (!filming_) return env;
     return std::make_unique<RecordVideo<Obs, Act>>(std::move(env), *filming_);
   }
-  const std::optional<VideoRecording>& filming() const { return filming_; }
 
  private:
   std::optional<VideoRecording> filming_;

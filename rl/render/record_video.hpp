@@ -72,8 +72,6 @@ class EpisodeRecorder {
   /// Writes an episode cut off before its end (the env is being discarded).
   void close();
 
-  int episodes_started() const { return started_; }
-
  private:
   void start_drawing(int fps, const std::function<RgbFrame()>& draw);
   void add(const RgbFrame& frame);

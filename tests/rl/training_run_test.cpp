@@ -273,3 +273,63 @@ TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
 
 }  // namespace
 }  // namespace rl
+
+namespace rl {
+namespace {
+
+/// The videos and the no_video warning of a run asked to film one episode.
+std::pair<nlohmann::json, std::string> filmed_run(Trainee& trainee, const std::string& name) {
+  auto setup = setup_in(name);
+  setup.video_episodes = 1;
+  TrainingRunConfig config;
+  config.eval_episodes = 2;
+  const auto summary = TrainingRun(setup, config).train(trainee);
+  std::string warning;
+  for (const auto& w : summary["warnings"]) {
+    if (w["code"] == "no_video") warning = w["message"].get<std::string>();
+  }
+  return {summary["videos"], warning};
+}
+
+TEST(TrainingRun_Unit, AVideoNobodyFilmedIsAWarningNotASilence) {
+  // ScriptedTrainee plays no env: its evaluate_policy_file() never calls filmed().
+  ScriptedTrainee trainee(20);
+  const auto [videos, warning] = filmed_run(trainee, "unfilmed");
+  EXPECT_TRUE(videos.empty());
+  EXPECT_NE(warning.find("does not play its env through Trainee::filmed()"), std::string::npos)
+      << warning;
+}
+
+/// An env that does not draw.
+class Blind : public DiscreteEnv {
+ public:
+  Blind() : DiscreteEnv("Blind", Discrete(2), Discrete(2)) {}
+
+ protected:
+  void do_reset(std::optional<std::uint64_t>, int& observation) override { observation = 0; }
+  StepStatus do_step(const int&, int& observation) override {
+    observation = 1;
+    return {1.0, true, false};
+  }
+};
+
+/// Evaluates on Blind envs passed through filmed(), as a trainee should.
+class BlindTrainee : public ScriptedTrainee {
+ public:
+  using ScriptedTrainee::ScriptedTrainee;
+  Evaluation evaluate_policy_file(const std::filesystem::path&, int episodes,
+                                  std::uint64_t seed) override {
+    const auto env = filmed(std::unique_ptr<DiscreteEnv>(std::make_unique<Blind>()));
+    return evaluate<int, int>(*env, episodes, seed, [](const int&) { return 0; });
+  }
+};
+
+TEST(TrainingRun_Unit, AVideoOfAnEnvThatCannotDrawSaysWhy) {
+  BlindTrainee trainee(20);
+  const auto [videos, warning] = filmed_run(trainee, "blind");
+  EXPECT_TRUE(videos.empty());
+  EXPECT_NE(warning.find("Blind does not support render()"), std::string::npos) << warning;
+}
+
+}  // namespace
+}  // namespace rl
