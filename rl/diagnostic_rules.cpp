@@ -118,58 +118,93 @@ class CriticNotLearning : public DiagnosticRule {
   void observe(const RunSample& sample, Diagnostics&) override {
     explained_.add(sample, "explained_variance");
     value_loss_.add(sample, "value_loss");
-    means_.add(sample, "mean_return_100");
   }
-  void conclude(const RunOutcome&, Diagnostics& out) override {
+  void conclude(const RunOutcome& outcome, Diagnostics& out) override {
     if (value_loss_.values.size() >= 10) {
       const double typical = median(value_loss_.values);
       if (typical > 1e5) {
         out.warn("returns_scale",
                  fmt::format("the value loss's median is {:.3g}: returns of this scale make "
                              "the critic's gradients swamp the policy's. Set normalize_reward: "
-                             "true, or scale the reward down.",
+                             "true, or scale the reward down (reward_scale).",
                              typical),
                  value_loss_.steps.front());
       }
     }
-    // A critic is only suspect while returns stall: once a policy earns the
+    // A critic is only suspect in a run that failed. Once a policy earns the
     // same return every episode, the returns' variance is near zero and the
     // explained variance says nothing (PPO on CartPole at 500 shows -1), and
     // a value loss grows with the returns' scale as they climb.
-    if (means_.values.size() < 10) return;
-    const double before = median(means_.slice(0.0, 0.5)), after = median(means_.slice(0.5, 1.0));
-    if (after > before + 0.1 * std::max(1.0, std::abs(before))) return;
+    if (!outcome.ended_at_budget || value_loss_.values.size() < 10) return;
+    const double early = median(value_loss_.slice(0.0, 0.25));
+    const double late = median(value_loss_.slice(0.75, 1.0));
     if (explained_.values.size() >= 10) {
-      const double late = median(explained_.slice(0.5, 1.0));
-      if (late < 0) {
+      const double explained = median(explained_.slice(0.5, 1.0));
+      const std::int64_t from = explained_.steps[explained_.values.size() / 2];
+      // A critic that learns nothing predicts about the returns' mean: an
+      // explained variance near 0, and a loss that does not come down.
+      if (explained < 0.05 && late >= 0.5 * early) {
         out.warn("critic_not_learning",
-                 fmt::format("the value function's explained variance stayed below 0 over the "
-                             "last half of the run (median {:.2f}, from step {}): it predicts "
-                             "the returns worse than their mean, so the advantages are noise. "
-                             "Check vf_coef, the reward's scale (normalize_reward) and "
-                             "learning_rate.",
-                             late, explained_.steps[explained_.values.size() / 2]),
-                 explained_.steps[explained_.values.size() / 2]);
+                 fmt::format("the value function explained almost none of the returns' variance "
+                             "over the last half of the run (median explained variance {:.2f}, "
+                             "from step {}), and its loss did not come down ({:.3g} in the first "
+                             "quarter, {:.3g} in the last): the critic is not learning, so the "
+                             "advantages are noise. Check vf_coef, the reward's scale "
+                             "(normalize_reward) and learning_rate.",
+                             explained, from, early, late),
+                 from);
       }
     }
-    if (value_loss_.values.size() >= 10) {
-      const double early = median(value_loss_.slice(0.0, 0.25));
-      const double late = median(value_loss_.slice(0.75, 1.0));
-      if (early > 0 && late > 1000 * early) {
-        const std::size_t at = value_loss_.values.size() * 3 / 4;
-        out.warn("critic_not_learning",
-                 fmt::format("the value loss grew from {:.3g} to {:.3g} (median of the first "
-                             "and the last quarter of the run, from step {}): the critic is "
-                             "diverging. Lower learning_rate or vf_coef, or normalise the "
-                             "reward (normalize_reward).",
-                             early, late, value_loss_.steps[at]),
-                 value_loss_.steps[at]);
-      }
+    if (early > 0 && late > 1000 * early) {
+      const std::size_t at = value_loss_.values.size() * 3 / 4;
+      out.warn("critic_not_learning",
+               fmt::format("the value loss grew from {:.3g} to {:.3g} (median of the first "
+                           "and the last quarter of the run, from step {}): the critic is "
+                           "diverging. Lower learning_rate or vf_coef, or normalise the "
+                           "reward (normalize_reward).",
+                           early, late, value_loss_.steps[at]),
+               value_loss_.steps[at]);
     }
   }
 
  private:
-  ColumnHistory explained_, value_loss_, means_;
+  ColumnHistory explained_, value_loss_;
+};
+
+class GradientsAlwaysClipped : public DiagnosticRule {
+ public:
+  explicit GradientsAlwaysClipped(double max_grad_norm) : max_grad_norm_(max_grad_norm) {}
+  void observe(const RunSample& sample, Diagnostics&) override {
+    clipped_.add(sample, "grad_clipped");
+    norms_.add(sample, "grad_norm");
+  }
+  void conclude(const RunOutcome& outcome, Diagnostics& out) override {
+    // The shipped configs clip nearly every step too (PPO and A2C at 0.5
+    // see norms of 5-30, REINFORCE on LunarLander about 110), which Adam's
+    // per-parameter scaling makes harmless; a clip a thousand times below
+    // the norm, in a run that did not get there, is another matter (PPO on
+    // CartPole with rewards times 1000 ends at 84 clipped, at 370 unclipped).
+    if (!outcome.ended_at_budget || max_grad_norm_ <= 0 || clipped_.values.size() < 10) return;
+    const auto always = static_cast<std::size_t>(std::count_if(
+        clipped_.values.begin(), clipped_.values.end(), [](double f) { return f >= 0.99; }));
+    const double typical = median(norms_.values);
+    if (10 * always < 9 * clipped_.values.size() || !(typical > 1000 * max_grad_norm_)) return;
+    out.warn("gradients_always_clipped",
+             fmt::format("the gradient's norm was above max_grad_norm ({:.3g}) at every optimizer "
+                         "step of {} of {} updates, with a median of {:.3g}, {:.0f} times the "
+                         "clip: the clip sets the size of every step, and as the actor's and the "
+                         "critic's gradients are clipped together, the larger (usually the "
+                         "critic's, on returns of a large scale) leaves the other next to "
+                         "nothing. Scale the reward down (normalize_reward: true, or "
+                         "reward_scale), or raise max_grad_norm to the gradients' scale.",
+                         max_grad_norm_, always, clipped_.values.size(), typical,
+                         typical / max_grad_norm_),
+             clipped_.steps.front());
+  }
+
+ private:
+  double max_grad_norm_;
+  ColumnHistory clipped_, norms_;
 };
 
 // --- value-based ----------------------------------------------------------------
@@ -228,15 +263,19 @@ class LossGrowing : public DiagnosticRule {
     if (std::isfinite(loss) && loss > 0) loss_.add(sample, "loss");
   }
   void conclude(const RunOutcome&, Diagnostics& out) override {
-    if (loss_.values.size() < 12) return;
-    const double second = median(loss_.slice(0.25, 0.5)), last = median(loss_.slice(0.75, 1.0));
-    if (second > 0 && last > 100 * second) {
+    if (loss_.values.size() < 8) return;
+    // Against the first updates' loss: a healthy run's loss may grow as its
+    // Q-values climb to the returns' scale (DQN on CartPole: up to 20 times,
+    // measured), a diverging one's grows by orders of magnitude.
+    const double first = *std::min_element(loss_.values.begin(), loss_.values.begin() + 3);
+    const double last = median(loss_.slice(0.75, 1.0));
+    if (first > 0 && last > 1000 * first) {
       const std::size_t at = loss_.values.size() * 3 / 4;
       out.warn("loss_growing",
-               fmt::format("the TD loss grew from {:.3g} to {:.3g} (median of the second and the "
-                           "last quarter of the run, from step {}): the Q-values are not "
+               fmt::format("the TD loss grew from {:.3g} (its first updates) to {:.3g} (median "
+                           "of the last quarter of the run, from step {}): the Q-values are not "
                            "settling. Lower learning_rate, or raise target_update_interval.",
-                           second, last, loss_.steps[at]),
+                           first, last, loss_.steps[at]),
                loss_.steps[at]);
     }
   }
@@ -276,7 +315,8 @@ class ExplorationEndedEarly : public DiagnosticRule {
                            "last training episodes, and epsilon ends at {:.2f}: training "
                            "still acts at random too often to show what the agent knows. "
                            "Lower epsilon.end, or reach it sooner.",
-                           eval, train, last_epsilon_));
+                           eval, train, last_epsilon_),
+               outcome.env_steps);
     }
   }
 
@@ -347,10 +387,14 @@ class AgainstTarget : public DiagnosticRule {
       const auto [m2, v2] = mean_var(stretch, half, stretch.size());
       const double error = std::sqrt(v1 / static_cast<double>(half) +
                                      v2 / static_cast<double>(stretch.size() - half));
-      if (std::abs(m2 - m1) <= 2 * error) {
+      // Flat: a change within two standard errors (noise), or one below 2 %
+      // of the target's size (at that pace the budget would have to grow many
+      // times over).
+      if (std::abs(m2 - m1) <= std::max(2 * error, 0.02 * std::abs(target_))) {
         out.warn("no_progress",
                  fmt::format("the training return was flat over the last 30 % of the run (from "
-                             "step {}: {:.1f}, then {:.1f}, within two standard errors) and "
+                             "step {}: {:.1f}, then {:.1f}, a change within the noise or under 2 % "
+                             "of the target) and "
                              "below the target {:.1f}: more of the same will not get there. "
                              "Change the settings first (see the other warnings), not "
                              "total_steps.",
@@ -360,19 +404,33 @@ class AgainstTarget : public DiagnosticRule {
     }
     if (outcome.ended_at_budget) {
       std::vector<std::string> others;
+      bool flat = false;
       for (const Warning& w : out.warnings()) {
-        if (w.code != "no_progress") others.push_back(w.code);
+        if (w.code == "no_progress") {
+          flat = true;
+        } else {
+          others.push_back(w.code);
+        }
+      }
+      std::string advice;
+      if (!others.empty()) {
+        advice =
+            fmt::format("Start with what the warnings above say ({}).", fmt::join(others, ", "));
+      } else if (flat) {
+        advice =
+            "Nothing else looks broken, but the returns had stopped moving (no_progress): "
+            "change learning_rate first, then the network (hidden), before total_steps.";
+      } else {
+        advice =
+            "Nothing above looks broken and the returns were still moving: try a longer "
+            "run (total_steps) first, then learning_rate.";
       }
       out.warn("budget_far_from_target",
-               fmt::format(
-                   "the run used its whole budget ({} env steps) and its last training "
-                   "episodes average {:.1f} (its policy {:.1f}), far from the target "
-                   "{:.1f}. {}",
-                   outcome.env_steps, outcome.train_recent_mean, outcome.eval_mean_return, target_,
-                   others.empty() ? "Nothing above looks broken: try a longer run (total_steps) "
-                                    "first, then learning_rate."
-                                  : fmt::format("Start with what the warnings above say ({}).",
-                                                fmt::join(others, ", "))),
+               fmt::format("the run used its whole budget ({} env steps) and its last training "
+                           "episodes average {:.1f} (its policy {:.1f}), far from the target "
+                           "{:.1f}. {}",
+                           outcome.env_steps, outcome.train_recent_mean, outcome.eval_mean_return,
+                           target_, advice),
                outcome.env_steps);
     }
   }
@@ -393,11 +451,12 @@ class AgainstTarget : public DiagnosticRule {
 
 }  // namespace
 
-DiagnosticRules policy_gradient_rules() {
+DiagnosticRules policy_gradient_rules(const PolicyGradientSettings& settings) {
   DiagnosticRules rules;
   rules.push_back(std::make_unique<EntropyCollapsed>());
   rules.push_back(std::make_unique<StepsTooBig>());
   rules.push_back(std::make_unique<CriticNotLearning>());
+  rules.push_back(std::make_unique<GradientsAlwaysClipped>(settings.max_grad_norm));
   return rules;
 }
 

@@ -55,18 +55,27 @@ class DiagnosticRule {
 
 using DiagnosticRules = std::vector<std::unique_ptr<DiagnosticRule>>;
 
+/// What the policy-gradient rules know of the agent's settings.
+struct PolicyGradientSettings {
+  double max_grad_norm = 0;  ///< the gradient clip (0: off)
+};
+
 /// PPO, A2C and REINFORCE, from the columns entropy, approx_kl, clip_fraction,
-/// value_loss and explained_variance (each rule skips a column that is absent
-/// or NaN):
+/// value_loss, explained_variance, grad_norm and grad_clipped (each rule skips
+/// a column that is absent or NaN):
 ///   entropy_collapsed   entropy below a tenth of its start while the training
 ///                       mean had not moved from its start;
 ///   steps_too_big       approximate KL above 0.05 or clip fraction above 0.35
 ///                       in at least half of ten or more updates;
-///   critic_not_learning explained variance below 0 over the last half of the
-///                       run, or the value loss 1000 times its early level,
-///                       while the training mean has not moved;
-///   returns_scale       the value loss's median above 1e5 (returns of a huge scale).
-DiagnosticRules policy_gradient_rules();
+///   critic_not_learning explained variance below 0.05 over the last half of
+///                       the run with a value loss that did not come down, or
+///                       the value loss 1000 times its early level;
+///   returns_scale       the value loss's median above 1e5 (returns of a huge scale);
+///   gradients_always_clipped  every optimizer step clipped in 90 % of updates
+///                       or more, by a median norm over 1000 times max_grad_norm.
+/// The critic and gradient rules speak only of a run that used its whole
+/// budget short of its goal (RunOutcome::ended_at_budget).
+DiagnosticRules policy_gradient_rules(const PolicyGradientSettings& settings = {});
 
 /// What the value-based rules know of the agent's settings.
 struct ValueBasedSettings {
@@ -86,7 +95,7 @@ struct ValueBasedSettings {
 ///                       episode earned, three rows running, or above twice
 ///                       the training mean over the run's last rows;
 ///   loss_growing        the TD loss's median over the last quarter of the
-///                       run 100 times that of its second quarter;
+///                       run 1000 times the least of its first three values;
 ///   exploration_ended_early  epsilon at its floor while the training mean
 ///                       had not moved from its start;
 ///   exploration_left_high    the greedy evaluation far above training while
@@ -97,7 +106,8 @@ DiagnosticRules value_based_rules(const ValueBasedSettings& settings);
 
 /// Every run, judged against a target (the greedy checks' solved_return, or
 /// the stop rule's mean):
-///   no_progress         training returns flat (within two standard errors)
+///   no_progress         training returns flat (within two standard errors,
+///                       or by less than 2 % of the target's size)
 ///                       over the last 30 % of the run's steps, below the target;
 ///   budget_far_from_target  the whole budget used, the final training mean
 ///                       more than 10 % of the target's size below it, with

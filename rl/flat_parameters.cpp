@@ -47,7 +47,7 @@ void FlatParameters::restore(const torch::Tensor& snapshot) {
 double FlatParameters::clip_gradient_norm(double max_norm) {
   torch::NoGradGuard no_grad;
   const double norm = gradients_.norm().item<double>();
-  if (norm > max_norm) gradients_.mul_(max_norm / (norm + 1e-6));
+  if (max_norm > 0 && norm > max_norm) gradients_.mul_(max_norm / (norm + 1e-6));
   return norm;
 }
 

@@ -28,8 +28,8 @@ class FlatParameters {
   torch::Tensor snapshot() const { return values_.detach().clone(); }
   void restore(const torch::Tensor& snapshot);
   /// Scales the gradients down so that their global L2 norm is at most
-  /// `max_norm` (torch::nn::utils::clip_grad_norm_'s rule); returns the norm
-  /// before clipping.
+  /// `max_norm` (torch::nn::utils::clip_grad_norm_'s rule; 0 leaves them as
+  /// they are); returns the norm before clipping.
   double clip_gradient_norm(double max_norm);
 
  private:

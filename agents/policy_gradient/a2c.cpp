@@ -61,7 +61,9 @@ void A2c::learn() {
   const double lr = prepare_rollout();
   UpdateStats stats;
   compute_gradient(rollout_->all(), stats);
-  apply_gradient();
+  GradientNorms norms(config_.max_grad_norm);
+  norms.add(apply_gradient());
+  norms.write(stats);
   stats.explained_variance = rollout_->explained_variance();
   stats.learning_rate = lr;
   stats.epochs = 1;

@@ -103,6 +103,30 @@ struct UpdateStats {
   double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0;
   double explained_variance = 0, learning_rate = 0;
   int epochs = 0;  ///< epochs run (PPO: fewer than n_epochs after a KL stop)
+  /// The gradient's global norm before clipping, averaged over the update's
+  /// optimizer steps, and the fraction of those steps that max_grad_norm clipped.
+  double grad_norm = 0, grad_clipped = 0;
+};
+
+/// The gradient norms of one update's optimizer steps, into UpdateStats.
+class GradientNorms {
+ public:
+  explicit GradientNorms(double max_norm) : max_norm_(max_norm) {}
+  /// One step's norm before clipping.
+  void add(double norm) {
+    sum_ += norm;
+    ++steps_;
+    if (max_norm_ > 0 && norm > max_norm_) ++clipped_;
+  }
+  void write(UpdateStats& stats) const {
+    stats.grad_norm = steps_ > 0 ? sum_ / steps_ : 0.0;
+    stats.grad_clipped = steps_ > 0 ? static_cast<double>(clipped_) / steps_ : 0.0;
+  }
+
+ private:
+  double max_norm_;
+  double sum_ = 0;
+  int steps_ = 0, clipped_ = 0;
 };
 
 }  // namespace rl

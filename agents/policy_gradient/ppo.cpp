@@ -89,6 +89,7 @@ void Ppo::learn() {
   const double lr = prepare_rollout();
   const std::int64_t rows = rollout_->rows();
   UpdateStats sums, batch_stats;
+  GradientNorms norms(config_.max_grad_norm);
   int batches = 0, epochs = 0;
   bool kl_stop = false;
   for (int epoch = 0; epoch < config_.n_epochs && !kl_stop; ++epoch) {
@@ -101,7 +102,7 @@ void Ppo::learn() {
         kl_stop = true;  // this minibatch's step is not taken
         break;
       }
-      apply_gradient();
+      norms.add(apply_gradient());
       sums.policy_loss += batch_stats.policy_loss;
       sums.value_loss += batch_stats.value_loss;
       sums.entropy += batch_stats.entropy;
@@ -120,6 +121,7 @@ void Ppo::learn() {
             rollout_->explained_variance(),
             lr,
             epochs};
+  norms.write(stats_);
 }
 
 }  // namespace rl

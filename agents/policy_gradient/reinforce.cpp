@@ -211,7 +211,9 @@ void Reinforce::learn() {
   const auto loss = compute_loss(batch(), stats);
   zero_grad();
   loss.backward();
-  if (config_.max_grad_norm > 0) flat_->clip_gradient_norm(config_.max_grad_norm);
+  GradientNorms norms(config_.max_grad_norm);
+  norms.add(flat_->clip_gradient_norm(config_.max_grad_norm));
+  norms.write(stats);
   optimizer_->step();
   ++updates_;
   stats.learning_rate = lr;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "agents/learner_checkpoint.hpp"
@@ -24,6 +25,9 @@ void RolloutConfig::validate(const std::string& algorithm) const {
   validate_step_size(learning_rate, algorithm + ": learning_rate", /*counts_episodes=*/false);
   if (optimizer != "adam" && optimizer != "rmsprop") fail("optimizer must be adam or rmsprop");
   if (!(max_grad_norm >= 0)) fail("max_grad_norm must be >= 0");
+  if (!(reward_scale > 0) || !std::isfinite(reward_scale)) {
+    fail(fmt::format("reward_scale must be a positive number, got {}", reward_scale));
+  }
 }
 
 void RolloutConfig::bind(Config& config, const std::string& p) {
@@ -41,6 +45,8 @@ void RolloutConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "max_grad_norm", &max_grad_norm, "gradient clipping (0 = off)");
   config.bind(p + "normalize_reward", &normalize_reward,
               "scale stored rewards by the running std of the discounted return");
+  config.bind(p + "reward_scale", &reward_scale,
+              "multiply stored rewards by this (reported returns stay raw)");
   config.bind(p + "normalize_advantage", &normalize_advantage,
               "normalise advantages per minibatch");
   config.bind(p + "closed_form_gradient", &closed_form_gradient,
@@ -123,7 +129,9 @@ void RolloutAgent::collect(VectorEnv<Act>& env) {
   torch::NoGradGuard no_grad;
   finished_.clear();
   const int n = num_envs_;
-  std::vector<float> scaled(reward_scaler_ ? static_cast<std::size_t>(n) : 0);
+  const double reward_scale = rollout_config_.reward_scale;
+  const bool rescaled = reward_scaler_ || reward_scale != 1.0;
+  std::vector<float> scaled(rescaled ? static_cast<std::size_t>(n) : 0);
   // Episodes the time limit cut: (step, env) and the final observation, valued
   // with the rest after the last step.
   std::vector<std::pair<int, int>> cut;
@@ -135,10 +143,11 @@ void RolloutAgent::collect(VectorEnv<Act>& env) {
 
     env.step(to_env_actions<Act>(step_actions_, actions_.low, actions_.high));
     env_steps_ += n;
-    if (reward_scaler_) {
+    if (rescaled) {
       for (int i = 0; i < n; ++i) {
-        scaled[static_cast<std::size_t>(i)] =
-            static_cast<float>(reward_scaler_->scale(i, env.rewards()[i], env.done(i)));
+        const double reward = reward_scale * env.rewards()[i];
+        scaled[static_cast<std::size_t>(i)] = static_cast<float>(
+            reward_scaler_ ? reward_scaler_->scale(i, reward, env.done(i)) : reward);
       }
       rollout_->record_rewards(t, scaled.data());
     } else {
@@ -203,10 +212,11 @@ void RolloutAgent::verify_closed_form(const RolloutBatch& batch, UpdateStats& st
              difference, scale);
 }
 
-void RolloutAgent::apply_gradient() {
-  if (rollout_config_.max_grad_norm > 0) flat_->clip_gradient_norm(rollout_config_.max_grad_norm);
+double RolloutAgent::apply_gradient() {
+  const double norm = flat_->clip_gradient_norm(rollout_config_.max_grad_norm);
   optimizer_->step();
   ++updates_;
+  return norm;
 }
 
 double RolloutAgent::prepare_rollout() {

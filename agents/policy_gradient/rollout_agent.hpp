@@ -67,6 +67,10 @@ struct RolloutConfig {
   /// Scale rewards by the running std of the discounted return as they are
   /// stored (rl/normalize.hpp's RewardScaler); the env's rewards stay raw.
   bool normalize_reward = false;
+  /// Multiply rewards by this factor as they are stored (before
+  /// normalize_reward, if on); the env's rewards and the reported returns stay
+  /// raw. A way to bring returns of a large scale to order one by hand.
+  double reward_scale = 1.0;
   /// Take minibatch gradients in closed form where that is exactly right (see
   /// above): same arithmetic as autograd up to float rounding, several times
   /// faster for small networks. The first minibatch is also computed through
@@ -125,8 +129,8 @@ class RolloutAgent : public PolicyGradientAgent {
   void on_built() override;
   /// d loss / d parameters on `batch` into the flat gradients, and `stats`.
   void compute_gradient(const RolloutBatch& batch, UpdateStats& stats);
-  /// Clips the gradient and takes one optimizer step.
-  void apply_gradient();
+  /// Clips the gradient and takes one optimizer step; the gradient's norm before clipping.
+  double apply_gradient();
   /// GAE over the collected rollout and the scheduled learning rate, set and returned.
   double prepare_rollout();
 

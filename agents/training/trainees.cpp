@@ -127,6 +127,8 @@ std::int64_t budget_of(const RolloutAgent& agent) { return agent.rollout_config(
 std::int64_t budget_of(const Reinforce& agent) { return agent.config().max_episodes; }
 std::int64_t used_of(const RolloutAgent& agent) { return agent.env_steps(); }
 std::int64_t used_of(const Reinforce& agent) { return agent.episodes(); }
+double max_grad_norm_of(const RolloutAgent& agent) { return agent.rollout_config().max_grad_norm; }
+double max_grad_norm_of(const Reinforce& agent) { return agent.config().max_grad_norm; }
 }  // namespace
 
 template <class Act, class Agent>
@@ -145,6 +147,11 @@ std::string PolicyGradientTrainee<Act, Agent>::budget_unit() const {
 }
 
 template <class Act, class Agent>
+DiagnosticRules PolicyGradientTrainee<Act, Agent>::diagnostic_rules() const {
+  return policy_gradient_rules({max_grad_norm_of(this->agent_)});
+}
+
+template <class Act, class Agent>
 std::vector<Metric> PolicyGradientTrainee<Act, Agent>::metrics() const {
   const UpdateStats& s = this->agent_.last_stats();
   return {{"policy_loss", "losses/policy_loss", s.policy_loss},
@@ -153,6 +160,8 @@ std::vector<Metric> PolicyGradientTrainee<Act, Agent>::metrics() const {
           {"approx_kl", "losses/approx_kl", s.approx_kl},
           {"clip_fraction", "losses/clipfrac", s.clip_fraction},
           {"explained_variance", "losses/explained_variance", s.explained_variance},
+          {"grad_norm", "losses/grad_norm", s.grad_norm},
+          {"grad_clipped", "losses/grad_clipped", s.grad_clipped},
           {"learning_rate", "charts/learning_rate", s.learning_rate}};
 }
 

@@ -130,7 +130,8 @@ class PolicyGradientTrainee : public AgentTrainee<Agent, Act> {
   std::int64_t budget() const override;
   std::int64_t budget_used() const override;
   std::string budget_unit() const override;
-  DiagnosticRules diagnostic_rules() const override { return policy_gradient_rules(); }
+  /// policy_gradient_rules(), with this agent's settings.
+  DiagnosticRules diagnostic_rules() const override;
   std::vector<Metric> metrics() const override;
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
   void export_policy(const std::filesystem::path& path) override;

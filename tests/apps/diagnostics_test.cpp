@@ -95,6 +95,62 @@ TEST(Diagnostics_App, PpoWithoutClippingIsToldItsStepsAreTooBig) {
   EXPECT_NE(message_of(big).find("n_epochs"), std::string::npos) << message_of(big);
 }
 
+TEST(Diagnostics_App, PpoOnRewardsTimesAThousandIsToldToScaleThemDown) {
+  const TrainedRun run =
+      train("ppo_reward_scale", kLunarLander +
+                                    " --config ppo_cartpole --set reward_scale=1000"
+                                    " --set total_steps=20000 --set eval_episodes=5");
+  const auto scale = warning(run, "returns_scale");
+  ASSERT_TRUE(scale) << run.warnings.dump(2);
+  EXPECT_GT((*scale)["step"].get<int>(), 0);
+  EXPECT_NE(message_of(scale).find("reward_scale"), std::string::npos) << message_of(scale);
+  // The critic's huge gradient, clipped with the actor's, starves the actor.
+  const auto clipped = warning(run, "gradients_always_clipped");
+  ASSERT_TRUE(clipped) << run.warnings.dump(2);
+  EXPECT_GT((*clipped)["step"].get<int>(), 0);
+  EXPECT_NE(message_of(clipped).find("max_grad_norm"), std::string::npos) << message_of(clipped);
+}
+
+TEST(Diagnostics_App, PpoWithoutAValueLossIsToldItsCriticIsNotLearning) {
+  const TrainedRun run = train("ppo_vf0", kLunarLander +
+                                              " --config ppo_cartpole --set vf_coef=0"
+                                              " --set total_steps=20000 --set eval_episodes=5");
+  const auto critic = warning(run, "critic_not_learning");
+  ASSERT_TRUE(critic) << run.warnings.dump(2);
+  EXPECT_GT((*critic)["step"].get<int>(), 0);
+  EXPECT_NE(message_of(critic).find("vf_coef"), std::string::npos) << message_of(critic);
+}
+
+TEST(Diagnostics_App, PpoThatCannotMoveIsToldItsReturnsAreFlat) {
+  const TrainedRun run = train("ppo_flat", kLunarLander +
+                                               " --config ppo_cartpole --set learning_rate=1e-7"
+                                               " --set total_steps=20000 --set eval_episodes=5");
+  const auto flat = warning(run, "no_progress");
+  ASSERT_TRUE(flat) << run.warnings.dump(2);
+  const int step = (*flat)["step"].get<int>();
+  EXPECT_GT(step, 10000);  // the start of the run's last 30 %
+  EXPECT_LT(step, 20000);
+  EXPECT_NE(message_of(flat).find("total_steps"), std::string::npos) << message_of(flat);
+  // Its critic learns nothing either, and that warning names the key too.
+  EXPECT_NE(message_of(warning(run, "critic_not_learning")).find("learning_rate"),
+            std::string::npos)
+      << run.warnings.dump(2);
+}
+
+TEST(Diagnostics_App, DqnWithAShortBudgetAndAnEarlyStartIsToldBoth) {
+  // 5,000 steps end halfway down the 10,000-step epsilon schedule.
+  const TrainedRun run = train(
+      "dqn_short",
+      kCartPoleDqn + " --set learning_starts=10 --set total_steps=5000 --set eval_episodes=5");
+  const auto exploring = warning(run, "exploration_left_high");
+  ASSERT_TRUE(exploring) << run.warnings.dump(2);
+  EXPECT_EQ((*exploring)["step"].get<int>(), run.summary["env_steps"].get<int>());
+  EXPECT_NE(message_of(exploring).find("epsilon.end"), std::string::npos);
+  EXPECT_NE(message_of(warning(run, "learning_starts_too_early")).find("learning_starts"),
+            std::string::npos)
+      << run.warnings.dump(2);
+}
+
 TEST(Diagnostics_App, DqnWithAHugeLearningRateIsToldItsQValuesOverestimate) {
   const TrainedRun run = train("dqn_lr", kCartPoleDqn +
                                              " --set learning_rate=0.5 --set total_steps=20000"
@@ -103,6 +159,20 @@ TEST(Diagnostics_App, DqnWithAHugeLearningRateIsToldItsQValuesOverestimate) {
   ASSERT_TRUE(over) << run.warnings.dump(2);
   EXPECT_GT((*over)["step"].get<int>(), 0);
   EXPECT_NE(message_of(over).find("learning_rate"), std::string::npos);
+}
+
+TEST(Diagnostics_App, DqnBootstrappingOnItselfIsToldItsLossGrows) {
+  // No discount and a target network copied at every update: nothing holds
+  // the Q-values down.
+  const TrainedRun run =
+      train("dqn_diverging", kCartPoleDqn +
+                                 " --set gamma=1 --set target_update_interval=1"
+                                 " --set total_steps=10000 --set eval_episodes=3");
+  const auto growing = warning(run, "loss_growing");
+  ASSERT_TRUE(growing) << run.warnings.dump(2);
+  EXPECT_GT((*growing)["step"].get<int>(), 0);
+  EXPECT_NE(message_of(growing).find("target_update_interval"), std::string::npos);
+  EXPECT_TRUE(warning(run, "q_divergence")) << run.warnings.dump(2);
 }
 
 TEST(Diagnostics_App, SettingsThatUndoReplayAreNamed) {

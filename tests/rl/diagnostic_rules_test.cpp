@@ -47,9 +47,16 @@ const Warning* find(const Diagnostics& d, const std::string& code) {
   return nullptr;
 }
 
-const std::vector<std::string> kPolicyGradient{"env_steps",         "mean_return_100", "entropy",
-                                               "approx_kl",         "clip_fraction",   "value_loss",
-                                               "explained_variance"};
+const std::vector<std::string> kPolicyGradient{
+    "env_steps",  "mean_return_100",    "entropy",   "approx_kl",   "clip_fraction",
+    "value_loss", "explained_variance", "grad_norm", "grad_clipped"};
+
+/// A run that used its whole budget short of its goal.
+RunOutcome failed_run() {
+  RunOutcome outcome;
+  outcome.ended_at_budget = true;
+  return outcome;
+}
 
 TEST(DiagnosticRules_Unit, EntropyThatCollapsesBeforeReturnsMoveIsNamed) {
   Rows rows(kPolicyGradient);
@@ -59,9 +66,11 @@ TEST(DiagnosticRules_Unit, EntropyThatCollapsesBeforeReturnsMoveIsNamed) {
                               {"approx_kl", 0.01},
                               {"clip_fraction", 0.1},
                               {"value_loss", 10},
-                              {"explained_variance", 0.5}});
+                              {"explained_variance", 0.5},
+                              {"grad_norm", 5},
+                              {"grad_clipped", 1}});
   }
-  const auto d = rows.run(policy_gradient_rules());
+  const auto d = rows.run(policy_gradient_rules({0.5}));
   const Warning* w = find(d, "entropy_collapsed");
   ASSERT_NE(w, nullptr);
   EXPECT_EQ(w->step, 6000);  // 0.69 * 0.6^5 = 0.054, the first below 0.069
@@ -81,9 +90,15 @@ TEST(DiagnosticRules_Unit, AHealthyPolicyGradientRunRaisesNothing) {
                               {"approx_kl", 0.02},
                               {"clip_fraction", 0.25},
                               {"value_loss", 50.0 / (1 + k)},
-                              {"explained_variance", k < 20 ? 0.5 : -0.97}});
+                              {"explained_variance", k < 20 ? 0.5 : -0.97},
+                              {"grad_norm", 20},
+                              {"grad_clipped", 1}});
   }
-  EXPECT_TRUE(rows.run(policy_gradient_rules()).warnings().empty());
+  // Clipped at every step (as the shipped configs are), by a factor of 40.
+  EXPECT_TRUE(rows.run(policy_gradient_rules({0.5})).warnings().empty());
+  // Also when it ran to its budget: its critic's loss came down.
+  const auto to_budget = rows.run(policy_gradient_rules({0.5}), failed_run());
+  EXPECT_TRUE(to_budget.warnings().empty()) << to_budget.warnings().front().code;
 }
 
 TEST(DiagnosticRules_Unit, UpdatesThatMoveThePolicyTooFarAndACriticThatDoesNotLearn) {
@@ -94,9 +109,11 @@ TEST(DiagnosticRules_Unit, UpdatesThatMoveThePolicyTooFarAndACriticThatDoesNotLe
                              {"approx_kl", k >= 4 ? 0.3 : 0.01},
                              {"clip_fraction", k >= 4 ? 0.6 : 0.1},
                              {"value_loss", 2e6},
-                             {"explained_variance", -0.5}});
+                             {"explained_variance", -0.5},
+                             {"grad_norm", 3e4},
+                             {"grad_clipped", 1}});
   }
-  const auto d = rows.run(policy_gradient_rules());
+  const auto d = rows.run(policy_gradient_rules({0.5}), failed_run());
   const Warning* big = find(d, "steps_too_big");
   ASSERT_NE(big, nullptr);
   EXPECT_EQ(big->step, 2500);
@@ -107,6 +124,36 @@ TEST(DiagnosticRules_Unit, UpdatesThatMoveThePolicyTooFarAndACriticThatDoesNotLe
   const Warning* scale = find(d, "returns_scale");
   ASSERT_NE(scale, nullptr);
   EXPECT_NE(scale->message.find("normalize_reward"), std::string::npos);
+  const Warning* clipped = find(d, "gradients_always_clipped");
+  ASSERT_NE(clipped, nullptr);
+  EXPECT_EQ(clipped->step, 500);
+  EXPECT_NE(clipped->message.find("max_grad_norm"), std::string::npos);
+  // A run that reached its goal is not told about its critic or its clip.
+  const auto solved = rows.run(policy_gradient_rules({0.5}));
+  EXPECT_EQ(find(solved, "critic_not_learning"), nullptr);
+  EXPECT_EQ(find(solved, "gradients_always_clipped"), nullptr);
+}
+
+TEST(DiagnosticRules_Unit, ACriticThatPredictsOnlyTheMeanIsNamed) {
+  Rows rows(kPolicyGradient);
+  for (int k = 0; k < 20; ++k) {
+    // Returns climb a little, but the value function never fits them: its
+    // explained variance hovers at 0 and its loss stays where it began.
+    rows.add(1000 * (k + 1), {{"mean_return_100", 20.0 + 2 * k},
+                              {"entropy", 0.6},
+                              {"approx_kl", 0.01},
+                              {"clip_fraction", 0.1},
+                              {"value_loss", 300.0 + 5 * (k % 3)},
+                              {"explained_variance", k % 2 ? 0.01 : -0.02},
+                              {"grad_norm", 1},
+                              {"grad_clipped", 1}});
+  }
+  const auto d = rows.run(policy_gradient_rules({0.5}), failed_run());
+  const Warning* critic = find(d, "critic_not_learning");
+  ASSERT_NE(critic, nullptr);
+  EXPECT_EQ(critic->step, 11000);
+  EXPECT_NE(critic->message.find("vf_coef"), std::string::npos);
+  EXPECT_EQ(d.warnings().size(), 1u) << d.warnings().back().code;
 }
 
 const std::vector<std::string> kValueBased{"env_steps", "mean_return_100", "epsilon", "loss",
@@ -140,6 +187,21 @@ TEST(DiagnosticRules_Unit, QValuesAboveEveryReturnAndAGrowingLossAreNamed) {
   EXPECT_EQ(over->step, 9000);  // Q 70, 80, 90 > 60: the third row running
   EXPECT_NE(over->message.find("double_dqn"), std::string::npos);
   ASSERT_NE(find(d, "loss_growing"), nullptr);
+  EXPECT_EQ(find(d, "loss_growing")->step, 16000);
+
+  // A healthy run's loss may grow twentyfold as its Q-values climb to the
+  // returns' scale (DQN on CartPole, measured).
+  Rows healthy(kValueBased);
+  for (int k = 0; k < 20; ++k) {
+    healthy.add(1000 * (k + 1),
+                {{"mean_return_100", 20.0 + 20 * k},
+                 {"epsilon", std::max(0.02, 1.0 - 0.1 * k)},
+                 {"loss", 0.5 + 0.5 * k},
+                 {"mean_q", 5.0 * (k + 1)}},
+                /*best=*/20.0 + 25 * k);
+  }
+  const auto fine = healthy.run(value_based_rules(sound_settings()));
+  EXPECT_TRUE(fine.warnings().empty()) << fine.warnings().front().code;
 }
 
 TEST(DiagnosticRules_Unit, ExplorationThatEndsBeforeReturnsMoveIsNamed) {
@@ -157,6 +219,28 @@ TEST(DiagnosticRules_Unit, ExplorationThatEndsBeforeReturnsMoveIsNamed) {
   ASSERT_NE(w, nullptr);
   EXPECT_EQ(w->step, 500);
   EXPECT_NE(w->message.find("epsilon.duration"), std::string::npos);
+}
+
+TEST(DiagnosticRules_Unit, TrainingThatStillExploresAtTheEndOfItsBudgetIsNamed) {
+  Rows rows(kValueBased);
+  for (int k = 0; k < 10; ++k) {
+    rows.add(1000 * (k + 1),
+             {{"mean_return_100", 20.0 + 10 * k},
+              {"epsilon", std::max(0.6, 1.0 - 0.1 * k)},
+              {"loss", 1},
+              {"mean_q", 40}},
+             120);
+  }
+  RunOutcome outcome{10000, /*eval_mean_return=*/300, /*train_recent_mean=*/110, true};
+  const Warning* w =
+      find(rows.run(value_based_rules(sound_settings()), outcome), "exploration_left_high");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->step, 10000);
+  EXPECT_NE(w->message.find("epsilon.end"), std::string::npos);
+  // Stopped early (solved), a run ends mid-schedule by design.
+  outcome.ended_at_budget = false;
+  EXPECT_EQ(find(rows.run(value_based_rules(sound_settings()), outcome), "exploration_left_high"),
+            nullptr);
 }
 
 TEST(DiagnosticRules_Unit, SettingsThatUndoReplayAndTheTargetNetworkAreNamed) {
@@ -188,6 +272,14 @@ TEST(DiagnosticRules_Unit, AFlatRunFarFromItsTargetSaysWhatToChangeFirst) {
   const Warning* far = find(d, "budget_far_from_target");
   ASSERT_NE(far, nullptr);
   EXPECT_NE(far->message.find("entropy_collapsed"), std::string::npos);
+
+  // Flat with nothing else wrong: change the settings, not the budget.
+  Diagnostics alone;
+  auto again = run_rules(475, &returns, &end_steps);
+  for (auto& rule : again) rule->conclude({20000, 24, 23, true}, alone);
+  ASSERT_NE(find(alone, "budget_far_from_target"), nullptr);
+  EXPECT_NE(find(alone, "budget_far_from_target")->message.find("change learning_rate first"),
+            std::string::npos);
 
   // A run that climbs to its target says neither.
   for (int e = 0; e < 200; ++e) returns[static_cast<std::size_t>(e)] = 2.5 * e;
