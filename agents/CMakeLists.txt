@@ -1,4 +1,9 @@
 add_library(rl_agents
+  actor_critic/continuous_policy_export.cpp
+  actor_critic/mlp.cpp
+  actor_critic/sac.cpp
+  actor_critic/squashed_gaussian_actor.cpp
+  actor_critic/twin_q.cpp
   policy_gradient/a2c.cpp
   policy_gradient/policy_gradient_agent.cpp
   policy_gradient/rollout_agent.cpp

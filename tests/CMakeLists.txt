@@ -89,6 +89,7 @@ rl_add_test(rl_agents_tests
 rl_add_test(rl_torch_tests
   SOURCES rl/replay_buffer_test.cpp rl/sequence_replay_test.cpp rl/rollout_buffer_test.cpp rl/flat_parameters_test.cpp
           agents/off_policy_agent_test.cpp agents/value_based/dqn_test.cpp
+          agents/actor_critic/sac_test.cpp
           agents/multi_agent/team_q_test.cpp agents/multi_agent/recurrent_team_q_test.cpp
           agents/multi_agent/mappo_test.cpp
           agents/multi_agent/team_policy_test.cpp
@@ -101,16 +102,17 @@ target_compile_definitions(rl_torch_tests PRIVATE RL_SYSTEM_PYTHON="${RL_SYSTEM_
 if(RL_BUILD_APPS)
   rl_add_test(rl_apps_tests
     SOURCES apps/apps_test.cpp apps/stock_trading_test.cpp apps/multi_agent_test.cpp
-            apps/diagnostics_test.cpp
-    LIBS rl::envs FFmpeg::FFmpeg)
+            apps/diagnostics_test.cpp apps/continuous_control_test.cpp
+    LIBS rl::envs rl::torch FFmpeg::FFmpeg)
   target_compile_definitions(rl_apps_tests PRIVATE
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
     CARTPOLE_DQN_BIN="$<TARGET_FILE:cartpole_dqn>" LUNAR_LANDER_BIN="$<TARGET_FILE:lunar_lander>"
     WINDY_MOUNTAIN_CAR_BIN="$<TARGET_FILE:windy_mountain_car>"
     STOCK_TRADING_BIN="$<TARGET_FILE:stock_trading>" RL_SYSTEM_PYTHON="${RL_SYSTEM_PYTHON}"
-    MULTI_AGENT_BIN="$<TARGET_FILE:multi_agent>")
+    MULTI_AGENT_BIN="$<TARGET_FILE:multi_agent>"
+    CONTINUOUS_CONTROL_BIN="$<TARGET_FILE:continuous_control>")
   add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car
-                   stock_trading multi_agent)
+                   stock_trading multi_agent continuous_control)
   # The workshop's report page, opened in headless Chromium where it is
   # installed (the test says so and skips where it is not).
   rl_add_test(rl_workshop_report_tests

@@ -104,6 +104,41 @@ DiagnosticRules DqnTrainee::diagnostic_rules() const {
   return value_based_rules(settings);
 }
 
+// --- SAC -------------------------------------------------------------------------
+
+SacTrainee::SacTrainee(Sac& agent, EnvMaker<Eigen::VectorXf> make_env, int num_envs)
+    : AgentTrainee(agent, make_env, vector_of(make_env, num_envs, AutoReset::kSameStep)) {}
+
+std::vector<Metric> SacTrainee::metrics() const {
+  const SacStats& s = agent_.last_stats();
+  return {{"critic_loss", "losses/qf_loss", s.critic_loss},
+          {"actor_loss", "losses/actor_loss", s.actor_loss},
+          {"ent_coef", "losses/alpha", s.ent_coef},
+          {"entropy", "losses/entropy", s.entropy},
+          {"mean_q", "losses/qf_values", s.mean_q}};
+}
+
+Evaluation SacTrainee::greedy_check(int episodes, std::uint64_t seed) {
+  return evaluate_batched<Eigen::VectorXf>(
+      this->check_envs(episodes), seed, [&](const VectorEnv<Eigen::VectorXf>::Observations& obs) {
+        return agent_.act_deterministic(tensor_of(obs));
+      });
+}
+
+Evaluation SacTrainee::evaluate_policy_file(const std::filesystem::path& path, int episodes,
+                                            std::uint64_t seed) {
+  const auto env = filmed(make_evaluation_env());
+  auto policy = torch::jit::load(path.string());
+  const int obs_size = agent_.observation_size();
+  return evaluate<Eigen::VectorXf, Eigen::VectorXf>(
+      *env, episodes, seed, [&](const Eigen::VectorXf& obs) -> Eigen::VectorXf {
+        torch::NoGradGuard no_grad;
+        const auto input = torch::from_blob(const_cast<float*>(obs.data()), {1, obs_size});
+        const auto action = policy.forward({input}).toTensor().contiguous();
+        return Eigen::Map<const Eigen::VectorXf>(action.data_ptr<float>(), action.size(1));
+      });
+}
+
 // --- A2C, PPO, REINFORCE -----------------------------------------------------
 
 template <class Act, class Agent>

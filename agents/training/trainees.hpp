@@ -1,6 +1,6 @@
 #pragma once
 // The library's agents as rl::Trainee (rl/trainee.hpp), so that rl::TrainingRun
-// trains any of them: DQN, A2C and PPO (RolloutAgent), REINFORCE. Each adapter
+// trains any of them: DQN, SAC, A2C and PPO (RolloutAgent), REINFORCE. Each adapter
 // owns the agent's training envs, the envs of its greedy checks and of the
 // final evaluation, made from one env factory, and the best parameters seen.
 
@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 
+#include "agents/actor_critic/sac.hpp"
 #include "agents/policy_gradient/reinforce.hpp"
 #include "agents/policy_gradient/rollout_agent.hpp"
 #include "agents/value_based/dqn.hpp"
@@ -107,6 +108,26 @@ class DqnTrainee : public AgentTrainee<Dqn, int> {
   void diagnose(Diagnostics& diagnostics, const RunFacts& facts) const override;
   /// value_based_rules(), with this agent's settings.
   DiagnosticRules diagnostic_rules() const override;
+};
+
+/// SAC on Box actions; checks and the evaluation play its deterministic policy.
+class SacTrainee : public AgentTrainee<Sac, Eigen::VectorXf> {
+ public:
+  SacTrainee(Sac& agent, EnvMaker<Eigen::VectorXf> make_env, int num_envs);
+
+  void advance() override { agent_.step(envs_); }
+  const std::vector<EpisodeRecord>& finished_episodes() const override {
+    return envs_.finished_episodes();
+  }
+  std::int64_t budget() const override { return agent_.config().total_steps; }
+  std::int64_t budget_used() const override { return agent_.env_steps(); }
+  std::string budget_unit() const override { return "steps"; }
+  std::vector<Metric> metrics() const override;
+  bool checks_each_episode() const override { return true; }
+  Evaluation greedy_check(int episodes, std::uint64_t seed) override;
+  void export_policy(const std::filesystem::path& path) override { agent_.export_policy(path); }
+  Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
+                                  std::uint64_t seed) override;
 };
 
 /// A2C, PPO (Agent = RolloutAgent) or REINFORCE (Agent = Reinforce), on

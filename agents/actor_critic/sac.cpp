@@ -1,0 +1,304 @@
+#include "agents/actor_critic/sac.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <typeinfo>
+
+#include "agents/actor_critic/continuous_policy_export.hpp"
+#include "agents/torch_generator.hpp"
+#include "rl/config.hpp"
+#include "rl/serialize.hpp"
+
+namespace rl {
+
+SacConfig::SacConfig() {
+  // Stable-Baselines3's SAC defaults (its buffer of a million is cut to what
+  // the tasks here use).
+  buffer_size = 300000;
+  batch_size = 256;
+  learning_starts = 100;
+  train_freq = 1;
+  gradient_steps = 1;
+}
+
+void SacConfig::validate() const {
+  OffPolicyConfig::validate();
+  auto fail = [](const std::string& message) { throw std::invalid_argument("sac: " + message); };
+  if (hidden.empty()) fail("hidden must list at least one layer width");
+  for (const int width : hidden) {
+    if (width <= 0) fail(fmt::format("hidden widths must be positive, got {}", width));
+  }
+  validate_step_size(learning_rate, "sac: learning_rate", /*counts_episodes=*/false);
+  if (!(tau > 0 && tau <= 1)) fail(fmt::format("tau must be in (0, 1], got {}", tau));
+  if (target_update_interval < 1) {
+    fail(fmt::format("target_update_interval must be at least 1, got {}", target_update_interval));
+  }
+  if (!(ent_coef > 0) || !std::isfinite(ent_coef)) {
+    fail(fmt::format("ent_coef must be a positive number, got {}", ent_coef));
+  }
+  if (!std::isfinite(target_entropy_per_dim)) fail("target_entropy_per_dim must be finite");
+  if (n_step != 1) fail("n_step must be 1 (n-step returns are for discrete actions here)");
+  if (prioritized) fail("prioritized replay is not implemented for SAC");
+}
+
+void SacConfig::bind(Config& config, const std::string& p) {
+  config.bind(p + "hidden", &hidden, "actor and critic ReLU layer widths, e.g. 256,256");
+  bind_schedule(config, p + "learning_rate", &learning_rate);
+  OffPolicyConfig::bind(config, p);
+  config.bind(p + "tau", &tau, "target update rate");
+  config.bind(p + "target_update_interval", &target_update_interval,
+              "gradient steps between target updates");
+  config.bind(p + "ent_coef", &ent_coef, "entropy temperature alpha (its start when learned)");
+  config.bind(p + "learn_ent_coef", &learn_ent_coef, "tune alpha toward the target entropy");
+  config.bind(p + "target_entropy_per_dim", &target_entropy_per_dim,
+              "target entropy per action dimension (-1: -|A|)");
+}
+
+namespace {
+
+torch::Tensor tensor_of(const Eigen::VectorXf& values) {
+  return torch::from_blob(const_cast<float*>(values.data()), {values.size()}).clone();
+}
+
+}  // namespace
+
+Sac::Sac(int observation_size, const Box& action_space, SacConfig config, std::uint64_t seed)
+    : OffPolicyAgent({observation_size}, ActionSpec::continuous(action_space.size()),
+                     (config.validate(), config), seed, "sac"),
+      config_(std::move(config)),
+      observation_size_(observation_size),
+      action_space_(action_space),
+      target_entropy_(config_.target_entropy_per_dim * action_space.size()),
+      init_generator_(make_cpu_generator(derive_seed(seed, "sac weights"))),
+      generator_(make_cpu_generator(derive_seed(seed, "sac sampling"))) {
+  if (!action_space.low.allFinite() || !action_space.high.allFinite() ||
+      !(action_space.high.array() > action_space.low.array()).all()) {
+    throw std::invalid_argument("sac: the action Box must have finite bounds, high above low");
+  }
+  action_center_ = tensor_of((action_space.high + action_space.low) / 2);
+  action_half_range_ = tensor_of((action_space.high - action_space.low) / 2);
+}
+
+Sac& Sac::built() {
+  if (ent_coef_optimizer_) return *this;  // the last thing built: a failed build is tried again
+  with_generator(init_generator_, [&] {
+    actor_ = make_actor();
+    critic_ = make_critic();
+    critic_target_ = make_critic();
+  });
+  actor_flat_.emplace(*actor_);
+  critic_flat_.emplace(*critic_);
+  critic_target_flat_.emplace(*critic_target_);
+  if (critic_flat_->size() != critic_target_flat_->size()) {
+    throw std::logic_error("Sac: make_critic() built critics of different sizes");
+  }
+  {
+    torch::NoGradGuard no_grad;
+    critic_target_flat_->values().copy_(critic_flat_->values());
+  }
+  const double lr = config_.learning_rate.value(0, 0, 0.0);
+  actor_optimizer_ = std::make_unique<torch::optim::Adam>(
+      std::vector<torch::Tensor>{actor_flat_->values()}, torch::optim::AdamOptions(lr));
+  critic_optimizer_ = std::make_unique<torch::optim::Adam>(
+      std::vector<torch::Tensor>{critic_flat_->values()}, torch::optim::AdamOptions(lr));
+  log_ent_coef_ = torch::full({1}, std::log(config_.ent_coef)).requires_grad_(true);
+  ent_coef_optimizer_ = std::make_unique<torch::optim::Adam>(
+      std::vector<torch::Tensor>{log_ent_coef_}, torch::optim::AdamOptions(lr));
+  return *this;
+}
+
+SquashedGaussianActor Sac::make_actor() const {
+  return SquashedGaussianActor(observation_size_, action_space_.size(), config_.hidden);
+}
+
+TwinQ Sac::make_critic() const {
+  return TwinQ(observation_size_, action_space_.size(), config_.hidden);
+}
+
+void Sac::prepare(const VectorEnv<Eigen::VectorXf>& env) {
+  const auto& actions = std::get<Box>(env.single_action_space());
+  if (std::get<Box>(env.single_observation_space()).size() != observation_size_ ||
+      actions.size() != action_space_.size() || actions.low != action_space_.low ||
+      actions.high != action_space_.high) {
+    throw std::invalid_argument("Sac: the env's spaces do not match the agent's");
+  }
+  built();
+}
+
+double Sac::ent_coef() const {
+  if (!log_ent_coef_.defined()) return config_.ent_coef;
+  return std::exp(log_ent_coef_.item<double>());
+}
+
+torch::Tensor Sac::to_unit(const torch::Tensor& actions) const {
+  return (actions - action_center_) / action_half_range_;
+}
+
+torch::Tensor Sac::from_unit(const torch::Tensor& actions) const {
+  return action_center_ + action_half_range_ * actions;
+}
+
+namespace {
+
+std::vector<Eigen::VectorXf> rows_of(const torch::Tensor& actions) {
+  const auto contiguous = actions.contiguous();
+  const auto n = contiguous.size(0), dims = contiguous.size(1);
+  std::vector<Eigen::VectorXf> rows(static_cast<std::size_t>(n));
+  const float* data = contiguous.data_ptr<float>();
+  for (std::int64_t i = 0; i < n; ++i) {
+    rows[static_cast<std::size_t>(i)] = Eigen::Map<const Eigen::VectorXf>(data + i * dims, dims);
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXf> Sac::explore(const torch::Tensor& observations) {
+  const auto n = static_cast<std::size_t>(observations.size(0));
+  if (env_steps() < config_.learning_starts) {
+    std::vector<Eigen::VectorXf> actions(n);
+    for (auto& action : actions) action = action_space_.sample(rng_);
+    return actions;
+  }
+  torch::NoGradGuard no_grad;
+  return rows_of(from_unit(built().actor_->sample(observations, generator_).action));
+}
+
+std::vector<Eigen::VectorXf> Sac::act_deterministic(const torch::Tensor& observations) {
+  torch::NoGradGuard no_grad;
+  return rows_of(from_unit(built().actor_->deterministic(observations)));
+}
+
+torch::Tensor Sac::compute_temperature_loss(const torch::Tensor& log_prob) {
+  return -(log_ent_coef_ * (log_prob.detach() + target_entropy_)).mean();
+}
+
+torch::Tensor Sac::compute_critic_loss(const ReplayBatch& batch, double alpha) {
+  torch::Tensor target;
+  {
+    torch::NoGradGuard no_grad;
+    const auto next = actor_->sample(batch.next_observations, generator_);
+    const auto next_q =
+        critic_target_->min_q(batch.next_observations, next.action) - alpha * next.log_prob;
+    target = batch.rewards + batch.discounts * (1.0f - batch.terminated) * next_q;
+  }
+  const auto [q1, q2] = critic_->forward(batch.observations, to_unit(batch.actions));
+  stats_.mean_q = 0.5 * (q1.mean().item<double>() + q2.mean().item<double>());
+  return 0.5 * (torch::mse_loss(q1, target) + torch::mse_loss(q2, target));
+}
+
+torch::Tensor Sac::compute_actor_loss(const ReplayBatch& batch, const SquashedSample& sample,
+                                      double alpha) {
+  return (alpha * sample.log_prob - critic_->min_q(batch.observations, sample.action)).mean();
+}
+
+double Sac::update() {
+  built();
+  const double lr = config_.learning_rate.value(env_steps(), 0, progress());
+  for (auto* optimizer :
+       {actor_optimizer_.get(), critic_optimizer_.get(), ent_coef_optimizer_.get()}) {
+    for (auto& group : optimizer->param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
+  }
+  const ReplayBatch batch = replay().sample(config_.batch_size);
+  const SquashedSample sample = actor_->sample(batch.observations, generator_);
+  const double alpha = ent_coef();
+  stats_.ent_coef = alpha;
+  stats_.entropy = -sample.log_prob.mean().item<double>();
+  if (config_.learn_ent_coef) {
+    const auto loss = compute_temperature_loss(sample.log_prob);
+    ent_coef_optimizer_->zero_grad();
+    loss.backward();
+    ent_coef_optimizer_->step();
+    stats_.temperature_loss = loss.item<double>();
+  }
+
+  const auto critic_loss = compute_critic_loss(batch, alpha);
+  critic_flat_->zero_grad();
+  critic_loss.backward();
+  critic_optimizer_->step();
+  stats_.critic_loss = critic_loss.item<double>();
+
+  // The actor's loss also reaches the critics' gradients, which the next
+  // critic step zeroes first.
+  const auto actor_loss = compute_actor_loss(batch, sample, alpha);
+  actor_flat_->zero_grad();
+  actor_loss.backward();
+  actor_optimizer_->step();
+  stats_.actor_loss = actor_loss.item<double>();
+
+  if (++gradient_steps_done_ % config_.target_update_interval == 0) {
+    torch::NoGradGuard no_grad;
+    critic_target_flat_->values().lerp_(critic_flat_->values(), config_.tau);
+  }
+  count_update();
+  return stats_.critic_loss;
+}
+
+void Sac::save_learner(const std::filesystem::path& folder, std::ostream& state) const {
+  {
+    torch::serialize::OutputArchive archive;
+    archive.write("actor", actor_flat_->values().detach());
+    archive.write("critic", critic_flat_->values().detach());
+    archive.write("critic_target", critic_target_flat_->values().detach());
+    archive.write("log_ent_coef", log_ent_coef_.detach());
+    archive.write("generator", generator_.get_state());
+    archive.save_to((folder / "networks.pt").string());
+  }
+  torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
+  torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
+  torch::save(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
+  state << gradient_steps_done_ << ' ';
+  for (const double value : {stats_.critic_loss, stats_.actor_loss, stats_.temperature_loss,
+                             stats_.ent_coef, stats_.entropy, stats_.mean_q}) {
+    write_exact(state, value);
+  }
+}
+
+void Sac::load_learner(const std::filesystem::path& folder, std::istream& state) {
+  torch::serialize::InputArchive archive;
+  archive.load_from((folder / "networks.pt").string());
+  torch::Tensor actor, critic, target, log_ent_coef, generator_state;
+  archive.read("actor", actor);
+  archive.read("critic", critic);
+  archive.read("critic_target", target);
+  archive.read("log_ent_coef", log_ent_coef);
+  archive.read("generator", generator_state);
+  if (actor.numel() != actor_flat_->size() || critic.numel() != critic_flat_->size()) {
+    throw std::runtime_error(fmt::format(
+        "{}: the checkpoint's networks have {} and {} parameters, this config's {} and {}",
+        (folder / "networks.pt").string(), actor.numel(), critic.numel(), actor_flat_->size(),
+        critic_flat_->size()));
+  }
+  {
+    torch::NoGradGuard no_grad;
+    actor_flat_->values().copy_(actor);
+    critic_flat_->values().copy_(critic);
+    critic_target_flat_->values().copy_(target);
+    log_ent_coef_.copy_(log_ent_coef);
+  }
+  generator_.set_state(generator_state);
+  torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
+  torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
+  torch::load(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
+  state >> gradient_steps_done_;
+  for (double* value : {&stats_.critic_loss, &stats_.actor_loss, &stats_.temperature_loss,
+                        &stats_.ent_coef, &stats_.entropy, &stats_.mean_q}) {
+    *value = read_exact(state);
+  }
+}
+
+void Sac::export_policy(const std::filesystem::path& path) {
+  const SquashedGaussianActor network = actor();
+  if (typeid(*network.ptr()) != typeid(SquashedGaussianActorImpl)) {
+    throw std::logic_error(
+        "Sac::export_policy: make_actor() returned an actor of another type, which the "
+        "built-in export cannot write out; override export_policy() for it");
+  }
+  save_squashed_policy(network, action_space_.low, action_space_.high, path);
+}
+
+}  // namespace rl

@@ -1,0 +1,31 @@
+#pragma once
+// Two Q-networks over (observation, action), trained on one target that takes
+// the smaller of their estimates (clipped double Q-learning: Fujimoto et al.,
+// "Addressing Function Approximation Error in Actor-Critic Methods", ICML
+// 2018), as SAC and TD3 do. Each is an MLP from [obs, action] to one value.
+
+#include <torch/torch.h>
+
+#include <utility>
+#include <vector>
+
+#include "agents/actor_critic/mlp.hpp"
+
+namespace rl {
+
+class TwinQImpl : public torch::nn::Module {
+ public:
+  TwinQImpl(int observation_size, int action_dims, const std::vector<int>& hidden);
+
+  /// Both estimates, [B] each, for observations [B, obs] and actions [B, dims].
+  virtual std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& observations,
+                                                          const torch::Tensor& actions);
+  /// The smaller of the two, [B].
+  torch::Tensor min_q(const torch::Tensor& observations, const torch::Tensor& actions);
+
+ private:
+  Mlp q1_{nullptr}, q2_{nullptr};
+};
+TORCH_MODULE(TwinQ);
+
+}  // namespace rl

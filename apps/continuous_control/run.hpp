@@ -1,0 +1,14 @@
+#pragma once
+// continuous_control's run as a library function (see apps/common/app.hpp).
+
+#include "apps/common/app.hpp"
+
+namespace rl::app::continuous_control {
+
+/// Trains SAC as the request says (default config: sac_pendulum) on an env
+/// with Box actions and writes the run folder.
+nlohmann::json run(const RunRequest& request);
+
+const ShippedConfigs& shipped_configs();
+
+}  // namespace rl::app::continuous_control
