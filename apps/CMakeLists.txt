@@ -11,7 +11,7 @@ add_subdirectory(workshop)
 
 # Every training app's run by name, for programs that run trials in-process.
 add_library(rl_app_runs STATIC common/app_runs.cpp)
-target_link_libraries(rl_app_runs PUBLIC rl_app_cartpole_dqn rl_app_frozen_lake rl_app_lunar_lander
+target_link_libraries(rl_app_runs PUBLIC rl_app_cartpole_dqn rl_app_continuous_control rl_app_frozen_lake rl_app_lunar_lander
                       rl_app_windy_mountain_car rl_app_stock_trading rl_app_multi_agent)
 rl_target_warnings(rl_app_runs)
 rl_target_torch_pch(rl_app_runs)

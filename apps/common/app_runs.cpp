@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "apps/cartpole_dqn/run.hpp"
+#include "apps/continuous_control/run.hpp"
 #include "apps/frozen_lake/run.hpp"
 #include "apps/lunar_lander/run.hpp"
 #include "apps/multi_agent/run.hpp"
@@ -18,9 +19,13 @@ namespace {
 
 const std::map<std::string, AppRun>& runs() {
   static const std::map<std::string, AppRun> table{
-      {"cartpole_dqn", cartpole_dqn::run},   {"frozen_lake", frozen_lake::run},
-      {"lunar_lander", lunar_lander::run},   {"multi_agent", multi_agent::run},
-      {"stock_trading", stock_trading::run}, {"windy_mountain_car", windy_mountain_car::run},
+      {"cartpole_dqn", cartpole_dqn::run},
+      {"continuous_control", continuous_control::run},
+      {"frozen_lake", frozen_lake::run},
+      {"lunar_lander", lunar_lander::run},
+      {"multi_agent", multi_agent::run},
+      {"stock_trading", stock_trading::run},
+      {"windy_mountain_car", windy_mountain_car::run},
   };
   return table;
 }

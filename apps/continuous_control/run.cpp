@@ -30,7 +30,7 @@ struct RunConfig {
   TrainingRunConfig run;  ///< evaluation, logs, checkpoints, greedy checks
 
   RunConfig() {
-    run.log_every = 1000;
+    run.log_every = 500;  // Pendulum is solved in a few thousand steps
     run.checkpoint_every = 10000;
   }
   void bind(Config& binder) {
@@ -82,15 +82,19 @@ nlohmann::json run(const RunRequest& request) {
   callbacks.on_finish = [&, app_finish = request.callbacks.on_finish](nlohmann::json& summary,
                                                                       const RunHistory* history) {
     if (history && setup.plots) {
+      // Two panels: the critic's loss and the temperature live on different scales.
       const auto steps = history->progress.column("env_steps");
-      save_line_plot(
-          run_dir / "losses.png",
-          {fmt::format("{} SAC losses and temperature, seed {}", config.env,
-                       summary["seed"].get<std::uint64_t>()),
-           "env steps",
-           "value",
-           {{"critic loss", steps, history->progress.column("critic_loss"), {}},
-            {"entropy temperature alpha", steps, history->progress.column("ent_coef"), {}}}});
+      LinePlot critic{
+          "", "", "critic loss", {{"", steps, history->progress.column("critic_loss")}}};
+      LinePlot alpha{"",
+                     "env steps",
+                     "temperature alpha",
+                     {{"", steps, history->progress.column("ent_coef"), {plot_colors::kOrange}}}};
+      save_stacked_plot(run_dir / "losses.png",
+                        {fmt::format("{} SAC critic loss and entropy temperature, seed {}",
+                                     config.env, summary["seed"].get<std::uint64_t>()),
+                         {critic, alpha},
+                         {0.5, 0.5}});
     }
     summary.update({{"env", config.env},
                     {"env_kwargs", config.env_kwargs},

@@ -79,16 +79,17 @@ TEST(AppRuns_App, UnknownNamesListTheKnownOnes) {
   } catch (const std::invalid_argument& error) {
     EXPECT_NE(std::string(error.what()).find("cartpole_dqn"), std::string::npos) << error.what();
   }
-  EXPECT_EQ(app_run_names(),
-            (std::vector<std::string>{"cartpole_dqn", "frozen_lake", "lunar_lander", "multi_agent",
-                                      "stock_trading", "windy_mountain_car"}));
+  EXPECT_EQ(app_run_names(), (std::vector<std::string>{"cartpole_dqn", "continuous_control",
+                                                       "frozen_lake", "lunar_lander", "multi_agent",
+                                                       "stock_trading", "windy_mountain_car"}));
 }
 
 TEST(AppRuns_App, ADryRunChecksTheConfigAndRunsNothing) {
   // A key each app has, set to a value it accepts, then to one it refuses.
   const std::vector<std::pair<std::string, std::string>> keys{
-      {"cartpole_dqn", "gamma"},          {"frozen_lake", "gamma"},       {"lunar_lander", "gamma"},
-      {"windy_mountain_car", "episodes"}, {"stock_trading", "dqn.gamma"}, {"multi_agent", "gamma"}};
+      {"cartpole_dqn", "gamma"}, {"continuous_control", "gamma"},    {"frozen_lake", "gamma"},
+      {"lunar_lander", "gamma"}, {"windy_mountain_car", "episodes"}, {"stock_trading", "dqn.gamma"},
+      {"multi_agent", "gamma"}};
   for (const auto& [app, key] : keys) {
     RunRequest request;
     request.dry_run = true;
