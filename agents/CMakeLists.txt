@@ -1,8 +1,11 @@
 add_library(rl_agents
-  actor_critic/continuous_policy_export.cpp
+  actor_critic/box_actions.cpp
+  actor_critic/deterministic_actor.cpp
   actor_critic/mlp.cpp
   actor_critic/sac.cpp
   actor_critic/squashed_gaussian_actor.cpp
+  actor_critic/tanh_policy_export.cpp
+  actor_critic/td3.cpp
   actor_critic/twin_q.cpp
   policy_gradient/a2c.cpp
   policy_gradient/policy_gradient_agent.cpp

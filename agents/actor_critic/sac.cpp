@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <typeinfo>
 
-#include "agents/actor_critic/continuous_policy_export.hpp"
+#include "agents/actor_critic/tanh_policy_export.hpp"
 #include "agents/torch_generator.hpp"
 #include "rl/config.hpp"
 #include "rl/serialize.hpp"
@@ -56,30 +56,15 @@ void SacConfig::bind(Config& config, const std::string& p) {
               "target entropy per action dimension (-1: -|A|)");
 }
 
-namespace {
-
-torch::Tensor tensor_of(const Eigen::VectorXf& values) {
-  return torch::from_blob(const_cast<float*>(values.data()), {values.size()}).clone();
-}
-
-}  // namespace
-
 Sac::Sac(int observation_size, const Box& action_space, SacConfig config, std::uint64_t seed)
     : OffPolicyAgent({observation_size}, ActionSpec::continuous(action_space.size()),
                      (config.validate(), config), seed, "sac"),
       config_(std::move(config)),
       observation_size_(observation_size),
-      action_space_(action_space),
+      actions_(action_space, "sac"),
       target_entropy_(config_.target_entropy_per_dim * action_space.size()),
       init_generator_(make_cpu_generator(derive_seed(seed, "sac weights"))),
-      generator_(make_cpu_generator(derive_seed(seed, "sac sampling"))) {
-  if (!action_space.low.allFinite() || !action_space.high.allFinite() ||
-      !(action_space.high.array() > action_space.low.array()).all()) {
-    throw std::invalid_argument("sac: the action Box must have finite bounds, high above low");
-  }
-  action_center_ = tensor_of((action_space.high + action_space.low) / 2);
-  action_half_range_ = tensor_of((action_space.high - action_space.low) / 2);
-}
+      generator_(make_cpu_generator(derive_seed(seed, "sac sampling"))) {}
 
 Sac& Sac::built() {
   if (ent_coef_optimizer_) return *this;  // the last thing built: a failed build is tried again
@@ -110,18 +95,16 @@ Sac& Sac::built() {
 }
 
 SquashedGaussianActor Sac::make_actor() const {
-  return SquashedGaussianActor(observation_size_, action_space_.size(), config_.hidden);
+  return SquashedGaussianActor(observation_size_, actions_.dims(), config_.hidden);
 }
 
-TwinQ Sac::make_critic() const {
-  return TwinQ(observation_size_, action_space_.size(), config_.hidden);
-}
+TwinQ Sac::make_critic() const { return TwinQ(observation_size_, actions_.dims(), config_.hidden); }
 
 void Sac::prepare(const VectorEnv<Eigen::VectorXf>& env) {
   const auto& actions = std::get<Box>(env.single_action_space());
   if (std::get<Box>(env.single_observation_space()).size() != observation_size_ ||
-      actions.size() != action_space_.size() || actions.low != action_space_.low ||
-      actions.high != action_space_.high) {
+      actions.size() != actions_.dims() || actions.low != actions_.box().low ||
+      actions.high != actions_.box().high) {
     throw std::invalid_argument("Sac: the env's spaces do not match the agent's");
   }
   built();
@@ -132,43 +115,20 @@ double Sac::ent_coef() const {
   return std::exp(log_ent_coef_.item<double>());
 }
 
-torch::Tensor Sac::to_unit(const torch::Tensor& actions) const {
-  return (actions - action_center_) / action_half_range_;
-}
-
-torch::Tensor Sac::from_unit(const torch::Tensor& actions) const {
-  return action_center_ + action_half_range_ * actions;
-}
-
-namespace {
-
-std::vector<Eigen::VectorXf> rows_of(const torch::Tensor& actions) {
-  const auto contiguous = actions.contiguous();
-  const auto n = contiguous.size(0), dims = contiguous.size(1);
-  std::vector<Eigen::VectorXf> rows(static_cast<std::size_t>(n));
-  const float* data = contiguous.data_ptr<float>();
-  for (std::int64_t i = 0; i < n; ++i) {
-    rows[static_cast<std::size_t>(i)] = Eigen::Map<const Eigen::VectorXf>(data + i * dims, dims);
-  }
-  return rows;
-}
-
-}  // namespace
-
 std::vector<Eigen::VectorXf> Sac::explore(const torch::Tensor& observations) {
   const auto n = static_cast<std::size_t>(observations.size(0));
   if (env_steps() < config_.learning_starts) {
     std::vector<Eigen::VectorXf> actions(n);
-    for (auto& action : actions) action = action_space_.sample(rng_);
+    for (auto& action : actions) action = actions_.box().sample(rng_);
     return actions;
   }
   torch::NoGradGuard no_grad;
-  return rows_of(from_unit(built().actor_->sample(observations, generator_).action));
+  return actions_.env_actions(built().actor_->sample(observations, generator_).action);
 }
 
 std::vector<Eigen::VectorXf> Sac::act_deterministic(const torch::Tensor& observations) {
   torch::NoGradGuard no_grad;
-  return rows_of(from_unit(built().actor_->deterministic(observations)));
+  return actions_.env_actions(built().actor_->deterministic(observations));
 }
 
 torch::Tensor Sac::compute_temperature_loss(const torch::Tensor& log_prob) {
@@ -184,7 +144,7 @@ torch::Tensor Sac::compute_critic_loss(const ReplayBatch& batch, double alpha) {
         critic_target_->min_q(batch.next_observations, next.action) - alpha * next.log_prob;
     target = batch.rewards + batch.discounts * (1.0f - batch.terminated) * next_q;
   }
-  const auto [q1, q2] = critic_->forward(batch.observations, to_unit(batch.actions));
+  const auto [q1, q2] = critic_->forward(batch.observations, actions_.to_unit(batch.actions));
   stats_.mean_q = 0.5 * (q1.mean().item<double>() + q2.mean().item<double>());
   return 0.5 * (torch::mse_loss(q1, target) + torch::mse_loss(q2, target));
 }
@@ -298,7 +258,7 @@ void Sac::export_policy(const std::filesystem::path& path) {
         "Sac::export_policy: make_actor() returned an actor of another type, which the "
         "built-in export cannot write out; override export_policy() for it");
   }
-  save_squashed_policy(network, action_space_.low, action_space_.high, path);
+  save_tanh_policy(network->network(), actions_.box(), path);
 }
 
 }  // namespace rl

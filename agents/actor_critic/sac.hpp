@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "agents/actor_critic/box_actions.hpp"
 #include "agents/actor_critic/squashed_gaussian_actor.hpp"
 #include "agents/actor_critic/twin_q.hpp"
 #include "agents/off_policy_agent.hpp"
@@ -88,7 +89,7 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
   /// One update of temperature, critics and actor on a minibatch; the critic loss.
   double update() override;
   /// Saves the deterministic policy as TorchScript (obs -> action in the env's
-  /// units; agents/actor_critic/continuous_policy_export.hpp) atomically.
+  /// units; agents/actor_critic/tanh_policy_export.hpp) atomically.
   /// Override it for an actor of another type (the built-in one refuses it).
   virtual void export_policy(const std::filesystem::path& path);
 
@@ -106,7 +107,7 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
   double target_entropy() const { return target_entropy_; }
   const SacStats& last_stats() const { return stats_; }
   int observation_size() const { return observation_size_; }
-  const Box& action_space() const { return action_space_; }
+  const Box& action_space() const { return actions_.box(); }
 
  protected:
   void prepare(const VectorEnv<Eigen::VectorXf>& env) override;
@@ -115,17 +116,12 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
 
   /// This agent with its networks and optimizers built (on the first call).
   Sac& built();
-  /// Env actions [B, dims] -> [-1, 1], and back.
-  torch::Tensor to_unit(const torch::Tensor& actions) const;
-  torch::Tensor from_unit(const torch::Tensor& actions) const;
-
   SacConfig config_;
   int observation_size_;
-  Box action_space_;
+  BoxActions actions_;
   double target_entropy_;
   at::Generator init_generator_;  ///< the networks' initial weights
   at::Generator generator_;       ///< the actor's samples, in acting and in updates
-  torch::Tensor action_center_, action_half_range_;
   SquashedGaussianActor actor_{nullptr};
   TwinQ critic_{nullptr}, critic_target_{nullptr};
   std::optional<FlatParameters> actor_flat_, critic_flat_, critic_target_flat_;

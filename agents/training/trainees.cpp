@@ -104,12 +104,16 @@ DiagnosticRules DqnTrainee::diagnostic_rules() const {
   return value_based_rules(settings);
 }
 
-// --- SAC -------------------------------------------------------------------------
+// --- SAC, TD3 -------------------------------------------------------------------
 
-SacTrainee::SacTrainee(Sac& agent, EnvMaker<Eigen::VectorXf> make_env, int num_envs)
-    : AgentTrainee(agent, make_env, vector_of(make_env, num_envs, AutoReset::kSameStep)) {}
+template <class Agent>
+ActorCriticTrainee<Agent>::ActorCriticTrainee(Agent& agent, EnvMaker<Eigen::VectorXf> make_env,
+                                              int num_envs)
+    : AgentTrainee<Agent, Eigen::VectorXf>(agent, make_env,
+                                           vector_of(make_env, num_envs, AutoReset::kSameStep)) {}
 
-std::vector<Metric> SacTrainee::metrics() const {
+template <>
+std::vector<Metric> ActorCriticTrainee<Sac>::metrics() const {
   const SacStats& s = agent_.last_stats();
   return {{"critic_loss", "losses/qf_loss", s.critic_loss},
           {"actor_loss", "losses/actor_loss", s.actor_loss},
@@ -118,18 +122,28 @@ std::vector<Metric> SacTrainee::metrics() const {
           {"mean_q", "losses/qf_values", s.mean_q}};
 }
 
-Evaluation SacTrainee::greedy_check(int episodes, std::uint64_t seed) {
+template <>
+std::vector<Metric> ActorCriticTrainee<Td3>::metrics() const {
+  const Td3Stats& s = agent_.last_stats();
+  return {{"critic_loss", "losses/qf_loss", s.critic_loss},
+          {"actor_loss", "losses/actor_loss", s.actor_loss},
+          {"mean_q", "losses/qf1_values", s.mean_q}};
+}
+
+template <class Agent>
+Evaluation ActorCriticTrainee<Agent>::greedy_check(int episodes, std::uint64_t seed) {
   return evaluate_batched<Eigen::VectorXf>(
       this->check_envs(episodes), seed, [&](const VectorEnv<Eigen::VectorXf>::Observations& obs) {
-        return agent_.act_deterministic(tensor_of(obs));
+        return this->agent_.act_deterministic(tensor_of(obs));
       });
 }
 
-Evaluation SacTrainee::evaluate_policy_file(const std::filesystem::path& path, int episodes,
-                                            std::uint64_t seed) {
-  const auto env = filmed(make_evaluation_env());
+template <class Agent>
+Evaluation ActorCriticTrainee<Agent>::evaluate_policy_file(const std::filesystem::path& path,
+                                                           int episodes, std::uint64_t seed) {
+  const auto env = this->filmed(this->make_evaluation_env());
   auto policy = torch::jit::load(path.string());
-  const int obs_size = agent_.observation_size();
+  const int obs_size = this->agent_.observation_size();
   return evaluate<Eigen::VectorXf, Eigen::VectorXf>(
       *env, episodes, seed, [&](const Eigen::VectorXf& obs) -> Eigen::VectorXf {
         torch::NoGradGuard no_grad;
@@ -138,6 +152,9 @@ Evaluation SacTrainee::evaluate_policy_file(const std::filesystem::path& path, i
         return Eigen::Map<const Eigen::VectorXf>(action.data_ptr<float>(), action.size(1));
       });
 }
+
+template class ActorCriticTrainee<Sac>;
+template class ActorCriticTrainee<Td3>;
 
 // --- A2C, PPO, REINFORCE -----------------------------------------------------
 

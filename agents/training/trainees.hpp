@@ -1,6 +1,6 @@
 #pragma once
 // The library's agents as rl::Trainee (rl/trainee.hpp), so that rl::TrainingRun
-// trains any of them: DQN, SAC, A2C and PPO (RolloutAgent), REINFORCE. Each adapter
+// trains any of them: DQN, SAC, TD3, A2C and PPO (RolloutAgent), REINFORCE. Each adapter
 // owns the agent's training envs, the envs of its greedy checks and of the
 // final evaluation, made from one env factory, and the best parameters seen.
 
@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "agents/actor_critic/sac.hpp"
+#include "agents/actor_critic/td3.hpp"
 #include "agents/policy_gradient/reinforce.hpp"
 #include "agents/policy_gradient/rollout_agent.hpp"
 #include "agents/value_based/dqn.hpp"
@@ -110,22 +111,26 @@ class DqnTrainee : public AgentTrainee<Dqn, int> {
   DiagnosticRules diagnostic_rules() const override;
 };
 
-/// SAC on Box actions; checks and the evaluation play its deterministic policy.
-class SacTrainee : public AgentTrainee<Sac, Eigen::VectorXf> {
+/// SAC or TD3 (and DDPG, a TD3) on Box actions; checks and the evaluation play
+/// the deterministic policy.
+template <class Agent>
+class ActorCriticTrainee : public AgentTrainee<Agent, Eigen::VectorXf> {
  public:
-  SacTrainee(Sac& agent, EnvMaker<Eigen::VectorXf> make_env, int num_envs);
+  ActorCriticTrainee(Agent& agent, EnvMaker<Eigen::VectorXf> make_env, int num_envs);
 
-  void advance() override { agent_.step(envs_); }
+  void advance() override { this->agent_.step(this->envs_); }
   const std::vector<EpisodeRecord>& finished_episodes() const override {
-    return envs_.finished_episodes();
+    return this->envs_.finished_episodes();
   }
-  std::int64_t budget() const override { return agent_.config().total_steps; }
-  std::int64_t budget_used() const override { return agent_.env_steps(); }
+  std::int64_t budget() const override { return this->agent_.config().total_steps; }
+  std::int64_t budget_used() const override { return this->agent_.env_steps(); }
   std::string budget_unit() const override { return "steps"; }
   std::vector<Metric> metrics() const override;
   bool checks_each_episode() const override { return true; }
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
-  void export_policy(const std::filesystem::path& path) override { agent_.export_policy(path); }
+  void export_policy(const std::filesystem::path& path) override {
+    this->agent_.export_policy(path);
+  }
   Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,
                                   std::uint64_t seed) override;
 };

@@ -3,14 +3,17 @@
 // observations and a bounded Box action space: MountainCarContinuous-v0,
 // LunarLander-v3 with continuous=true).
 //
-// Trains SAC on a vector of envs, evaluates the deterministic policy over 100
-// episodes through the saved TorchScript file, and writes into the run folder:
+// Trains SAC, TD3 or DDPG (`algo`, SAC by default) on a vector of envs,
+// evaluates the deterministic policy over 100 episodes through the saved
+// TorchScript file, and writes into the run folder:
 // config.yaml, progress.csv, tensorboard/, returns.png, losses.png, policy.pt
 // (forward(obs) -> action in the env's units) and summary.json.
 
 #include "apps/continuous_control/run.hpp"
 
 #include <fmt/format.h>
+
+#include <optional>
 
 #include "agents/torch_runtime.hpp"
 #include "agents/training/trainees.hpp"
@@ -20,44 +23,95 @@
 namespace rl::app::continuous_control {
 namespace {
 
+/// The config of a run of `algo`: its keys at the top level, beside the
+/// run's own (a SAC key in a TD3 run is an unknown key, not silently unused).
 struct RunConfig {
+  explicit RunConfig(std::string chosen) : algo(std::move(chosen)) {
+    run.log_every = 500;  // Pendulum is solved in a few thousand steps
+    run.checkpoint_every = 10000;
+    if (algo == "ddpg") td3 = ddpg_config();
+  }
+
   std::string env = "Pendulum-v1";
   Kwargs env_kwargs;
-  std::string algo = "sac";
+  std::string algo;
   int num_envs = 1;       ///< envs stepped together
-  SacConfig sac;          ///< every SAC hyperparameter
+  SacConfig sac;          ///< algo sac
+  Td3Config td3;          ///< algo td3 or ddpg (TD3 with its three tricks off)
   int threads = 1;        ///< LibTorch threads
   TrainingRunConfig run;  ///< evaluation, logs, checkpoints, greedy checks
 
-  RunConfig() {
-    run.log_every = 500;  // Pendulum is solved in a few thousand steps
-    run.checkpoint_every = 10000;
-  }
   void bind(Config& binder) {
     binder.bind("env", &env, "environment ID (Box actions)");
     binder.bind("env_kwargs", &env_kwargs, "environment keywords");
-    binder.bind_choice("algo", &algo, {"sac"}, "the algorithm");
+    binder.bind_choice("algo", &algo, {algo}, "the algorithm (chosen by --algo or the config)");
     binder.bind("num_envs", &num_envs, "envs stepped together");
-    sac.bind(binder);
+    if (algo == "sac") {
+      sac.bind(binder);
+    } else {
+      td3.bind(binder);
+    }
     binder.bind("threads", &threads, "LibTorch threads");
     run.bind(binder);
   }
   void validate() const {
     if (num_envs < 1) throw std::invalid_argument("num_envs must be at least 1");
-    sac.validate();
+    if (algo == "sac") {
+      sac.validate();
+    } else {
+      td3.validate();
+    }
     run.validate();
   }
+  /// How the algorithm is named in titles.
+  std::string algo_name() const { return algo == "sac" ? "SAC" : algo == "td3" ? "TD3" : "DDPG"; }
 };
+
+/// The algorithm a request runs: --algo, or the config's `algo` key (read
+/// ahead of the rest, whose keys depend on it).
+std::string chosen_algo(const RunRequest& request) {
+  if (!request.algo.empty()) return request.algo;
+  std::string algo = "sac", env;
+  Kwargs kwargs;
+  Config peek("continuous_control");
+  peek.ignore_unknown_keys();
+  peek.bind_choice("algo", &algo, {"sac", "td3", "ddpg"}, "the algorithm");
+  load_run_config(peek, request, "sac_pendulum", shipped_configs(), env, kwargs);
+  return algo;
+}
+
+/// `agent` trained by `training`, as an actor-critic trainee.
+template <class Agent>
+nlohmann::json train(Agent& agent, const EnvMaker<Eigen::VectorXf>& make, int num_envs,
+                     TrainingRun& training) {
+  ActorCriticTrainee<Agent> trainee(agent, make, num_envs);
+  return training.train(trainee);
+}
+
+/// The losses plot: the critic's loss over SAC's temperature or the actor's
+/// loss, in two panels (their scales differ).
+void save_losses_plot(const std::filesystem::path& path, const std::string& title,
+                      const RunHistory& history, bool sac) {
+  const auto steps = history.progress.column("env_steps");
+  LinePlot critic{"", "", "critic loss", {{"", steps, history.progress.column("critic_loss")}}};
+  const std::string second = sac ? "ent_coef" : "actor_loss";
+  LinePlot lower{"",
+                 "env steps",
+                 sac ? "temperature alpha" : "actor loss",
+                 {{"", steps, history.progress.column(second), {plot_colors::kOrange}}}};
+  save_stacked_plot(path, {title, {critic, lower}, {0.5, 0.5}});
+}
 
 }  // namespace
 
 nlohmann::json run(const RunRequest& request) {
   // 1. Configuration: a resumed run reads back the config it ran with.
-  RunConfig config;
+  RunConfig config(chosen_algo(request));
   Config binder("continuous_control");
   config.bind(binder);
-  load_run_config(binder, request, "sac_pendulum", shipped_configs(), config.env,
-                  config.env_kwargs);
+  load_run_config(binder, request,
+                  request.algo.empty() ? "sac_pendulum" : request.algo + "_pendulum",
+                  shipped_configs(), config.env, config.env_kwargs);
   config.validate();
   if (request.dry_run) return dry_run_summary(binder);
   set_torch_threads(config.threads);
@@ -69,12 +123,19 @@ nlohmann::json run(const RunRequest& request) {
   };
   const auto probe = make();
   const int obs_size = std::get<Box>(probe->observation_space()).size();
-  Sac agent(obs_size, std::get<Box>(probe->action_space()), config.sac, request.options.seed);
-  SacTrainee trainee(agent, make, config.num_envs);
+  const Box actions = std::get<Box>(probe->action_space());
+  std::optional<Sac> sac;
+  std::optional<Td3> td3;
+  if (config.algo == "sac") {
+    sac.emplace(obs_size, actions, config.sac, request.options.seed);
+  } else {
+    td3.emplace(obs_size, actions, config.td3, request.options.seed);
+  }
   const auto run_dir = open_run_dir(request, "continuous_control", binder);
 
   // 3. Train, evaluate the saved policy, report.
-  RunSetup setup = run_setup(request, "continuous_control", config.env + " SAC", run_dir);
+  const std::string name = config.env + " " + config.algo_name();
+  RunSetup setup = run_setup(request, "continuous_control", name, run_dir);
   setup.plot_window = 10;
   setup.threads = config.threads;
   setup.evaluation_kind = "deterministic";
@@ -82,19 +143,10 @@ nlohmann::json run(const RunRequest& request) {
   callbacks.on_finish = [&, app_finish = request.callbacks.on_finish](nlohmann::json& summary,
                                                                       const RunHistory* history) {
     if (history && setup.plots) {
-      // Two panels: the critic's loss and the temperature live on different scales.
-      const auto steps = history->progress.column("env_steps");
-      LinePlot critic{
-          "", "", "critic loss", {{"", steps, history->progress.column("critic_loss")}}};
-      LinePlot alpha{"",
-                     "env steps",
-                     "temperature alpha",
-                     {{"", steps, history->progress.column("ent_coef"), {plot_colors::kOrange}}}};
-      save_stacked_plot(run_dir / "losses.png",
-                        {fmt::format("{} SAC critic loss and entropy temperature, seed {}",
-                                     config.env, summary["seed"].get<std::uint64_t>()),
-                         {critic, alpha},
-                         {0.5, 0.5}});
+      save_losses_plot(
+          run_dir / "losses.png",
+          fmt::format("{} losses, seed {}", name, summary["seed"].get<std::uint64_t>()), *history,
+          config.algo == "sac");
     }
     summary.update({{"env", config.env},
                     {"env_kwargs", config.env_kwargs},
@@ -103,7 +155,8 @@ nlohmann::json run(const RunRequest& request) {
     if (app_finish) app_finish(summary, history);
   };
   TrainingRun training(setup, config.run, callbacks);
-  return training.train(trainee);
+  return sac ? train(*sac, make, config.num_envs, training)
+             : train(*td3, make, config.num_envs, training);
 }
 
 }  // namespace rl::app::continuous_control

@@ -5,8 +5,9 @@
 
 namespace rl::app::continuous_control {
 
-/// Trains SAC as the request says (default config: sac_pendulum) on an env
-/// with Box actions and writes the run folder.
+/// Trains SAC, TD3 or DDPG as the request says (default config: sac_pendulum,
+/// or <algo>_pendulum for --algo) on an env with Box actions and writes the
+/// run folder.
 nlohmann::json run(const RunRequest& request);
 
 const ShippedConfigs& shipped_configs();

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "rl/files.hpp"
 #include "tests/support/app_process.hpp"
 #include "tests/support/scratch.hpp"
 
@@ -46,6 +47,28 @@ TEST(ContinuousControl_App, SacOnPendulumWritesTheRunFolder) {
   const auto actions = policy.forward({torch::randn({64, 3}) * 3}).toTensor();
   ASSERT_EQ(actions.sizes(), (std::vector<std::int64_t>{64, 1}));
   EXPECT_LE(actions.abs().max().item<float>(), 2.0f);
+}
+
+TEST(ContinuousControl_App, Td3AndDdpgRunFromTheirShippedConfigs) {
+  for (const std::string algo : {"td3", "ddpg"}) {
+    const auto dir = fresh(algo);
+    const auto result =
+        run_command(kContinuousControl + " --algo " + algo + kShort + " --out " + dir.string());
+    ASSERT_EQ(result.status, 0) << result.output;
+    const auto summary = read_json(dir / "summary.json");
+    EXPECT_EQ(summary["algo"], algo);
+    EXPECT_EQ(summary["env_steps"], 1200);
+    EXPECT_TRUE(fs::exists(dir / "losses.png")) << algo;
+    const auto config = rl::read_text_file(dir / "config.yaml");
+    EXPECT_NE(config.find(algo == "td3" ? "twin_critics: true" : "twin_critics: false"),
+              std::string::npos)
+        << config;
+  }
+  // A SAC key in a TD3 run is an unknown key, named as such.
+  const auto wrong = run_command(kContinuousControl + " --algo td3 --set ent_coef=0.1 --out " +
+                                 fresh("wrong_key").string());
+  EXPECT_NE(wrong.status, 0);
+  EXPECT_NE(wrong.output.find("ent_coef"), std::string::npos) << wrong.output;
 }
 
 TEST(ContinuousControl_App, AStoppedRunResumesToTheSameNumbers) {

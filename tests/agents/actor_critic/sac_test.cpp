@@ -166,6 +166,7 @@ TEST(Sac_Unit, BadSettingsAndSpacesAreNamed) {
 }
 
 TEST(Sac_Learning, SwingsThePendulumUp) {
+  torch::set_num_threads(1);  // the timings of a run on one core, and no contention in ctest -j2
   SacConfig config;
   config.hidden = {64, 64};
   config.learning_rate = Schedule::constant(1e-3);

@@ -1,4 +1,4 @@
-#include "agents/actor_critic/continuous_policy_export.hpp"
+#include "agents/actor_critic/tanh_policy_export.hpp"
 
 #include <fmt/format.h>
 
@@ -15,20 +15,19 @@ torch::Tensor tensor_of(const Eigen::VectorXf& values) {
 
 }  // namespace
 
-torch::jit::Module export_squashed_policy(const SquashedGaussianActor& actor,
-                                          const Eigen::VectorXf& low, const Eigen::VectorXf& high) {
-  const int dims = actor->action_dims();
-  if (low.size() != dims || high.size() != dims) {
-    throw std::invalid_argument("export_squashed_policy: action bounds of the wrong size");
+torch::jit::Module export_tanh_policy(const Mlp& network, const Box& actions) {
+  const auto& layers = network->layers();
+  const int dims = actions.size();
+  if (layers.back()->options.out_features() < dims) {
+    throw std::invalid_argument("export_tanh_policy: the actor has fewer outputs than the Box");
   }
-  torch::jit::Module module("rl.SquashedGaussianPolicy");
-  module.register_buffer("action_center", tensor_of((high + low) / 2));
-  module.register_buffer("action_half_range", tensor_of((high - low) / 2));
+  torch::jit::Module module("rl.TanhPolicy");
+  module.register_buffer("action_center", tensor_of((actions.high + actions.low) / 2));
+  module.register_buffer("action_half_range", tensor_of((actions.high - actions.low) / 2));
   std::string body =
       "    x = obs.float()\n"
       "    if x.dim() == 1:\n"
       "        x = x.unsqueeze(0)\n";
-  const auto& layers = actor->network()->layers();
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const std::string name = "layer" + std::to_string(i);
     module.register_buffer(name + "_weight", layers[i]->weight.detach().clone());
@@ -39,16 +38,13 @@ torch::jit::Module export_squashed_policy(const SquashedGaussianActor& actor,
                                   : fmt::format("    x = {}\n", affine);
   }
   body += fmt::format(
-      "    mean = x[:, :{}]\n"
-      "    return self.action_center + self.action_half_range * torch.tanh(mean)\n",
-      dims);
+      "    return self.action_center + self.action_half_range * torch.tanh(x[:, :{}])\n", dims);
   module.define("def forward(self, obs: Tensor) -> Tensor:\n" + body);
   return module;
 }
 
-void save_squashed_policy(const SquashedGaussianActor& actor, const Eigen::VectorXf& low,
-                          const Eigen::VectorXf& high, const std::filesystem::path& path) {
-  const auto module = export_squashed_policy(actor, low, high);
+void save_tanh_policy(const Mlp& network, const Box& actions, const std::filesystem::path& path) {
+  const auto module = export_tanh_policy(network, actions);
   write_via_temporary(
       path, [&](const std::filesystem::path& temporary) { module.save(temporary.string()); });
 }

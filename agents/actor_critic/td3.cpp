@@ -1,0 +1,256 @@
+#include "agents/actor_critic/td3.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <typeinfo>
+
+#include "agents/actor_critic/tanh_policy_export.hpp"
+#include "agents/torch_generator.hpp"
+#include "rl/config.hpp"
+#include "rl/serialize.hpp"
+
+namespace rl {
+
+Td3Config::Td3Config() {
+  // Stable-Baselines3's TD3 defaults (its buffer of a million is cut to what
+  // the tasks here use).
+  buffer_size = 300000;
+  batch_size = 256;
+  learning_starts = 100;
+  train_freq = 1;
+  gradient_steps = 1;
+}
+
+Td3Config ddpg_config() {
+  Td3Config config;
+  config.twin_critics = false;
+  config.policy_delay = 1;
+  config.target_policy_noise = 0.0;
+  return config;
+}
+
+void Td3Config::validate() const {
+  OffPolicyConfig::validate();
+  auto fail = [](const std::string& message) { throw std::invalid_argument("td3: " + message); };
+  if (hidden.empty()) fail("hidden must list at least one layer width");
+  for (const int width : hidden) {
+    if (width <= 0) fail(fmt::format("hidden widths must be positive, got {}", width));
+  }
+  validate_step_size(learning_rate, "td3: learning_rate", /*counts_episodes=*/false);
+  if (!(tau > 0 && tau <= 1)) fail(fmt::format("tau must be in (0, 1], got {}", tau));
+  if (policy_delay < 1) fail(fmt::format("policy_delay must be at least 1, got {}", policy_delay));
+  for (const auto& [name, value] : {std::pair{"target_policy_noise", target_policy_noise},
+                                    std::pair{"target_noise_clip", target_noise_clip},
+                                    std::pair{"action_noise", action_noise}}) {
+    if (!(value >= 0) || !std::isfinite(value)) {
+      fail(fmt::format("{} must be a number >= 0, got {}", name, value));
+    }
+  }
+  if (n_step != 1) fail("n_step must be 1 (n-step returns are for discrete actions here)");
+  if (prioritized) fail("prioritized replay is not implemented for TD3");
+}
+
+void Td3Config::bind(Config& config, const std::string& p) {
+  config.bind(p + "hidden", &hidden, "actor and critic ReLU layer widths, e.g. 400,300");
+  bind_schedule(config, p + "learning_rate", &learning_rate);
+  OffPolicyConfig::bind(config, p);
+  config.bind(p + "tau", &tau, "target update rate");
+  config.bind(p + "policy_delay", &policy_delay, "critic updates per actor update");
+  config.bind(p + "target_policy_noise", &target_policy_noise,
+              "std of the target action's noise, in [-1, 1] units (0: no smoothing)");
+  config.bind(p + "target_noise_clip", &target_noise_clip, "that noise clipped to +-this");
+  config.bind(p + "action_noise", &action_noise, "std of the exploration noise, in [-1, 1] units");
+  config.bind(p + "twin_critics", &twin_critics, "two critics, the smaller target (false: DDPG)");
+}
+
+torch::Tensor smoothed_target_actions(const torch::Tensor& actions, const torch::Tensor& noise,
+                                      double sigma, double clip) {
+  return (actions + (sigma * noise).clamp(-clip, clip)).clamp(-1.0, 1.0);
+}
+
+Td3::Td3(int observation_size, const Box& action_space, Td3Config config, std::uint64_t seed)
+    : OffPolicyAgent({observation_size}, ActionSpec::continuous(action_space.size()),
+                     (config.validate(), config), seed, "td3"),
+      config_(std::move(config)),
+      observation_size_(observation_size),
+      actions_(action_space, "td3"),
+      init_generator_(make_cpu_generator(derive_seed(seed, "td3 weights"))),
+      generator_(make_cpu_generator(derive_seed(seed, "td3 noise"))) {}
+
+Td3& Td3::built() {
+  if (critic_optimizer_) return *this;  // the last thing built: a failed build is tried again
+  with_generator(init_generator_, [&] {
+    actor_ = make_actor();
+    actor_target_ = make_actor();
+    critic_ = make_critic();
+    critic_target_ = make_critic();
+  });
+  actor_flat_.emplace(*actor_);
+  actor_target_flat_.emplace(*actor_target_);
+  critic_flat_.emplace(*critic_);
+  critic_target_flat_.emplace(*critic_target_);
+  if (actor_flat_->size() != actor_target_flat_->size() ||
+      critic_flat_->size() != critic_target_flat_->size()) {
+    throw std::logic_error("Td3: make_actor() or make_critic() built networks of different sizes");
+  }
+  {
+    torch::NoGradGuard no_grad;
+    actor_target_flat_->values().copy_(actor_flat_->values());
+    critic_target_flat_->values().copy_(critic_flat_->values());
+  }
+  const double lr = config_.learning_rate.value(0, 0, 0.0);
+  actor_optimizer_ = std::make_unique<torch::optim::Adam>(
+      std::vector<torch::Tensor>{actor_flat_->values()}, torch::optim::AdamOptions(lr));
+  critic_optimizer_ = std::make_unique<torch::optim::Adam>(
+      std::vector<torch::Tensor>{critic_flat_->values()}, torch::optim::AdamOptions(lr));
+  return *this;
+}
+
+DeterministicActor Td3::make_actor() const {
+  return DeterministicActor(observation_size_, actions_.dims(), config_.hidden);
+}
+
+TwinQ Td3::make_critic() const {
+  return TwinQ(observation_size_, actions_.dims(), config_.hidden, config_.twin_critics);
+}
+
+void Td3::prepare(const VectorEnv<Eigen::VectorXf>& env) {
+  const auto& actions = std::get<Box>(env.single_action_space());
+  if (std::get<Box>(env.single_observation_space()).size() != observation_size_ ||
+      actions.size() != actions_.dims() || actions.low != actions_.box().low ||
+      actions.high != actions_.box().high) {
+    throw std::invalid_argument("Td3: the env's spaces do not match the agent's");
+  }
+  built();
+}
+
+std::vector<Eigen::VectorXf> Td3::explore(const torch::Tensor& observations) {
+  if (env_steps() < config_.learning_starts) {
+    std::vector<Eigen::VectorXf> actions(static_cast<std::size_t>(observations.size(0)));
+    for (auto& action : actions) action = actions_.box().sample(rng_);
+    return actions;
+  }
+  torch::NoGradGuard no_grad;
+  const auto mean = built().actor_->forward(observations);
+  const auto noise = at::randn(mean.sizes(), generator_, mean.options());
+  return actions_.env_actions((mean + config_.action_noise * noise).clamp(-1.0, 1.0));
+}
+
+std::vector<Eigen::VectorXf> Td3::act_deterministic(const torch::Tensor& observations) {
+  torch::NoGradGuard no_grad;
+  return actions_.env_actions(built().actor_->forward(observations));
+}
+
+torch::Tensor Td3::compute_critic_loss(const ReplayBatch& batch) {
+  torch::Tensor target;
+  {
+    torch::NoGradGuard no_grad;
+    auto next_actions = actor_target_->forward(batch.next_observations);
+    if (config_.target_policy_noise > 0) {
+      const auto noise = at::randn(next_actions.sizes(), generator_, next_actions.options());
+      next_actions = smoothed_target_actions(next_actions, noise, config_.target_policy_noise,
+                                             config_.target_noise_clip);
+    }
+    const auto next_q = critic_target_->min_q(batch.next_observations, next_actions);
+    target = batch.rewards + batch.discounts * (1.0f - batch.terminated) * next_q;
+  }
+  const auto [q1, q2] = critic_->forward(batch.observations, actions_.to_unit(batch.actions));
+  stats_.mean_q = q1.mean().item<double>();
+  return torch::mse_loss(q1, target) + torch::mse_loss(q2, target);
+}
+
+torch::Tensor Td3::compute_actor_loss(const ReplayBatch& batch) {
+  return -critic_->q1(batch.observations, actor_->forward(batch.observations)).mean();
+}
+
+double Td3::update() {
+  built();
+  const double lr = config_.learning_rate.value(env_steps(), 0, progress());
+  for (auto* optimizer : {actor_optimizer_.get(), critic_optimizer_.get()}) {
+    for (auto& group : optimizer->param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
+  }
+  const ReplayBatch batch = replay().sample(config_.batch_size);
+  const auto critic_loss = compute_critic_loss(batch);
+  critic_flat_->zero_grad();
+  critic_loss.backward();
+  critic_optimizer_->step();
+  stats_.critic_loss = critic_loss.item<double>();
+
+  if (++critic_updates_ % config_.policy_delay == 0) {
+    const auto actor_loss = compute_actor_loss(batch);
+    actor_flat_->zero_grad();
+    actor_loss.backward();  // also into the critics' gradients, zeroed before their next step
+    actor_optimizer_->step();
+    stats_.actor_loss = actor_loss.item<double>();
+    torch::NoGradGuard no_grad;
+    critic_target_flat_->values().lerp_(critic_flat_->values(), config_.tau);
+    actor_target_flat_->values().lerp_(actor_flat_->values(), config_.tau);
+  }
+  count_update();
+  return stats_.critic_loss;
+}
+
+void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state) const {
+  {
+    torch::serialize::OutputArchive archive;
+    archive.write("actor", actor_flat_->values().detach());
+    archive.write("actor_target", actor_target_flat_->values().detach());
+    archive.write("critic", critic_flat_->values().detach());
+    archive.write("critic_target", critic_target_flat_->values().detach());
+    archive.write("generator", generator_.get_state());
+    archive.save_to((folder / "networks.pt").string());
+  }
+  torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
+  torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
+  state << critic_updates_ << ' ';
+  for (const double value : {stats_.critic_loss, stats_.actor_loss, stats_.mean_q}) {
+    write_exact(state, value);
+  }
+}
+
+void Td3::load_learner(const std::filesystem::path& folder, std::istream& state) {
+  torch::serialize::InputArchive archive;
+  archive.load_from((folder / "networks.pt").string());
+  torch::Tensor actor, actor_target, critic, critic_target, generator_state;
+  archive.read("actor", actor);
+  archive.read("actor_target", actor_target);
+  archive.read("critic", critic);
+  archive.read("critic_target", critic_target);
+  archive.read("generator", generator_state);
+  if (actor.numel() != actor_flat_->size() || critic.numel() != critic_flat_->size()) {
+    throw std::runtime_error(fmt::format(
+        "{}: the checkpoint's networks have {} and {} parameters, this config's {} and {}",
+        (folder / "networks.pt").string(), actor.numel(), critic.numel(), actor_flat_->size(),
+        critic_flat_->size()));
+  }
+  {
+    torch::NoGradGuard no_grad;
+    actor_flat_->values().copy_(actor);
+    actor_target_flat_->values().copy_(actor_target);
+    critic_flat_->values().copy_(critic);
+    critic_target_flat_->values().copy_(critic_target);
+  }
+  generator_.set_state(generator_state);
+  torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
+  torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
+  state >> critic_updates_;
+  for (double* value : {&stats_.critic_loss, &stats_.actor_loss, &stats_.mean_q}) {
+    *value = read_exact(state);
+  }
+}
+
+void Td3::export_policy(const std::filesystem::path& path) {
+  const DeterministicActor network = actor();
+  if (typeid(*network.ptr()) != typeid(DeterministicActorImpl)) {
+    throw std::logic_error(
+        "Td3::export_policy: make_actor() returned an actor of another type, which the "
+        "built-in export cannot write out; override export_policy() for it");
+  }
+  save_tanh_policy(network->network(), actions_.box(), path);
+}
+
+}  // namespace rl

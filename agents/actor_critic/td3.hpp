@@ -1,0 +1,135 @@
+#pragma once
+// TD3 (Fujimoto et al., "Addressing Function Approximation Error in
+// Actor-Critic Methods", ICML 2018): a deterministic tanh actor with Gaussian
+// exploration noise, twin critics trained on the smaller target estimate,
+// target policy smoothing (clipped noise on the target action), and actor and
+// target updates delayed to every policy_delay-th critic update. DDPG
+// (Lillicrap et al., 2016) is the same agent with those three switched off:
+// twin_critics false, policy_delay 1, target_policy_noise 0 (ddpg_config()).
+//
+//   Td3 agent(obs_size, action_box, config, seed);
+//   agent.begin(env, seed);
+//   while (agent.env_steps() < total) agent.step(env);   // act, store, learn
+//
+// Before learning_starts the agent acts uniformly at random in the Box. The
+// replay holds actions in the env's units; the networks see them in [-1, 1],
+// where the noises are added and clipped. Hooks for subclasses: make_actor(),
+// make_critic(), explore(), compute_critic_loss(), compute_actor_loss(),
+// update(), export_policy(); networks are built on first use, so overrides
+// run. tests/agents/actor_critic/td3_test.cpp overrides them.
+
+#include <torch/torch.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agents/actor_critic/box_actions.hpp"
+#include "agents/actor_critic/deterministic_actor.hpp"
+#include "agents/actor_critic/twin_q.hpp"
+#include "agents/off_policy_agent.hpp"
+#include "rl/flat_parameters.hpp"
+#include "rl/schedule.hpp"
+
+namespace rl {
+
+class Config;
+
+/// Every TD3 hyperparameter: the off-policy base's replay and cadence (with
+/// Stable-Baselines3's TD3 defaults) and TD3's own.
+struct Td3Config : OffPolicyConfig {
+  Td3Config();
+  std::vector<int> hidden = {400, 300};               ///< the actor's and each critic's ReLU layers
+  Schedule learning_rate = Schedule::constant(1e-3);  ///< Adam, actor and critics
+  double tau = 0.005;                ///< targets <- tau * online + (1 - tau) * targets
+  int policy_delay = 2;              ///< critic updates per actor and target update
+  double target_policy_noise = 0.2;  ///< std of the target action's noise (in [-1, 1] units)
+  double target_noise_clip = 0.5;    ///< that noise clipped to +-this
+  double action_noise = 0.1;         ///< std of the exploration noise (in [-1, 1] units)
+  bool twin_critics = true;          ///< false: one critic (DDPG)
+
+  void validate() const;
+  void bind(Config& config, const std::string& prefix = "");
+};
+
+/// TD3's config with twin critics, delay and smoothing off: DDPG.
+Td3Config ddpg_config();
+
+/// Target policy smoothing: the target actor's actions [B, dims] plus
+/// `noise` [B, dims] (standard normal draws) times `sigma`, clipped to +-`clip`,
+/// the sum clipped to [-1, 1].
+torch::Tensor smoothed_target_actions(const torch::Tensor& actions, const torch::Tensor& noise,
+                                      double sigma, double clip);
+
+/// What one update saw, for logs.
+struct Td3Stats {
+  double critic_loss = 0;
+  double actor_loss = 0;  ///< from the last actor update
+  double mean_q = 0;      ///< the first critic's mean on the batch's actions
+};
+
+class Td3 : public OffPolicyAgent<Eigen::VectorXf> {
+ public:
+  Td3(int observation_size, const Box& action_space, Td3Config config, std::uint64_t seed);
+
+  /// The deterministic policy's actions in the env's units, for [B, obs].
+  std::vector<Eigen::VectorXf> act_deterministic(const torch::Tensor& observations);
+
+  // --- hooks -------------------------------------------------------------------
+  /// The actor (built twice: online and target).
+  virtual DeterministicActor make_actor() const;
+  /// The critics (built twice: online and target).
+  virtual TwinQ make_critic() const;
+  /// Uniform in the Box before learning_starts, then the actor's action plus
+  /// Gaussian noise (action_noise), clipped to the Box.
+  std::vector<Eigen::VectorXf> explore(const torch::Tensor& observations) override;
+  /// The sum of the critics' squared errors to r + discount (1 - terminated)
+  /// min Q'(s', smoothed mu'(s')).
+  virtual torch::Tensor compute_critic_loss(const ReplayBatch& batch);
+  /// -Q1(s, mu(s)).mean().
+  virtual torch::Tensor compute_actor_loss(const ReplayBatch& batch);
+  /// One critic update; every policy_delay-th, an actor update and the
+  /// targets' Polyak step. Returns the critic loss.
+  double update() override;
+  /// Saves the deterministic policy as TorchScript (obs -> action in the env's
+  /// units; agents/actor_critic/tanh_policy_export.hpp) atomically. Override
+  /// it for an actor of another type (the built-in one refuses it).
+  virtual void export_policy(const std::filesystem::path& path);
+
+  /// The actor's parameters (one flat tensor) and putting them back.
+  torch::Tensor parameters_snapshot() { return built().actor_flat_->snapshot(); }
+  void restore_parameters(const torch::Tensor& snapshot) { built().actor_flat_->restore(snapshot); }
+
+  DeterministicActor actor() { return built().actor_; }
+  TwinQ critic() { return built().critic_; }
+  const Td3Config& config() const { return config_; }
+  const Td3Stats& last_stats() const { return stats_; }
+  int observation_size() const { return observation_size_; }
+  const Box& action_space() const { return actions_.box(); }
+
+ protected:
+  void prepare(const VectorEnv<Eigen::VectorXf>& env) override;
+  void save_learner(const std::filesystem::path& folder, std::ostream& state) const override;
+  void load_learner(const std::filesystem::path& folder, std::istream& state) override;
+
+  /// This agent with its networks and optimizers built (on the first call).
+  Td3& built();
+
+  Td3Config config_;
+  int observation_size_;
+  BoxActions actions_;
+  at::Generator init_generator_;  ///< the networks' initial weights
+  at::Generator generator_;       ///< exploration and target-smoothing noise
+  DeterministicActor actor_{nullptr}, actor_target_{nullptr};
+  TwinQ critic_{nullptr}, critic_target_{nullptr};
+  std::optional<FlatParameters> actor_flat_, actor_target_flat_, critic_flat_, critic_target_flat_;
+  std::unique_ptr<torch::optim::Adam> actor_optimizer_, critic_optimizer_;
+  std::int64_t critic_updates_ = 0;
+  Td3Stats stats_;
+};
+
+}  // namespace rl
