@@ -361,6 +361,91 @@ class ValueBasedSettingsRule : public DiagnosticRule {
   ValueBasedSettings s_;
 };
 
+// --- actor-critic (SAC, TD3) --------------------------------------------------------
+
+class TemperatureRule : public DiagnosticRule {
+ public:
+  void observe(const RunSample& sample, Diagnostics& out) override {
+    const double alpha = sample.get("ent_coef"), mean = sample.get("mean_return_100");
+    start_.see(mean);
+    if (!std::isfinite(alpha)) return;
+    if (alpha < 1e-4 && start_.unmoved(mean)) {
+      out.warn("temperature_collapsed",
+               fmt::format("the entropy temperature alpha fell to {:.3g} at step {} while the "
+                           "training mean ({:.1f}) had not moved from {:.1f}: the entropy "
+                           "bonus is gone and the policy stops exploring before it learned. "
+                           "Raise target_entropy_per_dim (toward 0), or fix ent_coef with "
+                           "learn_ent_coef: false.",
+                           alpha, sample.env_steps(), mean, start_.first),
+               sample.env_steps());
+    }
+    if (alpha > 100) {
+      out.warn("temperature_exploded",
+               fmt::format("the entropy temperature alpha rose to {:.3g} at step {}: the entropy "
+                           "bonus outweighs every reward, and the policy learns only to be "
+                           "random. Lower target_entropy_per_dim (the default -1 gives -|A|), "
+                           "or lower learning_rate.",
+                           alpha, sample.env_steps()),
+               sample.env_steps());
+    }
+  }
+
+ private:
+  StartingMean start_;
+};
+
+class CriticDiverging : public DiagnosticRule {
+ public:
+  void observe(const RunSample& sample, Diagnostics& out) override {
+    const double q = sample.get("mean_q"), mean = sample.get("mean_return_100");
+    if (std::isfinite(sample.best_return))
+      largest_ = std::max(largest_, std::abs(sample.best_return));
+    if (std::isfinite(mean)) largest_ = std::max(largest_, std::abs(mean));
+    // A Q-value is a discounted return: ten times the largest return seen
+    // (and at least 100) is beyond what any policy here earns.
+    const double bound = 10 * std::max(10.0, largest_);
+    running_ = std::isfinite(q) && std::abs(q) > bound ? running_ + 1 : 0;
+    if (running_ >= 3) {
+      out.warn("critic_diverging",
+               fmt::format("the critics' mean Q-value is {:.3g} at step {}, over ten times the "
+                           "largest return seen ({:.1f}): the critics are diverging, "
+                           "bootstrapping on their own errors. Lower learning_rate or tau, or "
+                           "scale the reward down.",
+                           q, sample.env_steps(), largest_),
+               sample.env_steps());
+    }
+  }
+
+ private:
+  double largest_ = 0;
+  int running_ = 0;
+};
+
+class ActionsSaturated : public DiagnosticRule {
+ public:
+  void observe(const RunSample& sample, Diagnostics&) override {
+    saturation_.add(sample, "saturation");
+  }
+  void conclude(const RunOutcome& outcome, Diagnostics& out) override {
+    // Only of a run that failed: a solved Pendulum swings at full torque too.
+    if (!outcome.ended_at_budget || saturation_.values.size() < 10) return;
+    const double late = median(saturation_.slice(0.5, 1.0));
+    if (late <= 0.9) return;
+    const std::int64_t from = saturation_.steps[saturation_.values.size() / 2];
+    out.warn("actions_saturated",
+             fmt::format("over the last half of the run (from step {}) {:.0f} % of the "
+                         "actor's action components sat at the Box's bounds: the tanh is "
+                         "saturated, its gradient vanishes, and the policy acts bang-bang. "
+                         "Lower learning_rate, or check that the rewards do not simply pay "
+                         "for the largest action (scale the reward down).",
+                         from, 100 * late),
+             from);
+  }
+
+ private:
+  ColumnHistory saturation_;
+};
+
 // --- every run --------------------------------------------------------------------
 
 class AgainstTarget : public DiagnosticRule {
@@ -466,6 +551,14 @@ DiagnosticRules value_based_rules(const ValueBasedSettings& settings) {
   rules.push_back(std::make_unique<LossGrowing>());
   rules.push_back(std::make_unique<ExplorationEndedEarly>(settings.epsilon_floor));
   rules.push_back(std::make_unique<ValueBasedSettingsRule>(settings));
+  return rules;
+}
+
+DiagnosticRules actor_critic_rules() {
+  DiagnosticRules rules;
+  rules.push_back(std::make_unique<TemperatureRule>());
+  rules.push_back(std::make_unique<CriticDiverging>());
+  rules.push_back(std::make_unique<ActionsSaturated>());
   return rules;
 }
 

@@ -104,6 +104,16 @@ struct ValueBasedSettings {
 ///                       settings that undo replay or the target network.
 DiagnosticRules value_based_rules(const ValueBasedSettings& settings);
 
+/// SAC and TD3, from the columns ent_coef (SAC), mean_q and saturation:
+///   temperature_collapsed  alpha below 1e-4 while the training mean had not
+///                       moved from its start;
+///   temperature_exploded   alpha above 100;
+///   critic_diverging    |mean Q| over ten times the largest return seen (and
+///                       over 100), three rows running;
+///   actions_saturated   over 90 % of the action components at the bounds over
+///                       the last half of a run that used its whole budget.
+DiagnosticRules actor_critic_rules();
+
 /// Every run, judged against a target (the greedy checks' solved_return, or
 /// the stop rule's mean):
 ///   no_progress         training returns flat (within two standard errors,

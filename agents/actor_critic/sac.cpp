@@ -168,6 +168,7 @@ double Sac::update() {
   const double alpha = ent_coef();
   stats_.ent_coef = alpha;
   stats_.entropy = -sample.log_prob.mean().item<double>();
+  stats_.saturation = (sample.action.abs() > 0.99f).to(torch::kFloat32).mean().item<double>();
   if (config_.learn_ent_coef) {
     const auto loss = compute_temperature_loss(sample.log_prob);
     ent_coef_optimizer_->zero_grad();
@@ -213,7 +214,7 @@ void Sac::save_learner(const std::filesystem::path& folder, std::ostream& state)
   torch::save(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
   state << gradient_steps_done_ << ' ';
   for (const double value : {stats_.critic_loss, stats_.actor_loss, stats_.temperature_loss,
-                             stats_.ent_coef, stats_.entropy, stats_.mean_q}) {
+                             stats_.ent_coef, stats_.entropy, stats_.mean_q, stats_.saturation}) {
     write_exact(state, value);
   }
 }
@@ -246,7 +247,7 @@ void Sac::load_learner(const std::filesystem::path& folder, std::istream& state)
   torch::load(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
   state >> gradient_steps_done_;
   for (double* value : {&stats_.critic_loss, &stats_.actor_loss, &stats_.temperature_loss,
-                        &stats_.ent_coef, &stats_.entropy, &stats_.mean_q}) {
+                        &stats_.ent_coef, &stats_.entropy, &stats_.mean_q, &stats_.saturation}) {
     *value = read_exact(state);
   }
 }

@@ -59,9 +59,10 @@ struct SacConfig : OffPolicyConfig {
 /// What one update saw, for logs.
 struct SacStats {
   double critic_loss = 0, actor_loss = 0, temperature_loss = 0;
-  double ent_coef = 0;  ///< alpha used in the update
-  double entropy = 0;   ///< minus the mean log-probability of the sampled actions
-  double mean_q = 0;    ///< mean of both critics on the batch's actions
+  double ent_coef = 0;    ///< alpha used in the update
+  double entropy = 0;     ///< minus the mean log-probability of the sampled actions
+  double mean_q = 0;      ///< mean of both critics on the batch's actions
+  double saturation = 0;  ///< share of sampled action components beyond +-0.99 (of 1)
 };
 
 class Sac : public OffPolicyAgent<Eigen::VectorXf> {

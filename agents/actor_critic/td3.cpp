@@ -187,6 +187,10 @@ double Td3::update() {
     actor_optimizer_->step();
     stats_.actor_loss = actor_loss.item<double>();
     torch::NoGradGuard no_grad;
+    stats_.saturation = (actor_->forward(batch.observations).abs() > 0.99f)
+                            .to(torch::kFloat32)
+                            .mean()
+                            .item<double>();
     critic_target_flat_->values().lerp_(critic_flat_->values(), config_.tau);
     actor_target_flat_->values().lerp_(actor_flat_->values(), config_.tau);
   }
@@ -207,7 +211,8 @@ void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state)
   torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   state << critic_updates_ << ' ';
-  for (const double value : {stats_.critic_loss, stats_.actor_loss, stats_.mean_q}) {
+  for (const double value :
+       {stats_.critic_loss, stats_.actor_loss, stats_.mean_q, stats_.saturation}) {
     write_exact(state, value);
   }
 }
@@ -238,7 +243,8 @@ void Td3::load_learner(const std::filesystem::path& folder, std::istream& state)
   torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   state >> critic_updates_;
-  for (double* value : {&stats_.critic_loss, &stats_.actor_loss, &stats_.mean_q}) {
+  for (double* value :
+       {&stats_.critic_loss, &stats_.actor_loss, &stats_.mean_q, &stats_.saturation}) {
     *value = read_exact(state);
   }
 }

@@ -70,6 +70,7 @@ struct Td3Stats {
   double critic_loss = 0;
   double actor_loss = 0;  ///< from the last actor update
   double mean_q = 0;      ///< the first critic's mean on the batch's actions
+  double saturation = 0;  ///< share of the actor's action components beyond +-0.99 (of 1)
 };
 
 class Td3 : public OffPolicyAgent<Eigen::VectorXf> {

@@ -119,7 +119,8 @@ std::vector<Metric> ActorCriticTrainee<Sac>::metrics() const {
           {"actor_loss", "losses/actor_loss", s.actor_loss},
           {"ent_coef", "losses/alpha", s.ent_coef},
           {"entropy", "losses/entropy", s.entropy},
-          {"mean_q", "losses/qf_values", s.mean_q}};
+          {"mean_q", "losses/qf_values", s.mean_q},
+          {"saturation", "charts/action_saturation", s.saturation}};
 }
 
 template <>
@@ -127,7 +128,8 @@ std::vector<Metric> ActorCriticTrainee<Td3>::metrics() const {
   const Td3Stats& s = agent_.last_stats();
   return {{"critic_loss", "losses/qf_loss", s.critic_loss},
           {"actor_loss", "losses/actor_loss", s.actor_loss},
-          {"mean_q", "losses/qf1_values", s.mean_q}};
+          {"mean_q", "losses/qf1_values", s.mean_q},
+          {"saturation", "charts/action_saturation", s.saturation}};
 }
 
 template <class Agent>

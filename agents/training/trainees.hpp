@@ -126,6 +126,7 @@ class ActorCriticTrainee : public AgentTrainee<Agent, Eigen::VectorXf> {
   std::int64_t budget_used() const override { return this->agent_.env_steps(); }
   std::string budget_unit() const override { return "steps"; }
   std::vector<Metric> metrics() const override;
+  DiagnosticRules diagnostic_rules() const override { return actor_critic_rules(); }
   bool checks_each_episode() const override { return true; }
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
   void export_policy(const std::filesystem::path& path) override {

@@ -11,4 +11,4 @@ rl_target_warnings(workshop)
 rl_ship_configs(workshop workshop)
 # The exercises it runs.
 add_dependencies(workshop frozen_lake cartpole_dqn lunar_lander windy_mountain_car
-                 hyperparameter_study stock_trading multi_agent)
+                 hyperparameter_study stock_trading multi_agent continuous_control)

@@ -50,6 +50,7 @@ std::vector<Entry> exercises() {
   const std::string ex5 = "5. Hyperparameter study";
   const std::string ex6 = "6. Stock trading";
   const std::string bonus = "Bonus. Cooperative multi-agent";
+  const std::string next = "Next steps. Continuous control";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
   const std::vector<std::string> dqn_plots{"returns.png", "loss.png"};
   return {
@@ -254,6 +255,16 @@ std::vector<Entry> exercises() {
        "",
        false,
        {"learning.png", "mappo/episode.png"}},
+      {next,
+       "continuous_control_sac",
+       "SAC, Pendulum-v1, at most 20,000 steps: deterministic mean over 100 episodes",
+       "continuous_control",
+       {},
+       "eval_mean_return",
+       -200.0,
+       "",
+       false,
+       {"returns.png", "losses.png"}},
   };
 }
 

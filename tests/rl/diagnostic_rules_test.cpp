@@ -256,6 +256,77 @@ TEST(DiagnosticRules_Unit, SettingsThatUndoReplayAndTheTargetNetworkAreNamed) {
   EXPECT_TRUE(Rows(kValueBased).run(value_based_rules(sound_settings())).warnings().empty());
 }
 
+const std::vector<std::string> kActorCritic{"env_steps", "mean_return_100", "ent_coef", "mean_q",
+                                            "saturation"};
+
+TEST(DiagnosticRules_Unit, ATemperatureThatCollapsesOrExplodesIsNamed) {
+  Rows collapsing(kActorCritic);
+  for (int k = 0; k < 10; ++k) {
+    collapsing.add(1000 * (k + 1),
+                   {{"mean_return_100", -1400.0 + k},
+                    {"ent_coef", std::pow(0.2, k)},
+                    {"mean_q", -50},
+                    {"saturation", 0.3}},
+                   -1200);
+  }
+  const auto d = collapsing.run(actor_critic_rules());
+  const Warning* w = find(d, "temperature_collapsed");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->step, 7000);  // 0.2^6 = 6.4e-5, the first below 1e-4
+  EXPECT_NE(w->message.find("target_entropy_per_dim"), std::string::npos);
+
+  Rows exploding(kActorCritic);
+  for (int k = 0; k < 10; ++k) {
+    exploding.add(1000 * (k + 1),
+                  {{"mean_return_100", -1400.0},
+                   {"ent_coef", std::pow(2.0, 2 * k)},
+                   {"mean_q", -50},
+                   {"saturation", 0.3}},
+                  -1200);
+  }
+  const Warning* up = find(exploding.run(actor_critic_rules()), "temperature_exploded");
+  ASSERT_NE(up, nullptr);
+  EXPECT_EQ(up->step, 5000);  // 2^8 = 256
+}
+
+TEST(DiagnosticRules_Unit, DivergingCriticsAndSaturatedActionsAreNamed) {
+  Rows rows(kActorCritic);
+  for (int k = 0; k < 20; ++k) {
+    rows.add(1000 * (k + 1),
+             {{"mean_return_100", -1200.0},
+              {"ent_coef", 0.1},
+              {"mean_q", -100.0 * std::pow(2.0, k)},
+              {"saturation", k < 10 ? 0.5 : 0.97}},
+             -900);
+  }
+  const auto d = rows.run(actor_critic_rules(), failed_run());
+  const Warning* diverging = find(d, "critic_diverging");
+  ASSERT_NE(diverging, nullptr);
+  // |Q| above 12,000 from k = 7 (12,800): the third such row is k = 9.
+  EXPECT_EQ(diverging->step, 10000);
+  const Warning* saturated = find(d, "actions_saturated");
+  ASSERT_NE(saturated, nullptr);
+  EXPECT_EQ(saturated->step, 11000);
+  // A run that reached its goal is not told about saturated actions: a
+  // solved Pendulum swings at full torque.
+  EXPECT_EQ(find(rows.run(actor_critic_rules()), "actions_saturated"), nullptr);
+}
+
+TEST(DiagnosticRules_Unit, AHealthySacRunRaisesNothing) {
+  Rows rows(kActorCritic);
+  for (int k = 0; k < 20; ++k) {
+    // Pendulum-v1 as SAC solves it (seed 0, measured): alpha 0.4 -> 0.1,
+    // Q-values of a few hundred below zero, often at full torque.
+    rows.add(500 * (k + 1),
+             {{"mean_return_100", -1400.0 + 60 * k},
+              {"ent_coef", 0.4 * std::pow(0.93, k)},
+              {"mean_q", -300.0 + 10 * k},
+              {"saturation", 0.6}},
+             -1000.0 + 40 * k);
+  }
+  EXPECT_TRUE(rows.run(actor_critic_rules(), failed_run()).warnings().empty());
+}
+
 TEST(DiagnosticRules_Unit, AFlatRunFarFromItsTargetSaysWhatToChangeFirst) {
   std::vector<double> returns, end_steps;
   for (int e = 0; e < 200; ++e) {

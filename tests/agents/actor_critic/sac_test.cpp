@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "agents/torch_runtime.hpp"
 #include "envs/registry.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"
@@ -166,7 +167,7 @@ TEST(Sac_Unit, BadSettingsAndSpacesAreNamed) {
 }
 
 TEST(Sac_Learning, SwingsThePendulumUp) {
-  torch::set_num_threads(1);  // the timings of a run on one core, and no contention in ctest -j2
+  set_torch_threads(1);  // LibTorch and OpenBLAS on one thread: no contention under ctest -j2
   SacConfig config;
   config.hidden = {64, 64};
   config.learning_rate = Schedule::constant(1e-3);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "agents/torch_runtime.hpp"
 #include "envs/registry.hpp"
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"
@@ -117,7 +118,7 @@ TEST(Td3_Unit, AResumedRunContinuesExactly) {
 }
 
 TEST(Td3_Learning, SwingsThePendulumUp) {
-  torch::set_num_threads(1);  // the timings of a run on one core, and no contention in ctest -j2
+  set_torch_threads(1);  // LibTorch and OpenBLAS on one thread: no contention under ctest -j2
   Td3Config config;
   config.hidden = {64, 64};
   config.gamma = 0.98;
