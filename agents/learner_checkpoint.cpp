@@ -8,6 +8,33 @@
 
 namespace rl {
 
+void save_tensor_archive(const std::filesystem::path& file,
+                         const std::vector<std::pair<std::string, torch::Tensor>>& tensors) {
+  torch::serialize::OutputArchive archive;
+  for (const auto& [name, tensor] : tensors) archive.write(name, tensor.detach());
+  archive.save_to(file.string());
+}
+
+std::vector<torch::Tensor> load_tensor_archive(const std::filesystem::path& file,
+                                               const std::vector<std::string>& names) {
+  torch::serialize::InputArchive archive;
+  archive.load_from(file.string());
+  std::vector<torch::Tensor> tensors(names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) archive.read(names[i], tensors[i]);
+  return tensors;
+}
+
+void restore_flat(FlatParameters& parameters, const torch::Tensor& values,
+                  const std::filesystem::path& file, const std::string& name) {
+  if (values.numel() != parameters.size()) {
+    throw std::runtime_error(
+        fmt::format("{}: the checkpoint's {} has {} parameters, this config's {}", file.string(),
+                    name, values.numel(), parameters.size()));
+  }
+  torch::NoGradGuard no_grad;
+  parameters.values().copy_(values);
+}
+
 void save_learner_state(const std::filesystem::path& dir, const FlatParameters& parameters,
                         torch::optim::Optimizer& optimizer, const at::Generator& generator) {
   torch::serialize::OutputArchive archive;

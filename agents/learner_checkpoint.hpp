@@ -10,10 +10,24 @@
 #include <functional>
 #include <ostream>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "rl/flat_parameters.hpp"
 
 namespace rl {
+
+/// Named tensors (networks' flat parameters, generator states) as one archive
+/// file, and reading them back by name.
+void save_tensor_archive(const std::filesystem::path& file,
+                         const std::vector<std::pair<std::string, torch::Tensor>>& tensors);
+std::vector<torch::Tensor> load_tensor_archive(const std::filesystem::path& file,
+                                               const std::vector<std::string>& names);
+/// Copies `values` (archive `file`'s entry `name`) into `parameters`; throws
+/// naming both if the sizes differ (a checkpoint of another network).
+void restore_flat(FlatParameters& parameters, const torch::Tensor& values,
+                  const std::filesystem::path& file, const std::string& name);
 
 /// Writes learner.pt and optimizer.pt into `dir`.
 void save_learner_state(const std::filesystem::path& dir, const FlatParameters& parameters,

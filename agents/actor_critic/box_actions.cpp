@@ -31,4 +31,10 @@ std::vector<Eigen::VectorXf> BoxActions::env_actions(const torch::Tensor& unit_a
   return rows;
 }
 
+std::vector<Eigen::VectorXf> BoxActions::uniform(std::size_t n, Rng& rng) const {
+  std::vector<Eigen::VectorXf> actions(n);
+  for (auto& action : actions) action = box_.sample(rng);
+  return actions;
+}
+
 }  // namespace rl

@@ -26,6 +26,12 @@ class BoxActions {
   }
   /// Unit actions [B, dims] as one env action per row, in the Box's units.
   std::vector<Eigen::VectorXf> env_actions(const torch::Tensor& unit_actions) const;
+  /// `n` actions uniform in the Box (the random start before learning).
+  std::vector<Eigen::VectorXf> uniform(std::size_t n, Rng& rng) const;
+  /// Whether `other` is this Box (an env's, checked against the agent's).
+  bool same_as(const Box& other) const {
+    return other.size() == dims() && other.low == box_.low && other.high == box_.high;
+  }
 
   const Box& box() const { return box_; }
   int dims() const { return box_.size(); }

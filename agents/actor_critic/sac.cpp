@@ -7,6 +7,7 @@
 #include <typeinfo>
 
 #include "agents/actor_critic/tanh_policy_export.hpp"
+#include "agents/learner_checkpoint.hpp"
 #include "agents/torch_generator.hpp"
 #include "rl/config.hpp"
 #include "rl/serialize.hpp"
@@ -101,10 +102,8 @@ SquashedGaussianActor Sac::make_actor() const {
 TwinQ Sac::make_critic() const { return TwinQ(observation_size_, actions_.dims(), config_.hidden); }
 
 void Sac::prepare(const VectorEnv<Eigen::VectorXf>& env) {
-  const auto& actions = std::get<Box>(env.single_action_space());
   if (std::get<Box>(env.single_observation_space()).size() != observation_size_ ||
-      actions.size() != actions_.dims() || actions.low != actions_.box().low ||
-      actions.high != actions_.box().high) {
+      !actions_.same_as(std::get<Box>(env.single_action_space()))) {
     throw std::invalid_argument("Sac: the env's spaces do not match the agent's");
   }
   built();
@@ -116,11 +115,8 @@ double Sac::ent_coef() const {
 }
 
 std::vector<Eigen::VectorXf> Sac::explore(const torch::Tensor& observations) {
-  const auto n = static_cast<std::size_t>(observations.size(0));
   if (env_steps() < config_.learning_starts) {
-    std::vector<Eigen::VectorXf> actions(n);
-    for (auto& action : actions) action = actions_.box().sample(rng_);
-    return actions;
+    return actions_.uniform(static_cast<std::size_t>(observations.size(0)), rng_);
   }
   torch::NoGradGuard no_grad;
   return actions_.env_actions(built().actor_->sample(observations, generator_).action);
@@ -200,15 +196,11 @@ double Sac::update() {
 }
 
 void Sac::save_learner(const std::filesystem::path& folder, std::ostream& state) const {
-  {
-    torch::serialize::OutputArchive archive;
-    archive.write("actor", actor_flat_->values().detach());
-    archive.write("critic", critic_flat_->values().detach());
-    archive.write("critic_target", critic_target_flat_->values().detach());
-    archive.write("log_ent_coef", log_ent_coef_.detach());
-    archive.write("generator", generator_.get_state());
-    archive.save_to((folder / "networks.pt").string());
-  }
+  save_tensor_archive(folder / "networks.pt", {{"actor", actor_flat_->values()},
+                                               {"critic", critic_flat_->values()},
+                                               {"critic_target", critic_target_flat_->values()},
+                                               {"log_ent_coef", log_ent_coef_},
+                                               {"generator", generator_.get_state()}});
   torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   torch::save(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
@@ -220,28 +212,17 @@ void Sac::save_learner(const std::filesystem::path& folder, std::ostream& state)
 }
 
 void Sac::load_learner(const std::filesystem::path& folder, std::istream& state) {
-  torch::serialize::InputArchive archive;
-  archive.load_from((folder / "networks.pt").string());
-  torch::Tensor actor, critic, target, log_ent_coef, generator_state;
-  archive.read("actor", actor);
-  archive.read("critic", critic);
-  archive.read("critic_target", target);
-  archive.read("log_ent_coef", log_ent_coef);
-  archive.read("generator", generator_state);
-  if (actor.numel() != actor_flat_->size() || critic.numel() != critic_flat_->size()) {
-    throw std::runtime_error(fmt::format(
-        "{}: the checkpoint's networks have {} and {} parameters, this config's {} and {}",
-        (folder / "networks.pt").string(), actor.numel(), critic.numel(), actor_flat_->size(),
-        critic_flat_->size()));
-  }
+  const auto file = folder / "networks.pt";
+  const auto saved =
+      load_tensor_archive(file, {"actor", "critic", "critic_target", "log_ent_coef", "generator"});
+  restore_flat(*actor_flat_, saved[0], file, "actor");
+  restore_flat(*critic_flat_, saved[1], file, "critic");
+  restore_flat(*critic_target_flat_, saved[2], file, "critic_target");
   {
     torch::NoGradGuard no_grad;
-    actor_flat_->values().copy_(actor);
-    critic_flat_->values().copy_(critic);
-    critic_target_flat_->values().copy_(target);
-    log_ent_coef_.copy_(log_ent_coef);
+    log_ent_coef_.copy_(saved[3]);
   }
-  generator_.set_state(generator_state);
+  generator_.set_state(saved[4]);
   torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   torch::load(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());

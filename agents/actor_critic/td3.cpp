@@ -7,6 +7,7 @@
 #include <typeinfo>
 
 #include "agents/actor_critic/tanh_policy_export.hpp"
+#include "agents/learner_checkpoint.hpp"
 #include "agents/torch_generator.hpp"
 #include "rl/config.hpp"
 #include "rl/serialize.hpp"
@@ -117,10 +118,8 @@ TwinQ Td3::make_critic() const {
 }
 
 void Td3::prepare(const VectorEnv<Eigen::VectorXf>& env) {
-  const auto& actions = std::get<Box>(env.single_action_space());
   if (std::get<Box>(env.single_observation_space()).size() != observation_size_ ||
-      actions.size() != actions_.dims() || actions.low != actions_.box().low ||
-      actions.high != actions_.box().high) {
+      !actions_.same_as(std::get<Box>(env.single_action_space()))) {
     throw std::invalid_argument("Td3: the env's spaces do not match the agent's");
   }
   built();
@@ -128,9 +127,7 @@ void Td3::prepare(const VectorEnv<Eigen::VectorXf>& env) {
 
 std::vector<Eigen::VectorXf> Td3::explore(const torch::Tensor& observations) {
   if (env_steps() < config_.learning_starts) {
-    std::vector<Eigen::VectorXf> actions(static_cast<std::size_t>(observations.size(0)));
-    for (auto& action : actions) action = actions_.box().sample(rng_);
-    return actions;
+    return actions_.uniform(static_cast<std::size_t>(observations.size(0)), rng_);
   }
   torch::NoGradGuard no_grad;
   const auto mean = built().actor_->forward(observations);
@@ -199,15 +196,11 @@ double Td3::update() {
 }
 
 void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state) const {
-  {
-    torch::serialize::OutputArchive archive;
-    archive.write("actor", actor_flat_->values().detach());
-    archive.write("actor_target", actor_target_flat_->values().detach());
-    archive.write("critic", critic_flat_->values().detach());
-    archive.write("critic_target", critic_target_flat_->values().detach());
-    archive.write("generator", generator_.get_state());
-    archive.save_to((folder / "networks.pt").string());
-  }
+  save_tensor_archive(folder / "networks.pt", {{"actor", actor_flat_->values()},
+                                               {"actor_target", actor_target_flat_->values()},
+                                               {"critic", critic_flat_->values()},
+                                               {"critic_target", critic_target_flat_->values()},
+                                               {"generator", generator_.get_state()}});
   torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   state << critic_updates_ << ' ';
@@ -218,28 +211,14 @@ void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state)
 }
 
 void Td3::load_learner(const std::filesystem::path& folder, std::istream& state) {
-  torch::serialize::InputArchive archive;
-  archive.load_from((folder / "networks.pt").string());
-  torch::Tensor actor, actor_target, critic, critic_target, generator_state;
-  archive.read("actor", actor);
-  archive.read("actor_target", actor_target);
-  archive.read("critic", critic);
-  archive.read("critic_target", critic_target);
-  archive.read("generator", generator_state);
-  if (actor.numel() != actor_flat_->size() || critic.numel() != critic_flat_->size()) {
-    throw std::runtime_error(fmt::format(
-        "{}: the checkpoint's networks have {} and {} parameters, this config's {} and {}",
-        (folder / "networks.pt").string(), actor.numel(), critic.numel(), actor_flat_->size(),
-        critic_flat_->size()));
-  }
-  {
-    torch::NoGradGuard no_grad;
-    actor_flat_->values().copy_(actor);
-    actor_target_flat_->values().copy_(actor_target);
-    critic_flat_->values().copy_(critic);
-    critic_target_flat_->values().copy_(critic_target);
-  }
-  generator_.set_state(generator_state);
+  const auto file = folder / "networks.pt";
+  const auto saved =
+      load_tensor_archive(file, {"actor", "actor_target", "critic", "critic_target", "generator"});
+  restore_flat(*actor_flat_, saved[0], file, "actor");
+  restore_flat(*actor_target_flat_, saved[1], file, "actor_target");
+  restore_flat(*critic_flat_, saved[2], file, "critic");
+  restore_flat(*critic_target_flat_, saved[3], file, "critic_target");
+  generator_.set_state(saved[4]);
   torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   state >> critic_updates_;

@@ -17,6 +17,7 @@
 #include "rl/stats.hpp"
 #include "tests/support/python_policy.hpp"
 #include "tests/support/scratch.hpp"
+#include "tests/support/swing_up.hpp"
 
 namespace rl {
 namespace {
@@ -173,20 +174,7 @@ TEST(Sac_Learning, SwingsThePendulumUp) {
   config.learning_rate = Schedule::constant(1e-3);
   config.total_steps = 12000;
   Sac agent(3, pendulum_actions(), config, 7);
-  auto env = make_vector_env<Eigen::VectorXf>("Pendulum-v1", {}, 1, AutoReset::kSameStep);
-  auto check_envs = make_vector_env<Eigen::VectorXf>("Pendulum-v1", {}, 10, AutoReset::kNextStep);
-  agent.begin(env, 7);
-  double best = -INFINITY;
-  while (agent.env_steps() < config.total_steps && best < -200) {
-    for (int i = 0; i < 2000; ++i) agent.step(env);
-    const auto evaluation = evaluate_batched<Eigen::VectorXf>(
-        check_envs, 1000 + static_cast<std::uint64_t>(agent.env_steps()),
-        [&](const VectorEnv<Eigen::VectorXf>::Observations& obs) {
-          return agent.act_deterministic(
-              torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()}));
-        });
-    best = std::max(best, mean_std(evaluation.returns).mean);
-  }
+  const double best = testing::best_swing_up(agent, 7, config.total_steps, -200);
   EXPECT_GE(best, -200) << "after " << agent.env_steps() << " env steps";
 }
 

@@ -15,6 +15,7 @@
 #include "rl/evaluation.hpp"
 #include "rl/stats.hpp"
 #include "tests/support/scratch.hpp"
+#include "tests/support/swing_up.hpp"
 
 namespace rl {
 namespace {
@@ -124,20 +125,7 @@ TEST(Td3_Learning, SwingsThePendulumUp) {
   config.gamma = 0.98;
   config.total_steps = 12000;
   Td3 agent(3, Box(1, -2.0f, 2.0f), config, 7);
-  auto env = make_vector_env<Eigen::VectorXf>("Pendulum-v1", {}, 1, AutoReset::kSameStep);
-  auto check_envs = make_vector_env<Eigen::VectorXf>("Pendulum-v1", {}, 10, AutoReset::kNextStep);
-  agent.begin(env, 7);
-  double best = -INFINITY;
-  while (agent.env_steps() < config.total_steps && best < -200) {
-    for (int i = 0; i < 2000; ++i) agent.step(env);
-    const auto evaluation = evaluate_batched<Eigen::VectorXf>(
-        check_envs, 1000 + static_cast<std::uint64_t>(agent.env_steps()),
-        [&](const VectorEnv<Eigen::VectorXf>::Observations& obs) {
-          return agent.act_deterministic(
-              torch::from_blob(const_cast<float*>(obs.data()), {obs.rows(), obs.cols()}));
-        });
-    best = std::max(best, mean_std(evaluation.returns).mean);
-  }
+  const double best = testing::best_swing_up(agent, 7, config.total_steps, -200);
   EXPECT_GE(best, -200) << "after " << agent.env_steps() << " env steps";
 }
 
