@@ -19,6 +19,8 @@ add_library(rl_agents
   policy_gradient/policy_export.cpp
   policy_gradient/ppo.cpp
   policy_gradient/reinforce.cpp
+  value_based/distributional.cpp
+  value_based/noisy_linear.cpp
   value_based/q_network.cpp
   value_based/q_policy_export.cpp
   tabular/q_table_file.cpp

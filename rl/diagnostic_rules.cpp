@@ -549,7 +549,9 @@ DiagnosticRules value_based_rules(const ValueBasedSettings& settings) {
   DiagnosticRules rules;
   rules.push_back(std::make_unique<QOverestimation>());
   rules.push_back(std::make_unique<LossGrowing>());
-  rules.push_back(std::make_unique<ExplorationEndedEarly>(settings.epsilon_floor));
+  if (settings.epsilon_explores) {
+    rules.push_back(std::make_unique<ExplorationEndedEarly>(settings.epsilon_floor));
+  }
   rules.push_back(std::make_unique<ValueBasedSettingsRule>(settings));
   return rules;
 }

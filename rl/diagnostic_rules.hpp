@@ -80,6 +80,8 @@ DiagnosticRules policy_gradient_rules(const PolicyGradientSettings& settings = {
 /// What the value-based rules know of the agent's settings.
 struct ValueBasedSettings {
   double epsilon_floor = 0.05;  ///< where exploration ends
+  /// False when something else explores (noisy layers): no epsilon rules then.
+  bool epsilon_explores = true;
   std::int64_t buffer_size = 0;
   std::int64_t learning_starts = 0;
   int batch_size = 0;
@@ -99,7 +101,8 @@ struct ValueBasedSettings {
 ///   exploration_ended_early  epsilon at its floor while the training mean
 ///                       had not moved from its start;
 ///   exploration_left_high    the greedy evaluation far above training while
-///                       epsilon ends above 0.1 at the end of the budget;
+///                       epsilon ends above 0.1 at the end of the budget
+///                       (these two only where epsilon_explores);
 ///   replay_too_small, learning_starts_too_early, target_every_update:
 ///                       settings that undo replay or the target network.
 DiagnosticRules value_based_rules(const ValueBasedSettings& settings);

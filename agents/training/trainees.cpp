@@ -94,6 +94,7 @@ DiagnosticRules DqnTrainee::diagnostic_rules() const {
   const DqnConfig& c = agent_.config();
   ValueBasedSettings settings;
   settings.epsilon_floor = c.epsilon.end;
+  settings.epsilon_explores = !c.noisy;
   settings.buffer_size = c.buffer_size;
   settings.learning_starts = c.learning_starts;
   settings.batch_size = c.batch_size;

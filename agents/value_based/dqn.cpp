@@ -7,7 +7,9 @@
 #include <stdexcept>
 #include <typeinfo>
 
+#include "agents/learner_checkpoint.hpp"
 #include "agents/torch_generator.hpp"
+#include "agents/value_based/distributional.hpp"
 #include "agents/value_based/q_policy_export.hpp"
 #include "rl/config.hpp"
 #include "rl/files.hpp"
@@ -28,9 +30,31 @@ void DqnConfig::validate() const {
   }
   if (!(tau > 0 && tau <= 1)) fail(fmt::format("tau must be in (0, 1], got {}", tau));
   epsilon.validate("epsilon");
-  if (epsilon.unit != "step") fail("epsilon.unit must be step for DQN");
+  if (!epsilon.is_constant() && epsilon.unit != "step") fail("epsilon.unit must be step for DQN");
   if (loss != "huber" && loss != "mse") fail("loss must be huber or mse, got " + loss);
   if (!(max_grad_norm >= 0)) fail(fmt::format("max_grad_norm must be >= 0, got {}", max_grad_norm));
+  if (distributional != "none" && distributional != "c51" && distributional != "qr") {
+    fail("distributional must be none, c51 or qr, got " + distributional);
+  }
+  if (distributional != "none" && loss != "huber") {
+    fail("loss: " + loss + " is for distributional: none; " + distributional +
+         " has its own loss (leave loss at huber)");
+  }
+  if (distributional == "c51" && atoms < 2)
+    fail(fmt::format("c51 needs atoms >= 2, got {}", atoms));
+  if (distributional == "qr" && atoms < 1) fail(fmt::format("qr needs atoms >= 1, got {}", atoms));
+  if (distributional == "c51" && !(v_min < v_max)) {
+    fail(fmt::format("c51 needs v_min < v_max, got {} and {}", v_min, v_max));
+  }
+  if (noisy && !(noisy_sigma > 0)) {
+    fail(fmt::format("noisy_sigma must be positive, got {}", noisy_sigma));
+  }
+}
+
+ValueDistribution DqnConfig::value_distribution() const {
+  if (distributional == "c51") return ValueDistribution::kCategorical;
+  if (distributional == "qr") return ValueDistribution::kQuantile;
+  return ValueDistribution::kExpected;
 }
 
 void DqnConfig::bind(Config& config, const std::string& p) {
@@ -45,6 +69,13 @@ void DqnConfig::bind(Config& config, const std::string& p) {
   config.bind_choice(p + "loss", &loss, {"huber", "mse"}, "TD loss");
   config.bind(p + "max_grad_norm", &max_grad_norm, "gradient clipping (0 = off)");
   config.bind(p + "double_dqn", &double_dqn, "Double DQN targets");
+  config.bind_choice(p + "distributional", &distributional, {"none", "c51", "qr"},
+                     "distributional head: none, c51 or qr (QR-DQN)");
+  config.bind(p + "atoms", &atoms, "c51's atoms or qr's quantiles");
+  config.bind(p + "v_min", &v_min, "c51's lowest return");
+  config.bind(p + "v_max", &v_max, "c51's highest return");
+  config.bind(p + "noisy", &noisy, "noisy layers (factorised Gaussian noise)");
+  config.bind(p + "noisy_sigma", &noisy_sigma, "noisy layers' initial sigma0");
 }
 
 Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t seed)
@@ -54,6 +85,8 @@ Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t 
       observation_size_(observation_size),
       num_actions_(num_actions),
       init_generator_(make_cpu_generator(derive_seed(seed, "dqn weights"))),
+      noise_generator_(make_cpu_generator(derive_seed(seed, "dqn noise"))),
+      distribution_(config_.value_distribution()),
       loss_(config_.loss == "huber" ? Loss::kHuber : Loss::kMse) {}
 
 Dqn& Dqn::built() {
@@ -68,7 +101,8 @@ Dqn& Dqn::built() {
     throw std::logic_error("Dqn: make_network() built networks of different sizes");
   }
   update_target_with(1.0);
-  target_->eval();
+  // The target is noisy too (with noise of its own): Rainbow's targets are.
+  target_->train(config_.noisy);
   optimizer_ = std::make_unique<torch::optim::Adam>(
       std::vector<torch::Tensor>{online_flat_->values()},
       torch::optim::AdamOptions(config_.learning_rate.value(0, 0, 0.0)));
@@ -76,8 +110,13 @@ Dqn& Dqn::built() {
 }
 
 QNetwork Dqn::make_network() const {
-  return QNetwork(
-      QNetworkOptions{observation_size_, num_actions_, config_.hidden, config_.dueling});
+  QNetworkOptions options{observation_size_, num_actions_, config_.hidden, config_.dueling};
+  options.distribution = distribution_;
+  if (distribution_ != ValueDistribution::kExpected) options.atoms = config_.atoms;
+  options.v_min = config_.v_min;
+  options.v_max = config_.v_max;
+  if (config_.noisy) options.noisy_sigma = config_.noisy_sigma;
+  return QNetwork(options);
 }
 
 void Dqn::prepare(const VectorEnv<int>& env) {
@@ -88,15 +127,38 @@ void Dqn::prepare(const VectorEnv<int>& env) {
   built();
 }
 
+namespace {
+
+std::vector<int> best_actions(const torch::Tensor& q_values) {
+  const auto best = q_values.argmax(/*dim=*/1);
+  const auto* data = best.data_ptr<std::int64_t>();
+  return std::vector<int>(data, data + best.size(0));
+}
+
+/// Eval mode (a noisy layer's means) for one forward pass, train mode after.
+class WithoutNoise {
+ public:
+  explicit WithoutNoise(torch::nn::Module& module) : module_(module) { module_.eval(); }
+  ~WithoutNoise() { module_.train(); }
+  WithoutNoise(const WithoutNoise&) = delete;
+  WithoutNoise& operator=(const WithoutNoise&) = delete;
+
+ private:
+  torch::nn::Module& module_;
+};
+
+}  // namespace
+
 torch::Tensor Dqn::q_values(const torch::Tensor& observations) {
   torch::NoGradGuard no_grad;
-  return built().online_->forward(observations);
+  QNetwork& online = built().online_;
+  if (!config_.noisy) return online->forward(observations);
+  WithoutNoise means(*online);
+  return online->forward(observations);
 }
 
 std::vector<int> Dqn::greedy(const torch::Tensor& observations) {
-  const auto best = q_values(observations).argmax(/*dim=*/1);
-  const auto* data = best.data_ptr<std::int64_t>();
-  return std::vector<int>(data, data + best.size(0));
+  return best_actions(q_values(observations));
 }
 
 std::vector<int> Dqn::explore(const torch::Tensor& observations) {
@@ -112,7 +174,14 @@ std::vector<int> Dqn::explore(const torch::Tensor& observations) {
     }
   }
   if (any_greedy) {  // one forward pass for the whole batch, only when needed
-    const auto best = greedy(observations);
+    std::vector<int> best;
+    if (config_.noisy) {
+      torch::NoGradGuard no_grad;
+      online_->reset_noise(noise_generator_);
+      best = best_actions(online_->forward(observations));
+    } else {
+      best = greedy(observations);
+    }
     for (int i = 0; i < n; ++i) {
       if (actions[static_cast<std::size_t>(i)] < 0)
         actions[static_cast<std::size_t>(i)] = best[static_cast<std::size_t>(i)];
@@ -129,6 +198,12 @@ void Dqn::after_updates() {
 }
 
 torch::Tensor Dqn::compute_loss(const ReplayBatch& batch) {
+  if (distribution_ != ValueDistribution::kExpected) {
+    const auto per_sample = distributional_loss(batch);
+    if (!config_.prioritized) return per_sample.mean();
+    last_td_errors_ = per_sample.detach();
+    return (batch.weights * per_sample).mean();
+  }
   torch::Tensor target;
   {
     torch::NoGradGuard no_grad;
@@ -156,6 +231,42 @@ torch::Tensor Dqn::compute_loss(const ReplayBatch& batch) {
   return (batch.weights * elementwise).mean();
 }
 
+torch::Tensor Dqn::distributional_loss(const ReplayBatch& batch) {
+  const auto rows = batch.actions.size(0);
+  const auto atoms = static_cast<std::int64_t>(config_.atoms);
+  const auto pick = [&](const torch::Tensor& outputs, const torch::Tensor& actions) {
+    return outputs.gather(1, actions.view({rows, 1, 1}).expand({rows, 1, atoms})).squeeze(1);
+  };
+  // Double DQN's online pass over the next observations rides along with the
+  // one that is trained, as one batch: half the operations of two passes.
+  const auto online = online_->outputs(
+      config_.double_dqn ? torch::cat({batch.observations, batch.next_observations})
+                         : batch.observations);
+  torch::Tensor target;
+  {
+    torch::NoGradGuard no_grad;
+    const auto next_target = target_->outputs(batch.next_observations);
+    const auto next_actions =
+        config_.double_dqn
+            ? online_->expected_values(online.detach().narrow(0, rows, rows)).argmax(1)
+            : target_->expected_values(next_target).argmax(1);
+    const auto next = pick(next_target, next_actions);  // [B, atoms]
+    const auto continuations = batch.discounts * (1.0f - batch.terminated);
+    if (distribution_ == ValueDistribution::kCategorical) {
+      target = categorical_projection(torch::softmax(next, 1), batch.rewards, continuations,
+                                      config_.v_min, config_.v_max);
+    } else {
+      target = batch.rewards.unsqueeze(1) + continuations.unsqueeze(1) * next;
+    }
+  }
+  const auto taken = pick(online.narrow(0, 0, rows), batch.actions);
+  last_mean_q_ = online_->expected_values(taken.detach().unsqueeze(1)).mean().item<double>();
+  if (distribution_ == ValueDistribution::kCategorical) {
+    return -(target * torch::log_softmax(taken, 1)).sum(1);
+  }
+  return quantile_huber_loss(taken, target, /*kappa=*/1.0);
+}
+
 double Dqn::update() {
   built();
   const double run_progress = progress();
@@ -165,6 +276,10 @@ double Dqn::update() {
   }
   const double beta = config_.prioritized_beta + (1.0 - config_.prioritized_beta) * run_progress;
   const ReplayBatch batch = replay().sample(config_.batch_size, beta);
+  if (config_.noisy) {
+    online_->reset_noise(noise_generator_);
+    target_->reset_noise(noise_generator_);
+  }
   const auto loss = compute_loss(batch);
   // Zeroed in place, not through the optimizer: the module's gradients are
   // views of the flat gradient, and an optimizer that unsets gradients
@@ -188,6 +303,9 @@ void Dqn::save_learner(const std::filesystem::path& folder, std::ostream& state)
     networks.save_to((folder / "networks.pt").string());
   }
   torch::save(*optimizer_, (folder / "optimizer.pt").string());
+  if (config_.noisy) {
+    save_tensor_archive(folder / "noise.pt", {{"generator", noise_generator_.get_state()}});
+  }
   state << next_target_update_ << ' ';
   write_exact(state, last_loss_);
   write_exact(state, last_mean_q_);
@@ -210,6 +328,9 @@ void Dqn::load_learner(const std::filesystem::path& folder, std::istream& state)
     target_flat_->values().copy_(target);
   }
   torch::load(*optimizer_, (folder / "optimizer.pt").string());
+  if (config_.noisy) {
+    noise_generator_.set_state(load_tensor_archive(folder / "noise.pt", {"generator"})[0]);
+  }
   state >> next_target_update_;
   last_loss_ = read_exact(state);
   last_mean_q_ = read_exact(state);

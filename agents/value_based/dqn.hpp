@@ -1,8 +1,12 @@
 #pragma once
 // DQN (Mnih et al., "Human-level control through deep reinforcement learning",
 // Nature 2015) with the usual improvements as options: Double DQN (van Hasselt
-// et al., AAAI 2016), a dueling head, n-step returns, Huber or MSE loss,
-// gradient-norm clipping, hard or Polyak target updates.
+// et al., AAAI 2016), a dueling head, n-step returns, prioritized replay, Huber
+// or MSE loss, gradient-norm clipping, hard or Polyak target updates; and the
+// rest of Rainbow (Hessel et al., "Rainbow: Combining Improvements in Deep
+// Reinforcement Learning", AAAI 2018): a distributional head (C51, or QR-DQN's
+// quantiles) and noisy layers. Each is one switch in DqnConfig, so that any of
+// them can be turned off on its own; the shipped `rainbow` configs turn all on.
 //
 // The training loop belongs to the caller (an app's main reads top to bottom):
 //
@@ -51,16 +55,30 @@ struct DqnConfig : OffPolicyConfig {
   std::string loss = "huber";                                     ///< huber | mse
   double max_grad_norm = 10.0;  ///< clip the gradient's global norm; 0 = off
   bool double_dqn = true;       ///< select the next action online, evaluate with the target
+  /// none: one Q-value per action; c51: a categorical distribution over
+  /// `atoms` values from v_min to v_max, trained on the projected target's
+  /// cross-entropy; qr: `atoms` quantiles (QR-DQN), trained with the quantile
+  /// Huber loss (kappa 1). Prioritized replay then uses each sample's loss.
+  std::string distributional = "none";
+  int atoms = 51;
+  double v_min = -10.0, v_max = 10.0;  ///< c51's support: cover the discounted returns
+  /// Noisy layers (factorised Gaussian) in place of every linear one. They
+  /// explore by themselves: give epsilon a constant 0 to explore by them alone.
+  bool noisy = false;
+  double noisy_sigma = 0.5;  ///< sigma0 of the noisy layers
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
+  /// `distributional` as the network's option.
+  ValueDistribution value_distribution() const;
 };
 
 class Dqn : public OffPolicyAgent<int> {
  public:
   Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t seed);
 
-  /// Q-values of the online network, [B, obs] -> [B, actions], without gradients.
+  /// Q-values of the online network, [B, obs] -> [B, actions], without gradients
+  /// (and without noise: a noisy network's means, as the exported policy).
   torch::Tensor q_values(const torch::Tensor& observations);
   /// Greedy actions for a batch of observations.
   std::vector<int> greedy(const torch::Tensor& observations);
@@ -69,12 +87,14 @@ class Dqn : public OffPolicyAgent<int> {
   /// Builds the online and the target network (called twice, on first use).
   virtual QNetwork make_network() const;
   /// The behaviour policy for a batch of observations: epsilon-greedy, computing
-  /// Q-values only when some env acts greedily.
+  /// Q-values only when some env acts greedily (a noisy network with fresh noise).
   std::vector<int> explore(const torch::Tensor& observations) override;
   /// The loss on one minibatch: the importance-weighted mean of Huber or MSE on
-  /// the TD errors, which it leaves in last_td_errors() for the priorities.
+  /// the TD errors, or of the distributional loss; it leaves each sample's TD
+  /// error (distributional: its loss) in last_td_errors() for the priorities.
   virtual torch::Tensor compute_loss(const ReplayBatch& batch);
-  /// One gradient step on a sampled minibatch; returns the loss.
+  /// One gradient step on a sampled minibatch, with fresh noise in both
+  /// networks if they are noisy; returns the loss.
   double update() override;
   /// Saves the greedy policy as TorchScript (agents/value_based/q_policy_export.hpp)
   /// atomically to `path`. The built-in export writes out the built-in QNetwork;
@@ -113,11 +133,15 @@ class Dqn : public OffPolicyAgent<int> {
   Dqn& built();
   void update_target();
   void update_target_with(double tau);
+  /// C51's or QR-DQN's loss per sample, [B]; sets last_mean_q_.
+  torch::Tensor distributional_loss(const ReplayBatch& batch);
 
   DqnConfig config_;
   int observation_size_;
   int num_actions_;
-  at::Generator init_generator_;  ///< the networks' initial weights
+  at::Generator init_generator_;   ///< the networks' initial weights
+  at::Generator noise_generator_;  ///< the noisy layers' draws
+  ValueDistribution distribution_ = ValueDistribution::kExpected;
   enum class Loss { kHuber, kMse };
   Loss loss_ = Loss::kHuber;
   QNetwork online_{nullptr};

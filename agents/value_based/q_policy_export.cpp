@@ -23,13 +23,24 @@ torch::jit::Module export_q_policy(const QNetwork& network) {
     body += fmt::format(
         "    x = torch.relu(torch.matmul(x, self.{0}_weight.t()) + self.{0}_bias)\n", name);
   }
+  const auto& options = network->options();
   add_layer("head", network->head());
   body += "    q = torch.matmul(x, self.head_weight.t()) + self.head_bias\n";
-  if (network->options().dueling) {
+  const bool distributional = options.distribution != ValueDistribution::kExpected;
+  if (distributional) {
+    body += fmt::format("    q = q.view(-1, {}, {})\n", options.num_actions, options.atoms);
+  }
+  if (options.dueling) {
     add_layer("value", network->value());
-    body +=
-        "    v = torch.matmul(x, self.value_weight.t()) + self.value_bias\n"
-        "    q = v + q - q.mean(dim=1, keepdim=True)\n";
+    body += "    v = torch.matmul(x, self.value_weight.t()) + self.value_bias\n";
+    if (distributional) body += "    v = v.unsqueeze(1)\n";
+    body += "    q = v + q - q.mean(dim=1, keepdim=True)\n";
+  }
+  if (options.distribution == ValueDistribution::kCategorical) {
+    module.register_buffer("support", network->support().clone());
+    body += "    q = (torch.softmax(q, dim=2) * self.support).sum(dim=2)\n";
+  } else if (options.distribution == ValueDistribution::kQuantile) {
+    body += "    q = q.mean(dim=2)\n";
   }
   module.define("def q_values(self, obs: Tensor) -> Tensor:\n" + body +
                 "    return q\n"

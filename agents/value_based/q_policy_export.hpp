@@ -4,6 +4,9 @@
 // and torch.jit.load in Python run it unchanged:
 //   forward(obs: Tensor[B, obs_size]) -> Tensor[B] (int64 greedy actions)
 //   q_values(obs: Tensor[B, obs_size]) -> Tensor[B, num_actions]
+// It is the greedy policy: a noisy network's means, and a distributional
+// network's expected values (C51's softmax over the support, the mean of the
+// quantiles).
 // Observations of any dtype are converted to float32 inside; a single
 // observation [obs_size] is treated as a batch of one.
 

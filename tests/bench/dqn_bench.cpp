@@ -3,6 +3,9 @@
 // BM_DqnUpdate is one gradient step (sample, Double-DQN targets, Huber loss,
 // backward, clipping, Adam) of a 4-128-128-2 network at batch 64, the figure
 // comparable with a plain LibTorch Adam step of the same MLP (~230 us here).
+// BM_RainbowUpdate is the same step with every Rainbow component on (C51 with
+// 51 atoms, noisy layers, dueling, prioritized replay, 3-step returns, Double
+// DQN), then with each one off in turn: what each component costs.
 #include <benchmark/benchmark.h>
 
 #include "agents/torch_runtime.hpp"
@@ -28,6 +31,44 @@ void BM_DqnUpdate(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(agent.update());
 }
 BENCHMARK(BM_DqnUpdate)->Unit(benchmark::kMicrosecond);
+
+const char* const kRainbowVariants[] = {"all on", "c51 off", "noisy off", "dueling off",
+                                        "prioritized off"};
+
+void BM_RainbowUpdate(benchmark::State& state) {
+  rl::set_torch_threads(1);
+  auto config = bench_config();
+  config.distributional = "c51";
+  config.v_min = 0;
+  config.v_max = 100;
+  config.noisy = true;
+  config.dueling = true;
+  config.prioritized = true;
+  config.n_step = 3;
+  switch (state.range(0)) {
+    case 1:
+      config.distributional = "none";
+      break;
+    case 2:
+      config.noisy = false;
+      break;
+    case 3:
+      config.dueling = false;
+      break;
+    case 4:
+      config.prioritized = false;
+      break;
+    default:
+      break;
+  }
+  state.SetLabel(kRainbowVariants[state.range(0)]);
+  rl::Dqn agent(4, 2, config, 0);
+  auto env = rl::make_vector_env<int>("CartPole-v1", {}, 4, rl::AutoReset::kSameStep);
+  agent.begin(env, 0);
+  for (int i = 0; i < 500; ++i) agent.step(env);
+  for (auto _ : state) benchmark::DoNotOptimize(agent.update());
+}
+BENCHMARK(BM_RainbowUpdate)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
 
 // Acting and storing only: one vector step of 4 envs at epsilon 1 and 0.
 void BM_DqnCollect(benchmark::State& state) {
