@@ -62,7 +62,8 @@ struct DqnConfig : OffPolicyConfig {
   std::string distributional = "none";
   int atoms = 51;
   double v_min = -10.0, v_max = 10.0;  ///< c51's support: cover the discounted returns
-  /// Noisy layers (factorised Gaussian) in place of every linear one. They
+  /// Noisy layers (factorised Gaussian) in place of the linear ones after the
+  /// first (agents/value_based/q_network.hpp). They
   /// explore by themselves: give epsilon a constant 0 to explore by them alone.
   bool noisy = false;
   double noisy_sigma = 0.5;  ///< sigma0 of the noisy layers

@@ -19,8 +19,11 @@ QNetworkImpl::QNetworkImpl(QNetworkOptions options) : options_(std::move(options
   for (std::size_t i = 0; i < options_.hidden.size(); ++i) {
     if (options_.hidden[i] <= 0)
       throw std::invalid_argument("QNetwork: hidden widths must be positive");
-    hidden_.push_back(register_module("hidden" + std::to_string(i),
-                                      NoisyLinear(width, options_.hidden[i], sigma)));
+    // The first layer stays plain: it is the feature layer, as the
+    // convolutions are in the noisy Atari networks.
+    hidden_.push_back(
+        register_module("hidden" + std::to_string(i),
+                        NoisyLinear(width, options_.hidden[i], i == 0 ? 0.0 : sigma)));
     width = options_.hidden[i];
   }
   const int atoms = options_.atoms;

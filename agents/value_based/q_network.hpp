@@ -6,8 +6,10 @@
 //   - a distribution per action instead of one value: C51's categorical logits
 //     or QR-DQN's quantiles (agents/value_based/distributional.hpp); with a
 //     dueling head the streams combine per atom, before the softmax;
-//   - noisy layers (agents/value_based/noisy_linear.hpp) in place of every
-//     linear one, noisy in training mode and their means in eval mode.
+//   - noisy layers (agents/value_based/noisy_linear.hpp) in place of the
+//     linear ones after the first (the feature layer, as the convolutions are
+//     in Fortunato et al.'s Atari networks), noisy in training mode and their
+//     means in eval mode.
 
 #include <ATen/core/Generator.h>
 #include <torch/torch.h>

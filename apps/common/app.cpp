@@ -179,4 +179,34 @@ int run_main(int argc, char** argv, const std::string& description, const Shippe
   return 0;
 }
 
+std::string chosen_algo(const RunRequest& request, const std::string& app,
+                        const std::vector<std::string>& algos, const std::string& default_config,
+                        const ShippedConfigs& shipped) {
+  if (!request.algo.empty()) return request.algo;
+  std::string algo = algos.front(), env;
+  Kwargs kwargs;
+  Config peek(app);
+  peek.ignore_unknown_keys();
+  peek.bind_choice("algo", &algo, algos, "the algorithm");
+  load_run_config(peek, request, default_config, shipped, env, kwargs);
+  return algo;
+}
+
+double summary_number(const nlohmann::json& summary, const std::string& key) {
+  const nlohmann::json* node = &summary;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = key.find('.', start);
+    const auto part = key.substr(start, dot - start);
+    if (!node->is_object() || !node->contains(part)) {
+      throw std::runtime_error("the summary has no key " + key);
+    }
+    node = &node->at(part);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (!node->is_number()) throw std::runtime_error("summary key " + key + " is not a number");
+  return node->get<double>();
+}
+
 }  // namespace rl::app

@@ -49,6 +49,10 @@ std::filesystem::path prepare_run_dir(const std::string& out, const std::string&
 /// Runs `body`; an exception becomes "<app>: <reason>" on stderr and exit status 1.
 int guarded_main(const std::string& app, const std::function<int()>& body);
 
+/// The number at a key of an app's summary.json, dotted for nested ones
+/// ("checks.steps_to_solve"); throws naming the key if it is missing or not a number.
+double summary_number(const nlohmann::json& summary, const std::string& key);
+
 /// One run of a training app, as its command line or an in-process caller asks.
 struct RunRequest {
   CommonOptions options;
@@ -87,6 +91,14 @@ void add_video_option(CLI::App& cli, RunRequest& request);
 /// --set. `env` and `kwargs` take --env and --kw.
 void load_run_config(Config& binder, const RunRequest& request, const std::string& default_name,
                      const ShippedConfigs& shipped, std::string& env, Kwargs& kwargs);
+
+/// The algorithm a request of an app with several runs: --algo, or the
+/// config's `algo` key, read ahead of the rest (whose keys depend on it) from
+/// the config load_run_config would load; `algos` lists the choices, the
+/// first the default.
+std::string chosen_algo(const RunRequest& request, const std::string& app,
+                        const std::vector<std::string>& algos, const std::string& default_config,
+                        const ShippedConfigs& shipped);
 
 /// The request's run folder, created, with config.yaml written unless resuming.
 std::filesystem::path open_run_dir(const RunRequest& request, const std::string& app,

@@ -67,19 +67,6 @@ struct RunConfig {
   std::string algo_name() const { return algo == "sac" ? "SAC" : algo == "td3" ? "TD3" : "DDPG"; }
 };
 
-/// The algorithm a request runs: --algo, or the config's `algo` key (read
-/// ahead of the rest, whose keys depend on it).
-std::string chosen_algo(const RunRequest& request) {
-  if (!request.algo.empty()) return request.algo;
-  std::string algo = "sac", env;
-  Kwargs kwargs;
-  Config peek("continuous_control");
-  peek.ignore_unknown_keys();
-  peek.bind_choice("algo", &algo, {"sac", "td3", "ddpg"}, "the algorithm");
-  load_run_config(peek, request, "sac_pendulum", shipped_configs(), env, kwargs);
-  return algo;
-}
-
 /// `agent` trained by `training`, as an actor-critic trainee.
 template <class Agent>
 nlohmann::json train(Agent& agent, const EnvMaker<Eigen::VectorXf>& make, int num_envs,
@@ -106,7 +93,8 @@ void save_losses_plot(const std::filesystem::path& path, const std::string& titl
 
 nlohmann::json run(const RunRequest& request) {
   // 1. Configuration: a resumed run reads back the config it ran with.
-  RunConfig config(chosen_algo(request));
+  RunConfig config(chosen_algo(request, "continuous_control", {"sac", "td3", "ddpg"},
+                               "sac_pendulum", shipped_configs()));
   Config binder("continuous_control");
   config.bind(binder);
   load_run_config(binder, request,

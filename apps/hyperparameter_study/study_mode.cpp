@@ -72,20 +72,6 @@ nlohmann::json dry_run(const StudyFile& file, const Params& params) {
   }
 }
 
-/// The number at a summary key, dotted for nested ones ("checks.steps_to_solve").
-double number_at(const nlohmann::json& summary, const std::string& key) {
-  const nlohmann::json* node = &summary;
-  std::size_t start = 0;
-  while (true) {
-    const auto dot = key.find('.', start);
-    node = &node->at(key.substr(start, dot - start));
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  if (!node->is_number()) throw std::runtime_error("summary key " + key + " is not a number");
-  return node->get<double>();
-}
-
 /// Intermediate values are greedy-check mean returns, better higher whatever
 /// the objective's direction (a study may minimise checks.steps_to_solve).
 constexpr Direction kCheckDirection = Direction::kMaximize;
@@ -178,7 +164,7 @@ std::pair<TrialState, std::optional<double>> run_trial(const StudyFile& file,
                                        ? std::nullopt
                                        : std::optional<double>(std::nan(""))};
     }
-    values.push_back(number_at(summary, file.objective));
+    values.push_back(summary_number(summary, file.objective));
   }
   const double value = values.size() >= 4 ? interquartile_mean(values) : mean_std(values).mean;
   if (!std::isfinite(value)) return {TrialState::kFail, std::nullopt};
@@ -301,7 +287,7 @@ nlohmann::json fresh_seed_verdict(const StudyFile& file, const StudyOptions& opt
   }
   auto values_of = [](const std::vector<nlohmann::json>& summaries, const std::string& key) {
     std::vector<double> values;
-    for (const auto& summary : summaries) values.push_back(number_at(summary, key));
+    for (const auto& summary : summaries) values.push_back(summary_number(summary, key));
     return values;
   };
   const auto best_values = values_of(best_summaries, file.objective);

@@ -66,19 +66,6 @@ struct RunConfig {
   }
 };
 
-/// The algorithm a request runs: --algo, or the config's `algo` key (read
-/// ahead of the rest, whose keys depend on it).
-std::string chosen_algo(const RunRequest& request) {
-  if (!request.algo.empty()) return request.algo;
-  std::string algo = "ppo", env;
-  Kwargs kwargs;
-  Config peek("lunar_lander");
-  peek.ignore_unknown_keys();
-  peek.bind_choice("algo", &algo, {"ppo", "a2c", "reinforce"}, "the algorithm");
-  load_run_config(peek, request, "ppo", shipped_configs(), env, kwargs);
-  return algo;
-}
-
 /// The chosen algorithm on `Act` actions, trained and reported by `training`.
 template <class Act>
 nlohmann::json train(const RunConfig& config, std::uint64_t seed, TrainingRun& training) {
@@ -108,7 +95,8 @@ nlohmann::json train(const RunConfig& config, std::uint64_t seed, TrainingRun& t
 }  // namespace
 
 nlohmann::json run(const RunRequest& request) {
-  RunConfig config(chosen_algo(request));
+  RunConfig config(
+      chosen_algo(request, "lunar_lander", {"ppo", "a2c", "reinforce"}, "ppo", shipped_configs()));
   Config binder("lunar_lander");
   config.bind(binder);
   load_run_config(binder, request, request.algo.empty() ? "ppo" : request.algo, shipped_configs(),

@@ -51,6 +51,7 @@ std::vector<Entry> exercises() {
   const std::string ex6 = "6. Stock trading";
   const std::string bonus = "Bonus. Cooperative multi-agent";
   const std::string next = "Next steps. Continuous control";
+  const std::string rainbow = "Next steps. Rainbow";
   const std::vector<std::string> lake_plots{"learning_curve.png", "q_table.png", "policy.png"};
   const std::vector<std::string> dqn_plots{"returns.png", "loss.png"};
   return {
@@ -265,6 +266,17 @@ std::vector<Entry> exercises() {
        "",
        false,
        {"returns.png", "losses.png"}},
+      {rainbow,
+       "cartpole_rainbow",
+       "Rainbow (C51, noisy layers, dueling, prioritized replay, 3-step, Double), CartPole-v1: "
+       "greedy mean over 100 episodes",
+       "cartpole_dqn",
+       {"--config", "rainbow"},
+       "eval_mean_return",
+       475.0,
+       "",
+       false,
+       dqn_plots},
   };
 }
 
