@@ -2,7 +2,9 @@
 # every Rainbow component on: a C51 head (51 atoms over 0..100, CartPole's
 # discounted returns at gamma 0.99), noisy layers in place of epsilon, a
 # dueling head, prioritized replay, 3-step returns and Double DQN targets. RL
-# Zoo ships no Rainbow; the settings start from tuned.yaml. Turn any one
+# Zoo ships no Rainbow; the settings start from tuned.yaml. The noise starts
+# at sigma0 0.25, not the paper's 0.5: with 0.5 one of seeds 0-4 never passed
+# a check in 50k steps (seed 3), with 0.25 all of seeds 0-9 do. Turn any one
 # component off with --set (distributional=none, noisy=false, dueling=false,
 # prioritized=false, n_step=1, double_dqn=false) to ablate it.
 env: CartPole-v1
@@ -24,7 +26,7 @@ target_update_interval: 250
 tau: 1.0
 epsilon: 0
 noisy: true
-noisy_sigma: 0.5
+noisy_sigma: 0.25
 distributional: c51
 atoms: 51
 v_min: 0

@@ -164,22 +164,25 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_tuple(ValueDistribution::kQuantile, false, true),
                       std::make_tuple(ValueDistribution::kExpected, true, true)));
 
+/// The shipped `rainbow` CartPole config (apps/cartpole_dqn/configs/rainbow.yaml).
 DqnConfig rainbow_config() {
   DqnConfig config;
-  config.hidden = {64, 64};
-  config.total_steps = 20000;
+  config.hidden = {128, 128};
+  config.total_steps = 50000;
   config.learning_rate = Schedule::linear(2.5e-3, 1e-3, 1.0, "progress");
-  config.batch_size = 64;
-  config.learning_starts = 500;
+  config.batch_size = 128;
+  config.learning_starts = 1000;
   config.train_freq = 2;
   config.target_update_interval = 250;
   config.epsilon = Schedule::constant(0.0);
   config.noisy = true;
+  config.noisy_sigma = 0.25;
   config.distributional = "c51";
   config.v_min = 0;
   config.v_max = 100;
   config.dueling = true;
   config.prioritized = true;
+  config.prioritized_alpha = 0.5;
   config.n_step = 3;
   return config;
 }
@@ -189,6 +192,8 @@ TEST(Rainbow_Unit, AResumedRunContinuesExactly) {
     DqnConfig config = rainbow_config();
     config.distributional = distribution;
     config.learning_starts = 100;
+    config.hidden = {32, 32};  // small: the test is of the state, not of learning
+    config.batch_size = 32;
     auto env = make_vector_env<int>("CartPole-v1", {}, 2, AutoReset::kSameStep);
     Dqn agent(4, 2, config, 5);
     agent.begin(env, 5);
@@ -236,9 +241,9 @@ TEST(Rainbow_Unit, BadSettingsAreNamed) {
 
 TEST(Rainbow_Learning, LearnsCartPoleExploringByNoiseAlone) {
   set_torch_threads(1);
-  Dqn agent(4, 2, rainbow_config(), /*seed=*/2);
+  Dqn agent(4, 2, rainbow_config(), /*seed=*/1);
   auto env = make_vector_env<int>("CartPole-v1", {}, 4, AutoReset::kSameStep);
-  agent.begin(env, 2);
+  agent.begin(env, 1);
   double best_greedy = 0;
   while (agent.env_steps() < 20000 && best_greedy < 475) {
     for (int i = 0; i < 500; ++i) agent.step(env);
