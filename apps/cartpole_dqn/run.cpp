@@ -47,6 +47,19 @@ struct RunConfig {
   }
 };
 
+/// What the switches make of DQN, for titles.
+std::string algorithm_name(const DqnConfig& agent) {
+  if (agent.distributional == "c51") return agent.noisy ? "Rainbow" : "C51";
+  if (agent.distributional == "qr") return "QR-DQN";
+  return "DQN";
+}
+
+std::string loss_name(const DqnConfig& agent) {
+  if (agent.distributional == "c51") return "cross-entropy loss";
+  if (agent.distributional == "qr") return "quantile Huber loss";
+  return "TD loss";
+}
+
 }  // namespace
 
 nlohmann::json run(const RunRequest& request) {
@@ -71,7 +84,8 @@ nlohmann::json run(const RunRequest& request) {
   DqnTrainee trainee(agent, make, config.num_envs);
 
   // 3. Train, evaluate the saved policy, report.
-  RunSetup setup = run_setup(request, "cartpole_dqn", config.env + " DQN", run_dir);
+  const std::string algorithm = algorithm_name(config.agent);
+  RunSetup setup = run_setup(request, "cartpole_dqn", config.env + " " + algorithm, run_dir);
   setup.plot_window = 50;
   setup.threads = config.threads;
   setup.evaluation_kind = "greedy";
@@ -79,14 +93,14 @@ nlohmann::json run(const RunRequest& request) {
   callbacks.on_finish = [&, app_finish = request.callbacks.on_finish](nlohmann::json& summary,
                                                                       const RunHistory* history) {
     if (history && setup.plots) {
-      save_line_plot(run_dir / "loss.png", {fmt::format("{} DQN TD loss, seed {}", config.env,
-                                                        summary["seed"].get<std::uint64_t>()),
-                                            "env steps",
-                                            "loss",
-                                            {{"TD loss",
-                                              history->progress.column("env_steps"),
-                                              history->progress.column("loss"),
-                                              {}}}});
+      const std::string loss = loss_name(config.agent);
+      save_line_plot(
+          run_dir / "loss.png",
+          {fmt::format("{} {} {}, seed {}", config.env, algorithm, loss,
+                       summary["seed"].get<std::uint64_t>()),
+           "env steps",
+           "loss",
+           {{loss, history->progress.column("env_steps"), history->progress.column("loss"), {}}}});
     }
     summary.update(
         {{"env", config.env}, {"env_kwargs", config.env_kwargs}, {"num_envs", config.num_envs}});
