@@ -26,10 +26,6 @@ std::int64_t NoisyLinearImpl::noise_size() const {
   return noisy() ? weight_epsilon_.size(0) + weight_epsilon_.size(1) : 0;
 }
 
-void NoisyLinearImpl::reset_noise(at::Generator& generator) {
-  if (noisy()) set_noise(torch::randn({noise_size()}, generator));
-}
-
 void NoisyLinearImpl::set_noise(const torch::Tensor& normals) {
   if (!noisy()) return;
   if (normals.numel() != noise_size()) {
