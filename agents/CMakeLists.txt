@@ -3,6 +3,7 @@ add_library(rl_agents
   actor_critic/deterministic_actor.cpp
   actor_critic/mlp.cpp
   actor_critic/sac.cpp
+  actor_critic/sac_closed_form.cpp
   actor_critic/squashed_gaussian_actor.cpp
   actor_critic/tanh_policy_export.cpp
   actor_critic/td3.cpp
@@ -11,6 +12,7 @@ add_library(rl_agents
   policy_gradient/policy_gradient_agent.cpp
   policy_gradient/rollout_agent.cpp
   policy_gradient/actor_critic.cpp
+  closed_form_mlp.cpp
   policy_gradient/fast_actor_critic.cpp
   policy_gradient/fast_tanh.cpp
   value_based/dqn.cpp

@@ -55,6 +55,8 @@ void SacConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "learn_ent_coef", &learn_ent_coef, "tune alpha toward the target entropy");
   config.bind(p + "target_entropy_per_dim", &target_entropy_per_dim,
               "target entropy per action dimension (-1: -|A|)");
+  config.bind(p + "closed_form_gradient", &closed_form_gradient,
+              "the built-in networks' gradients in closed form (false: autograd)");
 }
 
 Sac::Sac(int observation_size, const Box& action_space, SacConfig config, std::uint64_t seed)
@@ -90,6 +92,11 @@ Sac& Sac::built() {
   critic_optimizer_ = std::make_unique<torch::optim::Adam>(
       std::vector<torch::Tensor>{critic_flat_->values()}, torch::optim::AdamOptions(lr));
   log_ent_coef_ = torch::full({1}, std::log(config_.ent_coef)).requires_grad_(true);
+  if (config_.closed_form_gradient && loss_is_builtin() &&
+      SacClosedForm::supports(actor_, critic_, critic_target_)) {
+    closed_form_.emplace(actor_, critic_, critic_target_);
+    closed_form_state_ = ClosedFormState::kUntried;
+  }
   ent_coef_optimizer_ = std::make_unique<torch::optim::Adam>(
       std::vector<torch::Tensor>{log_ent_coef_}, torch::optim::AdamOptions(lr));
   return *this;
@@ -100,6 +107,8 @@ SquashedGaussianActor Sac::make_actor() const {
 }
 
 TwinQ Sac::make_critic() const { return TwinQ(observation_size_, actions_.dims(), config_.hidden); }
+
+bool Sac::loss_is_builtin() const { return typeid(*this) == typeid(Sac); }
 
 void Sac::prepare(const VectorEnv<Eigen::VectorXf>& env) {
   if (std::get<Box>(env.single_observation_space()).size() != observation_size_ ||
@@ -160,9 +169,25 @@ double Sac::update() {
     }
   }
   const ReplayBatch batch = replay().sample(config_.batch_size);
-  const SquashedSample sample = actor_->sample(batch.observations, generator_);
   const double alpha = ent_coef();
   stats_.ent_coef = alpha;
+  if (closed_form_state_ == ClosedFormState::kOn) {
+    update_in_closed_form(batch, alpha);
+  } else {
+    update_by_autograd(batch, alpha);
+  }
+  if (++gradient_steps_done_ % config_.target_update_interval == 0) {
+    torch::NoGradGuard no_grad;
+    critic_target_flat_->values().lerp_(critic_flat_->values(), config_.tau);
+  }
+  count_update();
+  return stats_.critic_loss;
+}
+
+void Sac::update_by_autograd(const ReplayBatch& batch, double alpha) {
+  bool compare = closed_form_state_ == ClosedFormState::kUntried;
+  const torch::Tensor generator_start = compare ? generator_.get_state() : torch::Tensor();
+  const SquashedSample sample = actor_->sample(batch.observations, generator_);
   stats_.entropy = -sample.log_prob.mean().item<double>();
   stats_.saturation = (sample.action.abs() > 0.99f).to(torch::kFloat32).mean().item<double>();
   if (config_.learn_ent_coef) {
@@ -176,6 +201,19 @@ double Sac::update() {
   const auto critic_loss = compute_critic_loss(batch, alpha);
   critic_flat_->zero_grad();
   critic_loss.backward();
+  if (compare) {
+    compare = closed_form_agrees(*critic_flat_, "critic", [&] {
+      // The same two draws of noise as the autograd pass took.
+      const auto generator_now = generator_.get_state();
+      generator_.set_state(generator_start);
+      const auto rows = batch.observations.size(0);
+      const auto noise = at::randn({rows, actions_.dims()}, generator_);
+      const auto next_noise = at::randn({rows, actions_.dims()}, generator_);
+      generator_.set_state(generator_now);
+      closed_form_->sample(batch.observations, noise);
+      closed_form_->critic_gradient(batch, actions_.to_unit(batch.actions), next_noise, alpha);
+    });
+  }
   critic_optimizer_->step();
   stats_.critic_loss = critic_loss.item<double>();
 
@@ -184,15 +222,63 @@ double Sac::update() {
   const auto actor_loss = compute_actor_loss(batch, sample, alpha);
   actor_flat_->zero_grad();
   actor_loss.backward();
+  if (compare) {
+    compare =
+        closed_form_agrees(*actor_flat_, "actor", [&] { closed_form_->actor_gradient(alpha); });
+  }
   actor_optimizer_->step();
   stats_.actor_loss = actor_loss.item<double>();
-
-  if (++gradient_steps_done_ % config_.target_update_interval == 0) {
-    torch::NoGradGuard no_grad;
-    critic_target_flat_->values().lerp_(critic_flat_->values(), config_.tau);
+  if (closed_form_state_ == ClosedFormState::kUntried) {
+    closed_form_state_ = compare ? ClosedFormState::kOn : ClosedFormState::kOff;
   }
-  count_update();
-  return stats_.critic_loss;
+}
+
+void Sac::update_in_closed_form(const ReplayBatch& batch, double alpha) {
+  // Drawn in the order the autograd pass draws them: this sample's, then the next actions'.
+  const auto rows = batch.observations.size(0);
+  const auto noise = at::randn({rows, actions_.dims()}, generator_);
+  const auto next_noise = at::randn({rows, actions_.dims()}, generator_);
+  closed_form_->sample(batch.observations, noise);
+  stats_.entropy = closed_form_->sample_entropy();
+  stats_.saturation = closed_form_->sample_saturation();
+  if (config_.learn_ent_coef) step_temperature_in_closed_form(-stats_.entropy);
+
+  const auto critic =
+      closed_form_->critic_gradient(batch, actions_.to_unit(batch.actions), next_noise, alpha);
+  critic_optimizer_->step();
+  stats_.critic_loss = critic.loss;
+  stats_.mean_q = critic.mean_q;
+
+  stats_.actor_loss = closed_form_->actor_gradient(alpha);
+  actor_optimizer_->step();
+}
+
+void Sac::step_temperature_in_closed_form(double mean_log_prob) {
+  torch::NoGradGuard no_grad;
+  const double gap = mean_log_prob + target_entropy_;
+  auto& gradient = log_ent_coef_.mutable_grad();
+  if (!gradient.defined()) gradient = torch::zeros_like(log_ent_coef_);
+  gradient.fill_(-gap);
+  stats_.temperature_loss = -log_ent_coef_.item<double>() * gap;
+  ent_coef_optimizer_->step();
+}
+
+bool Sac::closed_form_agrees(FlatParameters& flat, const char* what,
+                             const std::function<void()>& closed_form) {
+  torch::NoGradGuard no_grad;
+  const auto by_autograd = flat.gradients().clone();
+  closed_form();
+  const double scale = by_autograd.abs().max().item<double>();
+  const double difference = (flat.gradients() - by_autograd).abs().max().item<double>();
+  flat.gradients().copy_(by_autograd);  // this update stays autograd's
+  // Float rounding makes the two differ by ~1e-6 of the largest entry; a
+  // larger difference is a bug in the closed form.
+  if (difference <= 1e-4 * scale + 1e-9) return true;
+  fmt::print(stderr,
+             "sac: the closed-form {} gradient differs from autograd's by up to {:.3g} (largest "
+             "entry {:.3g}); training through autograd\n",
+             what, difference, scale);
+  return false;
 }
 
 void Sac::save_learner(const std::filesystem::path& folder, std::ostream& state) const {
@@ -204,7 +290,7 @@ void Sac::save_learner(const std::filesystem::path& folder, std::ostream& state)
   torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   torch::save(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
-  state << gradient_steps_done_ << ' ';
+  state << gradient_steps_done_ << ' ' << static_cast<int>(closed_form_state_) << ' ';
   for (const double value : {stats_.critic_loss, stats_.actor_loss, stats_.temperature_loss,
                              stats_.ent_coef, stats_.entropy, stats_.mean_q, stats_.saturation}) {
     write_exact(state, value);
@@ -226,7 +312,13 @@ void Sac::load_learner(const std::filesystem::path& folder, std::istream& state)
   torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   torch::load(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
-  state >> gradient_steps_done_;
+  int closed_form_state = 0;
+  state >> gradient_steps_done_ >> closed_form_state;
+  if (closed_form_state < 0 || closed_form_state > 2) {
+    throw std::runtime_error(file.parent_path().string() + "/state.txt is malformed");
+  }
+  // A run saved before its first update compares the two ways on its next.
+  if (closed_form_) closed_form_state_ = static_cast<ClosedFormState>(closed_form_state);
   for (double* value : {&stats_.critic_loss, &stats_.actor_loss, &stats_.temperature_loss,
                         &stats_.ent_coef, &stats_.entropy, &stats_.mean_q, &stats_.saturation}) {
     *value = read_exact(state);

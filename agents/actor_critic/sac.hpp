@@ -16,18 +16,28 @@
 // compute_actor_loss(), update(), export_policy(). Networks are built on first
 // use, so an override of make_actor() or make_critic() is the one that runs.
 // tests/agents/actor_critic/sac_test.cpp overrides them.
+//
+// The gradients are taken in closed form (agents/actor_critic/
+// sac_closed_form.hpp) where that is exactly right: the built-in actor and
+// twin critic with the built-in losses. Any class derived from Sac trains
+// through autograd and its compute_*_loss() hooks, unless it says its losses
+// are the built-in ones by overriding loss_is_builtin(). The first update
+// takes both ways and compares them; a disagreement is reported and autograd
+// kept.
 
 #include <torch/torch.h>
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "agents/actor_critic/box_actions.hpp"
+#include "agents/actor_critic/sac_closed_form.hpp"
 #include "agents/actor_critic/squashed_gaussian_actor.hpp"
 #include "agents/actor_critic/twin_q.hpp"
 #include "agents/off_policy_agent.hpp"
@@ -51,6 +61,8 @@ struct SacConfig : OffPolicyConfig {
   double ent_coef = 1.0;                 ///< the temperature alpha (its start, when learned)
   bool learn_ent_coef = true;            ///< tune alpha toward the target entropy
   double target_entropy_per_dim = -1.0;  ///< target entropy = this x action dims
+  /// Take the built-in networks' gradients in closed form (autograd when false).
+  bool closed_form_gradient = true;
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
@@ -89,6 +101,13 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
                                            double alpha);
   /// One update of temperature, critics and actor on a minibatch; the critic loss.
   double update() override;
+  /// Whether compute_*_loss() are Sac's own (true for Sac itself, false for
+  /// any derived class unless it overrides this): only then may the update
+  /// take its gradients in closed form.
+  virtual bool loss_is_builtin() const;
+  /// Whether updates now take their gradients in closed form (after the first
+  /// update has compared it with autograd).
+  bool uses_closed_form_gradient() const { return closed_form_state_ == ClosedFormState::kOn; }
   /// Saves the deterministic policy as TorchScript (obs -> action in the env's
   /// units; agents/actor_critic/tanh_policy_export.hpp) atomically.
   /// Override it for an actor of another type (the built-in one refuses it).
@@ -117,6 +136,14 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
 
   /// This agent with its networks and optimizers built (on the first call).
   Sac& built();
+  void update_by_autograd(const ReplayBatch& batch, double alpha);
+  void update_in_closed_form(const ReplayBatch& batch, double alpha);
+  /// The temperature's Adam step on d loss / d log alpha = -(mean log pi + target entropy).
+  void step_temperature_in_closed_form(double mean_log_prob);
+  /// Whether `closed_form` writes into `flat`'s gradients what autograd left
+  /// there (which are put back); reports a disagreement on stderr.
+  bool closed_form_agrees(FlatParameters& flat, const char* what,
+                          const std::function<void()>& closed_form);
   SacConfig config_;
   int observation_size_;
   BoxActions actions_;
@@ -130,6 +157,10 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
   std::unique_ptr<torch::optim::Adam> actor_optimizer_, critic_optimizer_, ent_coef_optimizer_;
   std::int64_t gradient_steps_done_ = 0;
   SacStats stats_;
+  /// kUntried: the next update compares the closed form with autograd.
+  enum class ClosedFormState { kOff, kUntried, kOn };
+  std::optional<SacClosedForm> closed_form_;
+  ClosedFormState closed_form_state_ = ClosedFormState::kOff;
 };
 
 }  // namespace rl

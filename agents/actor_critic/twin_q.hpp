@@ -29,6 +29,9 @@ class TwinQImpl : public torch::nn::Module {
   /// The first alone, [B] (TD3's actor follows it).
   torch::Tensor q1(const torch::Tensor& observations, const torch::Tensor& actions);
   bool twin() const { return !q2_.is_empty(); }
+  /// The two networks (for closed-form gradients); second() is empty unless twin().
+  Mlp first() const { return q1_; }
+  Mlp second() const { return q2_; }
 
  private:
   Mlp q1_{nullptr}, q2_{nullptr};

@@ -8,23 +8,12 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "agents/policy_gradient/fast_tanh.hpp"
-
 namespace rl {
 namespace {
 
 constexpr double kLogSqrtTwoPi = 0.91893853320467274178;  // log(sqrt(2 pi))
 
-/// `t` as a float32 [rows, cols] buffer, reallocated only when the shape changes.
-void ensure_shape(torch::Tensor& t, std::int64_t rows, std::int64_t cols) {
-  if (!t.defined() || t.size(0) != rows || t.size(1) != cols) {
-    t = torch::empty({rows, cols}, torch::kFloat32);
-  }
-}
-
 const float* floats(const torch::Tensor& t) { return t.data_ptr<float>(); }
-
-void tanh_in_place(torch::Tensor& t) { rl::tanh_in_place(t.data_ptr<float>(), t.numel()); }
 
 /// log(sum_j exp(logits[j])), shifted by the largest logit for stability.
 double log_sum_exp(const float* logits, int dims) {
@@ -87,78 +76,19 @@ SurrogateTerm surrogate_term(const PolicyGradientLoss& loss, double advantage, d
   return term;
 }
 
-}  // namespace
-
-std::vector<FastActorCritic::Layer> FastActorCritic::wrap(
-    const std::vector<torch::nn::Linear>& layers) {
-  std::vector<Layer> result;
-  for (const auto& linear : layers) {
-    Layer layer{linear->weight, linear->bias, linear->weight.grad(), linear->bias.grad()};
-    if (!layer.weight_grad.defined() || !layer.bias_grad.defined()) {
-      throw std::invalid_argument(
-          "FastActorCritic: the network's parameters have no gradient tensors (wrap it in "
-          "FlatParameters first)");
-    }
-    result.push_back(layer);
-  }
-  return result;
+ClosedFormMlp::Activation activation_of(const ActorCritic& network) {
+  return network->options().activation == "tanh" ? ClosedFormMlp::Activation::kTanh
+                                                 : ClosedFormMlp::Activation::kRelu;
 }
+
+}  // namespace
 
 FastActorCritic::FastActorCritic(ActorCritic network)
     : network_(std::move(network)),
-      tanh_(network_->options().activation == "tanh"),
-      actor_(wrap(network_->actor_layers())),
-      critic_(wrap(network_->critic_layers())) {
+      actor_(network_->actor_layers(), activation_of(network_), /*gradients=*/true),
+      critic_(network_->critic_layers(), activation_of(network_), /*gradients=*/true) {
   if (network_->options().continuous && !network_->log_std().grad().defined()) {
     throw std::invalid_argument("FastActorCritic: log_std has no gradient tensor");
-  }
-}
-
-const torch::Tensor& FastActorCritic::forward(const std::vector<Layer>& layers,
-                                              const torch::Tensor& x, Activations& a) const {
-  const auto rows = x.size(0);
-  a.outputs.resize(layers.size());
-  const torch::Tensor* input = &x;
-  for (std::size_t k = 0; k < layers.size(); ++k) {
-    const Layer& layer = layers[k];
-    torch::Tensor& output = a.outputs[k];
-    ensure_shape(output, rows, layer.weight.size(0));
-    at::addmm_out(output, layer.bias, *input, layer.weight.t());
-    if (k + 1 < layers.size()) {
-      if (tanh_) {
-        tanh_in_place(output);
-      } else {
-        output.relu_();
-      }
-    }
-    input = &output;
-  }
-  return a.outputs.back();
-}
-
-void FastActorCritic::backward(std::vector<Layer>& layers, const torch::Tensor& x, Activations& a,
-                               const torch::Tensor& d_output) const {
-  a.d_inputs.resize(layers.size());
-  const torch::Tensor* d_out = &d_output;
-  for (std::size_t k = layers.size(); k-- > 0;) {
-    Layer& layer = layers[k];
-    const torch::Tensor& input = k == 0 ? x : a.outputs[k - 1];
-    at::mm_out(layer.weight_grad, d_out->t(), input);
-    at::sum_out(layer.bias_grad, *d_out, {0});
-    if (k == 0) break;
-    torch::Tensor& d_in = a.d_inputs[k];
-    ensure_shape(d_in, input.size(0), input.size(1));
-    at::mm_out(d_in, *d_out, layer.weight);
-    // Through the activation, from its output: tanh' = 1 - tanh^2; relu' = [out > 0].
-    float* d = d_in.data_ptr<float>();
-    const float* out = floats(input);
-    const auto n = d_in.numel();
-    if (tanh_) {
-      for (std::int64_t j = 0; j < n; ++j) d[j] *= 1.0f - out[j] * out[j];
-    } else {
-      for (std::int64_t j = 0; j < n; ++j) d[j] = out[j] > 0.0f ? d[j] : 0.0f;
-    }
-    d_out = &d_in;
   }
 }
 
@@ -166,7 +96,7 @@ void FastActorCritic::sample(const torch::Tensor& observations, at::Generator& g
                              torch::Tensor& actions, torch::Tensor& log_probs) {
   torch::NoGradGuard no_grad;
   const auto& options = network_->options();
-  const auto& output = forward(actor_, observations, actor_acting_);
+  const auto& output = actor_.forward(observations, actor_acting_);
   const auto rows = observations.size(0);
   const int dims = options.num_actions;
   const float* out = floats(output);
@@ -222,7 +152,7 @@ void FastActorCritic::sample(const torch::Tensor& observations, at::Generator& g
 
 void FastActorCritic::value(const torch::Tensor& observations, torch::Tensor& values) {
   torch::NoGradGuard no_grad;
-  const auto& output = forward(critic_, observations, critic_acting_);
+  const auto& output = critic_.forward(observations, critic_acting_);
   const auto rows = observations.size(0);
   if (!values.defined() || values.size(0) != rows) values = torch::empty({rows}, torch::kFloat32);
   std::copy_n(floats(output), rows, values.data_ptr<float>());
@@ -235,8 +165,8 @@ void FastActorCritic::gradient(const RolloutBatch& batch, const PolicyGradientLo
   const auto observations = batch.observations.to(torch::kFloat32).contiguous();
   const auto rows = observations.size(0);
   if (rows == 0) throw std::invalid_argument("FastActorCritic: empty batch");
-  const auto& policy_output = forward(actor_, observations, actor_learning_);
-  const auto& value_output = forward(critic_, observations, critic_learning_);
+  const auto& policy_output = actor_.forward(observations, actor_learning_);
+  const auto& value_output = critic_.forward(observations, critic_learning_);
   const int dims = options.num_actions;
   ensure_shape(d_policy_output_, rows, dims);
   ensure_shape(d_value_, rows, 1);
@@ -332,8 +262,10 @@ void FastActorCritic::gradient(const RolloutBatch& batch, const PolicyGradientLo
     d_value[i] = static_cast<float>(loss.vf_coef * 2 * error / b * passes);
   }
 
-  backward(actor_, observations, actor_learning_, d_policy_output_);
-  backward(critic_, observations, critic_learning_, d_value_);
+  actor_.backward(observations, actor_learning_, d_policy_output_, /*parameters=*/true,
+                  /*input=*/false);
+  critic_.backward(observations, critic_learning_, d_value_, /*parameters=*/true,
+                   /*input=*/false);
 
   stats.policy_loss = policy_loss;
   stats.value_loss = value_loss;

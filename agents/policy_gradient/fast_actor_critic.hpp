@@ -26,6 +26,7 @@
 
 #include <vector>
 
+#include "agents/closed_form_mlp.hpp"
 #include "agents/policy_gradient/actor_critic.hpp"
 #include "rl/rollout_buffer.hpp"
 
@@ -63,27 +64,9 @@ class FastActorCritic {
   void value(const torch::Tensor& observations, torch::Tensor& values);
 
  private:
-  struct Layer {
-    torch::Tensor weight, bias, weight_grad, bias_grad;
-  };
-  /// One pass's buffers, kept between calls of the same batch size.
-  struct Activations {
-    std::vector<torch::Tensor> outputs;   ///< per layer, [B, width]; activated but the last
-    std::vector<torch::Tensor> d_inputs;  ///< per layer but the first: d loss / d its input
-  };
-
-  static std::vector<Layer> wrap(const std::vector<torch::nn::Linear>& layers);
-  /// Runs `layers` on x, keeping the activations in `a`; returns the output [B, out].
-  const torch::Tensor& forward(const std::vector<Layer>& layers, const torch::Tensor& x,
-                               Activations& a) const;
-  /// From d loss / d output to the layers' gradients.
-  void backward(std::vector<Layer>& layers, const torch::Tensor& x, Activations& a,
-                const torch::Tensor& d_output) const;
-
   ActorCritic network_;
-  bool tanh_;
-  std::vector<Layer> actor_, critic_;
-  Activations actor_learning_, critic_learning_, actor_acting_, critic_acting_;
+  ClosedFormMlp actor_, critic_;
+  ClosedFormMlp::Pass actor_learning_, critic_learning_, actor_acting_, critic_acting_;
   torch::Tensor d_policy_output_, d_value_;  ///< [B, out], [B, 1]
 };
 
