@@ -100,6 +100,9 @@ void OffPolicyAgent<Act>::step(VectorEnv<Act>& env) {
   env.step(last_actions_);
   store(env);
   env_steps_ += env.num_envs();
+  for (int i = 0; i < env.num_envs(); ++i) {
+    if (env.done(i)) on_episode_end(i);
+  }
 
   // Updates are due every train_freq env steps after learning_starts, however many
   // envs step together: 4 envs with train_freq 2 run two rounds per vector step.

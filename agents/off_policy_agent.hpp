@@ -76,6 +76,10 @@ class OffPolicyAgent {
   /// After each vector step's updates, with env_steps() already counted
   /// (target-network updates); nothing by default.
   virtual void after_updates() {}
+  /// After the step in which env `env_index`'s episode ended (terminated or
+  /// truncated), before that step's updates (exploration state kept per
+  /// episode); nothing by default.
+  virtual void on_episode_end(int env_index) { static_cast<void>(env_index); }
 
   /// How far through total_steps the run is, 0 to 1.
   double progress() const;

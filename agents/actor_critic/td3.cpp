@@ -49,6 +49,21 @@ void Td3Config::validate() const {
       fail(fmt::format("{} must be a number >= 0, got {}", name, value));
     }
   }
+  if (action_noise_type != "normal" && action_noise_type != "ornstein_uhlenbeck" &&
+      action_noise_type != "parameter") {
+    fail(fmt::format("action_noise_type must be normal, ornstein_uhlenbeck or parameter, got '{}'",
+                     action_noise_type));
+  }
+  if (parameter_noise_interval < 1) {
+    fail(fmt::format("parameter_noise_interval must be at least 1, got {}",
+                     parameter_noise_interval));
+  }
+  if (!(ou_dt > 0) || !(ou_theta >= 0) || !(ou_theta * ou_dt <= 1)) {
+    fail(
+        fmt::format("ou_dt must be > 0 and ou_theta >= 0 with ou_theta x ou_dt <= 1, got {} "
+                    "and {}",
+                    ou_dt, ou_theta));
+  }
   if (n_step != 1) fail("n_step must be 1 (n-step returns are for discrete actions here)");
   if (prioritized) fail("prioritized replay is not implemented for TD3");
 }
@@ -63,7 +78,18 @@ void Td3Config::bind(Config& config, const std::string& p) {
               "std of the target action's noise, in [-1, 1] units (0: no smoothing)");
   config.bind(p + "target_noise_clip", &target_noise_clip, "that noise clipped to +-this");
   config.bind(p + "action_noise", &action_noise, "std of the exploration noise, in [-1, 1] units");
+  config.bind(p + "action_noise_type", &action_noise_type,
+              "normal (independent each step) or ornstein_uhlenbeck (a random walk per episode)");
+  config.bind(p + "ou_theta", &ou_theta, "Ornstein-Uhlenbeck mean reversion rate");
+  config.bind(p + "ou_dt", &ou_dt, "Ornstein-Uhlenbeck time step");
+  config.bind(p + "parameter_noise_interval", &parameter_noise_interval,
+              "env steps between adaptations of the parameter noise's scale");
   config.bind(p + "twin_critics", &twin_critics, "two critics, the smaller target (false: DDPG)");
+}
+
+torch::Tensor ornstein_uhlenbeck_step(const torch::Tensor& state, const torch::Tensor& draws,
+                                      double sigma, double theta, double dt) {
+  return state - theta * dt * state + sigma * std::sqrt(dt) * draws;
 }
 
 torch::Tensor smoothed_target_actions(const torch::Tensor& actions, const torch::Tensor& noise,
@@ -87,12 +113,15 @@ Td3& Td3::built() {
     actor_target_ = make_actor();
     critic_ = make_critic();
     critic_target_ = make_critic();
+    perturbed_actor_ = make_actor();  // last: the others' weights are as without it
   });
+  perturbed_flat_.emplace(*perturbed_actor_);
   actor_flat_.emplace(*actor_);
   actor_target_flat_.emplace(*actor_target_);
   critic_flat_.emplace(*critic_);
   critic_target_flat_.emplace(*critic_target_);
   if (actor_flat_->size() != actor_target_flat_->size() ||
+      actor_flat_->size() != perturbed_flat_->size() ||
       critic_flat_->size() != critic_target_flat_->size()) {
     throw std::logic_error("Td3: make_actor() or make_critic() built networks of different sizes");
   }
@@ -123,6 +152,37 @@ void Td3::prepare(const VectorEnv<Eigen::VectorXf>& env) {
     throw std::invalid_argument("Td3: the env's spaces do not match the agent's");
   }
   built();
+  noise_state_ = torch::zeros({env.num_envs(), actions_.dims()});
+  parameter_sigma_ = config_.action_noise;
+  perturb_actor();
+}
+
+void Td3::on_episode_end(int env_index) {
+  noise_state_[env_index].zero_();
+  // One perturbation serves every env; any episode's end draws the next.
+  if (config_.action_noise_type == "parameter") perturb_actor();
+}
+
+void Td3::perturb_actor() {
+  torch::NoGradGuard no_grad;
+  const auto& values = actor_flat_->values();
+  const auto draws = at::randn(values.sizes(), generator_, values.options());
+  perturbed_flat_->values().copy_(values + parameter_sigma_ * draws);
+}
+
+void Td3::adapt_parameter_noise() {
+  if (replay().size() == 0) return;  // nothing to measure the distance on yet
+  torch::NoGradGuard no_grad;
+  const auto observations = replay().sample(config_.batch_size).observations;
+  const double distance = (actor_->forward(observations) - perturbed_actor_->forward(observations))
+                              .pow(2)
+                              .mean()
+                              .sqrt()
+                              .item<double>();
+  // Plappert et al.'s rule: grow the scale by 1.01 while the actions differ by
+  // less than the target, shrink it otherwise.
+  parameter_sigma_ =
+      distance < config_.action_noise ? parameter_sigma_ * 1.01 : parameter_sigma_ / 1.01;
 }
 
 std::vector<Eigen::VectorXf> Td3::explore(const torch::Tensor& observations) {
@@ -130,9 +190,23 @@ std::vector<Eigen::VectorXf> Td3::explore(const torch::Tensor& observations) {
     return actions_.uniform(static_cast<std::size_t>(observations.size(0)), rng_);
   }
   torch::NoGradGuard no_grad;
+  if (config_.action_noise_type == "parameter") {
+    if (env_steps() % config_.parameter_noise_interval < observations.size(0)) {
+      adapt_parameter_noise();
+    }
+    return actions_.env_actions(built().perturbed_actor_->forward(observations));
+  }
   const auto mean = built().actor_->forward(observations);
-  const auto noise = at::randn(mean.sizes(), generator_, mean.options());
-  return actions_.env_actions((mean + config_.action_noise * noise).clamp(-1.0, 1.0));
+  const auto draws = at::randn(mean.sizes(), generator_, mean.options());
+  if (config_.action_noise_type == "normal") {
+    return actions_.env_actions((mean + config_.action_noise * draws).clamp(-1.0, 1.0));
+  }
+  if (!noise_state_.defined() || !noise_state_.sizes().equals(mean.sizes())) {
+    throw std::logic_error("Td3::explore: observations for other envs than begin() was given");
+  }
+  noise_state_ = ornstein_uhlenbeck_step(noise_state_, draws, config_.action_noise,
+                                         config_.ou_theta, config_.ou_dt);
+  return actions_.env_actions((mean + noise_state_).clamp(-1.0, 1.0));
 }
 
 std::vector<Eigen::VectorXf> Td3::act_deterministic(const torch::Tensor& observations) {
@@ -200,10 +274,13 @@ void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state)
                                                {"actor_target", actor_target_flat_->values()},
                                                {"critic", critic_flat_->values()},
                                                {"critic_target", critic_target_flat_->values()},
-                                               {"generator", generator_.get_state()}});
+                                               {"generator", generator_.get_state()},
+                                               {"exploration_noise", noise_state_},
+                                               {"perturbed_actor", perturbed_flat_->values()}});
   torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   state << critic_updates_ << ' ';
+  write_exact(state, parameter_sigma_);
   for (const double value :
        {stats_.critic_loss, stats_.actor_loss, stats_.mean_q, stats_.saturation}) {
     write_exact(state, value);
@@ -213,15 +290,24 @@ void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state)
 void Td3::load_learner(const std::filesystem::path& folder, std::istream& state) {
   const auto file = folder / "networks.pt";
   const auto saved =
-      load_tensor_archive(file, {"actor", "actor_target", "critic", "critic_target", "generator"});
+      load_tensor_archive(file, {"actor", "actor_target", "critic", "critic_target", "generator",
+                                 "exploration_noise", "perturbed_actor"});
   restore_flat(*actor_flat_, saved[0], file, "actor");
   restore_flat(*actor_target_flat_, saved[1], file, "actor_target");
   restore_flat(*critic_flat_, saved[2], file, "critic");
   restore_flat(*critic_target_flat_, saved[3], file, "critic_target");
   generator_.set_state(saved[4]);
+  if (!saved[5].sizes().equals(noise_state_.sizes())) {
+    throw std::runtime_error(fmt::format(
+        "{}: exploration_noise holds {} values, not one per env and action dimension ({})",
+        file.string(), saved[5].numel(), noise_state_.numel()));
+  }
+  noise_state_.copy_(saved[5]);
+  restore_flat(*perturbed_flat_, saved[6], file, "perturbed_actor");
   torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   state >> critic_updates_;
+  parameter_sigma_ = read_exact(state);
   for (double* value :
        {&stats_.critic_loss, &stats_.actor_loss, &stats_.mean_q, &stats_.saturation}) {
     *value = read_exact(state);

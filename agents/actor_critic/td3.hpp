@@ -1,11 +1,11 @@
 #pragma once
 // TD3 (Fujimoto et al., "Addressing Function Approximation Error in
 // Actor-Critic Methods", ICML 2018): a deterministic tanh actor with Gaussian
-// exploration noise, twin critics trained on the smaller target estimate,
-// target policy smoothing (clipped noise on the target action), and actor and
-// target updates delayed to every policy_delay-th critic update. DDPG
-// (Lillicrap et al., 2016) is the same agent with those three switched off:
-// twin_critics false, policy_delay 1, target_policy_noise 0 (ddpg_config()).
+// exploration noise (or Ornstein-Uhlenbeck noise, as DDPG's paper had it), twin critics trained on
+// the smaller target estimate, target policy smoothing (clipped noise on the target action), and
+// actor and target updates delayed to every policy_delay-th critic update. DDPG (Lillicrap et al.,
+// 2016) is the same agent with those three switched off: twin_critics false, policy_delay 1,
+// target_policy_noise 0 (ddpg_config()).
 //
 //   Td3 agent(obs_size, action_box, config, seed);
 //   agent.begin(env, seed);
@@ -50,7 +50,21 @@ struct Td3Config : OffPolicyConfig {
   double target_policy_noise = 0.2;  ///< std of the target action's noise (in [-1, 1] units)
   double target_noise_clip = 0.5;    ///< that noise clipped to +-this
   double action_noise = 0.1;         ///< std of the exploration noise (in [-1, 1] units)
-  bool twin_critics = true;          ///< false: one critic (DDPG)
+  /// "normal": independent draws each step; "ornstein_uhlenbeck": a
+  /// mean-reverting random walk per env, reset at each episode's end
+  /// (Stable-Baselines3's OrnsteinUhlenbeckActionNoise: sigma action_noise,
+  /// theta ou_theta, dt ou_dt), for tasks that need pushes held over many
+  /// steps; "parameter": the actor's weights perturbed by Gaussian noise,
+  /// drawn afresh whenever an episode ends, its scale adapted every
+  /// parameter_noise_interval steps so that the perturbed actions differ from
+  /// the actor's by action_noise (root mean square over a replay batch;
+  /// Plappert et al., "Parameter Space Noise for Exploration", ICLR 2018): an
+  /// exploration that depends on the state and holds for a whole episode.
+  std::string action_noise_type = "normal";
+  int parameter_noise_interval = 50;
+  double ou_theta = 0.15;
+  double ou_dt = 0.01;
+  bool twin_critics = true;  ///< false: one critic (DDPG)
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
@@ -64,6 +78,11 @@ Td3Config ddpg_config();
 /// the sum clipped to [-1, 1].
 torch::Tensor smoothed_target_actions(const torch::Tensor& actions, const torch::Tensor& noise,
                                       double sigma, double clip);
+
+/// One step of Ornstein-Uhlenbeck noise: state + theta (0 - state) dt +
+/// sigma sqrt(dt) draws, for `draws` standard normal [B, dims].
+torch::Tensor ornstein_uhlenbeck_step(const torch::Tensor& state, const torch::Tensor& draws,
+                                      double sigma, double theta, double dt);
 
 /// What one update saw, for logs.
 struct Td3Stats {
@@ -86,8 +105,13 @@ class Td3 : public OffPolicyAgent<Eigen::VectorXf> {
   /// The critics (built twice: online and target).
   virtual TwinQ make_critic() const;
   /// Uniform in the Box before learning_starts, then the actor's action plus
-  /// Gaussian noise (action_noise), clipped to the Box.
+  /// the exploration noise (action_noise_type), clipped to the Box.
   std::vector<Eigen::VectorXf> explore(const torch::Tensor& observations) override;
+  /// Zeroes that env's Ornstein-Uhlenbeck noise; draws a new perturbation of
+  /// the actor's weights (parameter noise).
+  void on_episode_end(int env_index) override;
+  /// The parameter noise's scale now (its start: action_noise).
+  double parameter_noise_scale() const { return parameter_sigma_; }
   /// The sum of the critics' squared errors to r + discount (1 - terminated)
   /// min Q'(s', smoothed mu'(s')).
   virtual torch::Tensor compute_critic_loss(const ReplayBatch& batch);
@@ -131,6 +155,13 @@ class Td3 : public OffPolicyAgent<Eigen::VectorXf> {
   std::unique_ptr<torch::optim::Adam> actor_optimizer_, critic_optimizer_;
   std::int64_t critic_updates_ = 0;
   Td3Stats stats_;
+  torch::Tensor noise_state_;  ///< the Ornstein-Uhlenbeck noise, [num_envs, dims]
+  /// Parameter noise: the actor with perturbed weights, and the perturbation's std.
+  DeterministicActor perturbed_actor_{nullptr};
+  std::optional<FlatParameters> perturbed_flat_;
+  double parameter_sigma_ = 0;
+  void perturb_actor();
+  void adapt_parameter_noise();
 };
 
 }  // namespace rl

@@ -3,8 +3,10 @@
 # target copy every 250 steps, 4 env steps then 4 updates, 100k steps) with
 # every Rainbow component on: C51 over -100..0 (the discounted returns), noisy
 # layers in place of epsilon, dueling, prioritized replay, 3-step returns and
-# Double DQN. Greedy checks of 20 episodes (mean >= -100) once the last 20
-# training episodes average -100; the run stops at a passing check and
+# Double DQN. Greedy checks of 20 episodes once the last 20 training episodes
+# average -90; the run stops at a check whose mean reaches -90 (a margin over
+# the target of -100: with -100 itself, seed 2 stopped at a check of 20, and
+# also of 50, episodes that met it and then averaged -103 over 100) and
 # otherwise keeps the best-checked network.
 env: Acrobot-v1
 num_envs: 1
@@ -38,7 +40,7 @@ eval_episodes: 100
 threads: 1
 check:
   episodes: 20
-  solved_return: -100
+  solved_return: -90
   criterion: mean
   trigger_window: 20
   min_gap: 5000

@@ -4,9 +4,11 @@
 # 300k here) with every Rainbow component on: C51 over -300..300 (a crash costs
 # 100, a landing earns 100-140 plus the shaping), noisy layers in place of
 # epsilon, dueling, prioritized replay, 3-step returns and Double DQN. Greedy
-# checks of 20 episodes (mean >= 200) once the last 20 training episodes
-# average 200; the run stops at a passing check and otherwise keeps the
-# best-checked network.
+# checks of 20 episodes once the last 20 training episodes average 230; the
+# run stops at a check whose mean reaches 230 (a margin over the target of
+# 200: with 200 itself, seed 1 stopped at 71k steps on a check that met it and
+# then averaged 184 over 100 episodes) and otherwise keeps the best-checked
+# network.
 env: LunarLander-v3
 num_envs: 1
 hidden: [256, 256]
@@ -39,7 +41,7 @@ eval_episodes: 100
 threads: 1
 check:
   episodes: 20
-  solved_return: 200
+  solved_return: 230
   criterion: mean
   trigger_window: 20
   min_gap: 5000

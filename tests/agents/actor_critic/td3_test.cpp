@@ -1,7 +1,9 @@
 // TD3 and DDPG: target policy smoothing and its clipping on hand-computed
 // numbers, DDPG as TD3 with its three changes off, a subclass whose every hook
-// runs, the exported policy against the live actor, an exact resume, and a
-// short learning run on Pendulum-v1.
+// runs, the exported policy against the live actor, Ornstein-Uhlenbeck noise
+// (one step by hand, held over steps, reset per episode), parameter noise
+// (adapted toward its target), an exact resume with each noise, and a short learning run on
+// Pendulum-v1.
 #include "agents/actor_critic/td3.hpp"
 
 #include <gtest/gtest.h>
@@ -101,21 +103,112 @@ TEST(Td3_Unit, ASubclassesHooksRunAndTheActorWaitsForTheCritic) {
   }
 }
 
-TEST(Td3_Unit, AResumedRunContinuesExactly) {
+class Td3Resume_Unit : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Td3Resume_Unit, AResumedRunContinuesExactly) {
+  Td3Config config = small_config();
+  config.action_noise_type = GetParam();  // the Ornstein-Uhlenbeck state is in the checkpoint
   auto env = make_vector_env<Eigen::VectorXf>("Pendulum-v1", {}, 2, AutoReset::kSameStep);
-  Td3 agent(3, Box(1, -2.0f, 2.0f), small_config(), 4);
+  Td3 agent(3, Box(1, -2.0f, 2.0f), config, 4);
   agent.begin(env, 4);
   while (agent.env_steps() < 300) agent.step(env);
-  const auto dir = scratch("checkpoint");
+  const auto dir = scratch(std::string("checkpoint_") + GetParam());
   agent.save_checkpoint(dir, env);
   while (agent.env_steps() < 400) agent.step(env);
 
   auto env_copy = make_vector_env<Eigen::VectorXf>("Pendulum-v1", {}, 2, AutoReset::kSameStep);
-  Td3 copy(3, Box(1, -2.0f, 2.0f), small_config(), 4);
+  Td3 copy(3, Box(1, -2.0f, 2.0f), config, 4);
   copy.load_checkpoint(dir, env_copy);
   while (copy.env_steps() < 400) copy.step(env_copy);
   EXPECT_TRUE(torch::equal(agent.parameters_snapshot(), copy.parameters_snapshot()));
   EXPECT_EQ(agent.last_stats().critic_loss, copy.last_stats().critic_loss);
+}
+INSTANTIATE_TEST_SUITE_P(Noise, Td3Resume_Unit,
+                         ::testing::Values("normal", "ornstein_uhlenbeck", "parameter"));
+
+TEST(Td3Math_Unit, OrnsteinUhlenbeckNoiseRevertsAndDiffuses) {
+  // 0.5 - 0.15 x 0.01 x 0.5 + 0.5 x sqrt(0.01) x 1 = 0.54925; from 0 with a
+  // draw of -2: -0.5 x 0.1 x 2 = -0.1.
+  const auto next = ornstein_uhlenbeck_step(torch::tensor({{0.5f, 0.0f}}),
+                                            torch::tensor({{1.0f, -2.0f}}), 0.5, 0.15, 0.01);
+  EXPECT_NEAR(next[0][0].item<double>(), 0.54925, 1e-6);
+  EXPECT_NEAR(next[0][1].item<double>(), -0.1, 1e-6);
+}
+
+/// The exploration noise the agent added on its last steps, in [-1, 1] units.
+class NoiseProbe : public Td3 {
+ public:
+  using Td3::Td3;
+  std::vector<Eigen::VectorXf> explore(const torch::Tensor& observations) override {
+    auto actions = Td3::explore(observations);
+    if (env_steps() >= config_.learning_starts) {
+      torch::NoGradGuard no_grad;
+      const auto unit = actions_.to_unit(torch::from_blob(actions[0].data(), {1, 1}).clone());
+      noises.push_back((unit - actor_->forward(observations)).item<double>());
+    }
+    return actions;
+  }
+  std::vector<double> noises;
+};
+
+TEST(Td3_Unit, ParameterNoiseAdaptsItsScaleTowardTheTargetDistance) {
+  Td3Config config = small_config();
+  config.action_noise_type = "parameter";
+  config.action_noise = 0.2;
+  config.learning_starts = 0;
+  config.train_freq = 1000000;  // the actor stays as it started
+  NoiseProbe agent(2, Box(1, -1.0f, 1.0f), config, 5);
+  auto env =
+      make_vector_env<Eigen::VectorXf>("MountainCarContinuous-v0", {}, 1, AutoReset::kSameStep);
+  agent.begin(env, 5);
+  EXPECT_EQ(agent.parameter_noise_scale(), 0.2);
+  while (agent.env_steps() < 3000) agent.step(env);  // 60 adaptations, 3 perturbations
+  EXPECT_NE(agent.parameter_noise_scale(), 0.2);
+  double squares = 0;
+  for (double noise : agent.noises) squares += noise * noise;
+  const double rms = std::sqrt(squares / static_cast<double>(agent.noises.size()));
+  EXPECT_GT(rms, 0.2 / 4) << "the perturbed actor acts differently";
+  EXPECT_LT(rms, 0.2 * 4) << "but by about the target distance";
+  // The perturbation holds within an episode: the same observation, the same action.
+  const auto observation = torch::tensor({{-0.5f, 0.01f}});
+  EXPECT_EQ(agent.explore(observation)[0][0], agent.explore(observation)[0][0]);
+}
+
+double lag_one_correlation(const std::vector<double>& x) {
+  double mean = 0;
+  for (double v : x) mean += v / static_cast<double>(x.size());
+  double lagged = 0, variance = 0;
+  for (std::size_t t = 0; t + 1 < x.size(); ++t) lagged += (x[t] - mean) * (x[t + 1] - mean);
+  for (double v : x) variance += (v - mean) * (v - mean);
+  return lagged / variance;
+}
+
+TEST(Td3_Unit, OrnsteinUhlenbeckNoiseIsHeldOverStepsAndResetPerEpisode) {
+  // MountainCarContinuous's policy starts near 0 with actions in [-1, 1], so
+  // the noise is seldom clipped; learning_starts past the run keeps the actor fixed.
+  for (const char* type : {"normal", "ornstein_uhlenbeck"}) {
+    Td3Config config = small_config();
+    config.action_noise_type = type;
+    config.action_noise = 0.05;
+    config.learning_starts = 0;
+    config.train_freq = 1000000;
+    NoiseProbe agent(2, Box(1, -1.0f, 1.0f), config, 3);
+    auto env =
+        make_vector_env<Eigen::VectorXf>("MountainCarContinuous-v0", {}, 1, AutoReset::kSameStep);
+    agent.begin(env, 3);
+    while (agent.env_steps() < 400) agent.step(env);
+    const double correlation = lag_one_correlation(agent.noises);
+    if (std::string(type) == "normal") {
+      EXPECT_LT(std::abs(correlation), 0.2) << type;
+    } else {
+      EXPECT_GT(correlation, 0.9) << type;
+      // After an episode's end the walk starts again from 0: one step of it.
+      agent.on_episode_end(0);
+      agent.noises.clear();
+      agent.step(env);
+      EXPECT_LT(std::abs(agent.noises[0]), 0.05 * 0.1 * 4) << "within four sigma sqrt(dt)";
+    }
+  }
 }
 
 TEST(Td3_Learning, SwingsThePendulumUp) {
