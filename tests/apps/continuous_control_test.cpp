@@ -71,6 +71,20 @@ TEST(ContinuousControl_App, Td3AndDdpgRunFromTheirShippedConfigs) {
   EXPECT_NE(wrong.output.find("ent_coef"), std::string::npos) << wrong.output;
 }
 
+TEST(ContinuousControl_App, MountainCarRunsWithParameterNoiseAndNamesABadNoiseKind) {
+  const auto dir = fresh("mountain_car");
+  const auto result = run_command(kContinuousControl + " --config td3_mountain_car" + kShort +
+                                  " --out " + dir.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(read_json(dir / "summary.json")["env"], "MountainCarContinuous-v0");
+  const auto config = rl::read_text_file(dir / "config.yaml");
+  EXPECT_NE(config.find("action_noise_type: parameter"), std::string::npos) << config;
+  const auto wrong = run_command(kContinuousControl + " --algo td3 --set action_noise_type=pink" +
+                                 kShort + " --out " + fresh("bad_noise").string());
+  EXPECT_NE(wrong.status, 0);
+  EXPECT_NE(wrong.output.find("action_noise_type"), std::string::npos) << wrong.output;
+}
+
 TEST(ContinuousControl_App, AStoppedRunResumesToTheSameNumbers) {
   const auto whole = fresh("whole"), stopped = fresh("stopped");
   ASSERT_EQ(run_command(kContinuousControl + kShort + " --out " + whole.string()).status, 0);

@@ -9,7 +9,8 @@
 # noise: no episode reached the flag in 100,000 steps). Perturbed weights make
 # the exploration depend on the state and hold for a whole episode, which can
 # rock the car up the hill: the perturbation is adapted so that its actions
-# differ from the actor's by 0.2 (root mean square, in [-1, 1] units). A
+# differ from the actor's by 0.5 (root mean square, in [-1, 1] units; with
+# 0.2, seeds 1 and 3 never reached the flag in 100,000 steps). A
 # greedy check of 20 episodes every 5,000 steps stops the run once their mean
 # reaches 90 (the task's "solved").
 env: MountainCarContinuous-v0
@@ -28,7 +29,7 @@ tau: 0.005
 policy_delay: 2
 target_policy_noise: 0.2
 target_noise_clip: 0.5
-action_noise: 0.2
+action_noise: 0.5
 action_noise_type: parameter
 parameter_noise_interval: 50
 twin_critics: true
