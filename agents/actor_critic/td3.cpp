@@ -154,7 +154,9 @@ void Td3::prepare(const VectorEnv<Eigen::VectorXf>& env) {
   built();
   noise_state_ = torch::zeros({env.num_envs(), actions_.dims()});
   parameter_sigma_ = config_.action_noise;
-  perturb_actor();
+  // Only parameter noise draws a perturbation: the other kinds' runs keep the
+  // generator's stream they had before it existed.
+  if (config_.action_noise_type == "parameter") perturb_actor();
 }
 
 void Td3::on_episode_end(int env_index) {
