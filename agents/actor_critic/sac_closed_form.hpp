@@ -1,11 +1,12 @@
 #pragma once
 // SAC's three gradients written out by hand for the built-in networks (a
 // SquashedGaussianActorImpl and a twin TwinQImpl, ReLU MLPs): the same
-// numbers as autograd through Sac's compute_*_loss() up to float rounding, in
-// about a fifth of the tensor operations (tests/agents/actor_critic/
-// sac_closed_form_test.cpp checks the agreement; rl_bench's BM_SacUpdate
-// times both). Sac uses it where it is exactly right (see
-// SacConfig::closed_form_gradient).
+// numbers as autograd through Sac's compute_*_loss() up to float rounding,
+// without autograd's per-operation bookkeeping: with 64-unit layers an update
+// takes about half the time; with 256-unit layers the matrix products are the
+// cost and it gains nothing (tests/agents/actor_critic/sac_closed_form_test.cpp
+// checks the agreement; rl_bench's BM_SacUpdate times both). Sac uses it where it is exactly right
+// (see SacConfig::closed_form_gradient).
 //
 // Over a minibatch of B, with u = mean + std eps (eps standard normal),
 // a = tanh u, log std clamped to [-20, 2] and log pi as

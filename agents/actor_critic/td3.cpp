@@ -79,7 +79,8 @@ void Td3Config::bind(Config& config, const std::string& p) {
   config.bind(p + "target_noise_clip", &target_noise_clip, "that noise clipped to +-this");
   config.bind(p + "action_noise", &action_noise, "std of the exploration noise, in [-1, 1] units");
   config.bind(p + "action_noise_type", &action_noise_type,
-              "normal (independent each step) or ornstein_uhlenbeck (a random walk per episode)");
+              "normal (independent each step), ornstein_uhlenbeck (a random walk per episode) or "
+              "parameter (perturbed actor weights per episode)");
   config.bind(p + "ou_theta", &ou_theta, "Ornstein-Uhlenbeck mean reversion rate");
   config.bind(p + "ou_dt", &ou_dt, "Ornstein-Uhlenbeck time step");
   config.bind(p + "parameter_noise_interval", &parameter_noise_interval,
