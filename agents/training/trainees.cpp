@@ -116,9 +116,12 @@ ActorCriticTrainee<Agent>::ActorCriticTrainee(Agent& agent, EnvMaker<Eigen::Vect
 template <>
 std::vector<Metric> ActorCriticTrainee<Sac>::metrics() const {
   const SacStats& s = agent_.last_stats();
+  // The temperature as it stands, not as the last update used it: before the
+  // first update there is no last update, and a logged 0 would read as a
+  // temperature that collapsed.
   return {{"critic_loss", "losses/qf_loss", s.critic_loss},
           {"actor_loss", "losses/actor_loss", s.actor_loss},
-          {"ent_coef", "losses/alpha", s.ent_coef},
+          {"ent_coef", "losses/alpha", agent_.ent_coef()},
           {"entropy", "losses/entropy", s.entropy},
           {"mean_q", "losses/qf_values", s.mean_q},
           {"saturation", "charts/action_saturation", s.saturation}};

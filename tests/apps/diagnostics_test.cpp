@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "rl/files.hpp"
@@ -21,6 +22,7 @@ using rl::testing::run_command;
 
 const std::string kCartPoleDqn = CARTPOLE_DQN_BIN;
 const std::string kLunarLander = LUNAR_LANDER_BIN;
+const std::string kContinuousControl = CONTINUOUS_CONTROL_BIN;
 
 /// A run of `command` into a fresh folder: where, what it printed, and its
 /// warnings (none if it failed, which fails the test).
@@ -199,6 +201,27 @@ TEST(Diagnostics_App, ANaNStopsTrainingAtOnceAndTheLastFinitePolicyIsShipped) {
   EXPECT_NE(message_of(nan).find("the last whose numbers were finite"), std::string::npos)
       << message_of(nan);
   EXPECT_TRUE(std::isfinite(run.summary["eval_mean_return"].get<double>()));
+}
+
+TEST(Diagnostics_App, SacBeforeItsFirstUpdateIsNotToldItsTemperatureCollapsed) {
+  // Logs every 500 steps; nothing is learned before step 1,600, so alpha is
+  // still its starting 1 at the first logs.
+  const TrainedRun run =
+      train("sac_late_start", kContinuousControl +
+                                  " --set learning_starts=1600"
+                                  " --set total_steps=2000 --set eval_episodes=2");
+  EXPECT_FALSE(warning(run, "temperature_collapsed")) << run.warnings.dump(2);
+  // The first log row (step 500) reports the temperature as it stands.
+  std::istringstream progress(rl::read_text_file(run.dir / "progress.csv"));
+  std::string header, first_row;
+  std::getline(progress, header);
+  std::getline(progress, first_row);
+  std::istringstream names(header), values(first_row);
+  std::string name, value;
+  while (std::getline(names, name, ',') && std::getline(values, value, ',') && name != "ent_coef") {
+  }
+  ASSERT_EQ(name, "ent_coef") << header;
+  EXPECT_DOUBLE_EQ(std::stod(value), 1.0) << first_row;
 }
 
 TEST(Diagnostics_App, TheShippedTunedConfigsRaiseNone) {
