@@ -7,11 +7,13 @@ add_library(rl_agents
   actor_critic/squashed_gaussian_actor.cpp
   actor_critic/tanh_policy_export.cpp
   actor_critic/td3.cpp
+  actor_critic/td3_closed_form.cpp
   actor_critic/twin_q.cpp
   policy_gradient/a2c.cpp
   policy_gradient/policy_gradient_agent.cpp
   policy_gradient/rollout_agent.cpp
   policy_gradient/actor_critic.cpp
+  closed_form_check.cpp
   closed_form_mlp.cpp
   policy_gradient/fast_actor_critic.cpp
   policy_gradient/fast_tanh.cpp

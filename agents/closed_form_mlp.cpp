@@ -83,4 +83,9 @@ const torch::Tensor& ClosedFormMlp::backward(const torch::Tensor& x, Pass& pass,
   return input ? pass.d_inputs.front() : none_;
 }
 
+void join_columns(const torch::Tensor& left, const torch::Tensor& right, torch::Tensor& joined) {
+  ensure_shape(joined, left.size(0), left.size(1) + right.size(1));
+  at::cat_out(joined, {left, right}, /*dim=*/1);
+}
+
 }  // namespace rl

@@ -58,4 +58,8 @@ class ClosedFormMlp {
 /// `t` as a float32 [rows, cols] buffer, reallocated only when the shape changes.
 void ensure_shape(torch::Tensor& t, std::int64_t rows, std::int64_t cols);
 
+/// [left, right] side by side into `joined` (a critic's input: observations
+/// and actions), reusing its buffer.
+void join_columns(const torch::Tensor& left, const torch::Tensor& right, torch::Tensor& joined);
+
 }  // namespace rl

@@ -91,6 +91,7 @@ rl_add_test(rl_torch_tests
           agents/off_policy_agent_test.cpp agents/value_based/dqn_test.cpp
           agents/value_based/rainbow_test.cpp
           agents/actor_critic/sac_test.cpp agents/actor_critic/sac_closed_form_test.cpp
+          agents/actor_critic/td3_closed_form_test.cpp
           agents/actor_critic/td3_test.cpp
           agents/multi_agent/team_q_test.cpp agents/multi_agent/recurrent_team_q_test.cpp
           agents/multi_agent/mappo_test.cpp

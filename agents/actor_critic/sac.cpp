@@ -202,7 +202,7 @@ void Sac::update_by_autograd(const ReplayBatch& batch, double alpha) {
   critic_flat_->zero_grad();
   critic_loss.backward();
   if (compare) {
-    compare = closed_form_agrees(*critic_flat_, "critic", [&] {
+    compare = closed_form_agrees(*critic_flat_, "sac", "critic", [&] {
       // The same two draws of noise as the autograd pass took.
       const auto generator_now = generator_.get_state();
       generator_.set_state(generator_start);
@@ -223,8 +223,8 @@ void Sac::update_by_autograd(const ReplayBatch& batch, double alpha) {
   actor_flat_->zero_grad();
   actor_loss.backward();
   if (compare) {
-    compare =
-        closed_form_agrees(*actor_flat_, "actor", [&] { closed_form_->actor_gradient(alpha); });
+    compare = closed_form_agrees(*actor_flat_, "sac", "actor",
+                                 [&] { closed_form_->actor_gradient(alpha); });
   }
   actor_optimizer_->step();
   stats_.actor_loss = actor_loss.item<double>();
@@ -263,24 +263,6 @@ void Sac::step_temperature_in_closed_form(double mean_log_prob) {
   ent_coef_optimizer_->step();
 }
 
-bool Sac::closed_form_agrees(FlatParameters& flat, const char* what,
-                             const std::function<void()>& closed_form) {
-  torch::NoGradGuard no_grad;
-  const auto by_autograd = flat.gradients().clone();
-  closed_form();
-  const double scale = by_autograd.abs().max().item<double>();
-  const double difference = (flat.gradients() - by_autograd).abs().max().item<double>();
-  flat.gradients().copy_(by_autograd);  // this update stays autograd's
-  // Float rounding makes the two differ by ~1e-6 of the largest entry; a
-  // larger difference is a bug in the closed form.
-  if (difference <= 1e-4 * scale + 1e-9) return true;
-  fmt::print(stderr,
-             "sac: the closed-form {} gradient differs from autograd's by up to {:.3g} (largest "
-             "entry {:.3g}); training through autograd\n",
-             what, difference, scale);
-  return false;
-}
-
 void Sac::save_learner(const std::filesystem::path& folder, std::ostream& state) const {
   save_tensor_archive(folder / "networks.pt", {{"actor", actor_flat_->values()},
                                                {"critic", critic_flat_->values()},
@@ -314,11 +296,10 @@ void Sac::load_learner(const std::filesystem::path& folder, std::istream& state)
   torch::load(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
   int closed_form_state = 0;
   state >> gradient_steps_done_ >> closed_form_state;
-  if (closed_form_state < 0 || closed_form_state > 2) {
-    throw std::runtime_error(file.parent_path().string() + "/state.txt is malformed");
-  }
+  const auto saved_state =
+      closed_form_state_from(closed_form_state, (folder / "state.txt").string());
   // A run saved before its first update compares the two ways on its next.
-  if (closed_form_) closed_form_state_ = static_cast<ClosedFormState>(closed_form_state);
+  if (closed_form_) closed_form_state_ = saved_state;
   for (double* value : {&stats_.critic_loss, &stats_.actor_loss, &stats_.temperature_loss,
                         &stats_.ent_coef, &stats_.entropy, &stats_.mean_q, &stats_.saturation}) {
     *value = read_exact(state);

@@ -30,7 +30,6 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -40,6 +39,7 @@
 #include "agents/actor_critic/sac_closed_form.hpp"
 #include "agents/actor_critic/squashed_gaussian_actor.hpp"
 #include "agents/actor_critic/twin_q.hpp"
+#include "agents/closed_form_check.hpp"
 #include "agents/off_policy_agent.hpp"
 #include "rl/flat_parameters.hpp"
 #include "rl/schedule.hpp"
@@ -140,10 +140,6 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
   void update_in_closed_form(const ReplayBatch& batch, double alpha);
   /// The temperature's Adam step on d loss / d log alpha = -(mean log pi + target entropy).
   void step_temperature_in_closed_form(double mean_log_prob);
-  /// Whether `closed_form` writes into `flat`'s gradients what autograd left
-  /// there (which are put back); reports a disagreement on stderr.
-  bool closed_form_agrees(FlatParameters& flat, const char* what,
-                          const std::function<void()>& closed_form);
   SacConfig config_;
   int observation_size_;
   BoxActions actions_;
@@ -157,8 +153,6 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
   std::unique_ptr<torch::optim::Adam> actor_optimizer_, critic_optimizer_, ent_coef_optimizer_;
   std::int64_t gradient_steps_done_ = 0;
   SacStats stats_;
-  /// kUntried: the next update compares the closed form with autograd.
-  enum class ClosedFormState { kOff, kUntried, kOn };
   std::optional<SacClosedForm> closed_form_;
   ClosedFormState closed_form_state_ = ClosedFormState::kOff;
 };

@@ -53,12 +53,6 @@ SacClosedForm::SacClosedForm(SquashedGaussianActor actor, TwinQ critic, TwinQ cr
       target_q1_(relu_mlp(critic_target->first(), false)),
       target_q2_(relu_mlp(critic_target->second(), false)) {}
 
-void SacClosedForm::join(const torch::Tensor& observations, const torch::Tensor& actions,
-                         torch::Tensor& input) {
-  ensure_shape(input, observations.size(0), observations.size(1) + actions.size(1));
-  at::cat_out(input, {observations, actions}, /*dim=*/1);
-}
-
 void SacClosedForm::draw(const torch::Tensor& observations, const torch::Tensor& noise, Draw& d) {
   d.observations = observations.to(torch::kFloat32).contiguous();
   const auto rows = d.observations.size(0);
@@ -117,12 +111,12 @@ SacClosedForm::CriticStep SacClosedForm::critic_gradient(const ReplayBatch& batc
                                                          double alpha) {
   torch::NoGradGuard no_grad;
   draw(batch.next_observations, next_noise, next_);
-  join(next_.observations, next_.sample.action, target_input_);
+  join_columns(next_.observations, next_.sample.action, target_input_);
   const float* next_q1 = floats(target_q1_.forward(target_input_, target_q1_pass_));
   const float* next_q2 = floats(target_q2_.forward(target_input_, target_q2_pass_));
 
   const auto observations = batch.observations.to(torch::kFloat32).contiguous();
-  join(observations, unit_actions.to(torch::kFloat32).contiguous(), critic_input_);
+  join_columns(observations, unit_actions.to(torch::kFloat32).contiguous(), critic_input_);
   const float* q1 = floats(q1_.forward(critic_input_, q1_pass_));
   const float* q2 = floats(q2_.forward(critic_input_, q2_pass_));
 
@@ -162,7 +156,7 @@ double SacClosedForm::actor_gradient(double alpha) {
     throw std::logic_error("SacClosedForm::actor_gradient before sample()");
   }
   const auto rows = current_.observations.size(0);
-  join(current_.observations, current_.sample.action, actor_input_);
+  join_columns(current_.observations, current_.sample.action, actor_input_);
   const float* q1 = floats(q1_.forward(actor_input_, q1_pass_));
   const float* q2 = floats(q2_.forward(actor_input_, q2_pass_));
   ensure_shape(d_q1_, rows, 1);

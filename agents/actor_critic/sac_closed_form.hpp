@@ -79,9 +79,6 @@ class SacClosedForm {
     double entropy = 0, saturation = 0;
   };
   void draw(const torch::Tensor& observations, const torch::Tensor& noise, Draw& d);
-  /// [observations, actions] into `input`.
-  static void join(const torch::Tensor& observations, const torch::Tensor& actions,
-                   torch::Tensor& input);
 
   int dims_;
   ClosedFormMlp actor_, q1_, q2_, target_q1_, target_q2_;

@@ -86,6 +86,8 @@ void Td3Config::bind(Config& config, const std::string& p) {
   config.bind(p + "parameter_noise_interval", &parameter_noise_interval,
               "env steps between adaptations of the parameter noise's scale");
   config.bind(p + "twin_critics", &twin_critics, "two critics, the smaller target (false: DDPG)");
+  config.bind(p + "closed_form_gradient", &closed_form_gradient,
+              "the built-in networks' gradients in closed form (false: autograd)");
 }
 
 torch::Tensor ornstein_uhlenbeck_step(const torch::Tensor& state, const torch::Tensor& draws,
@@ -134,10 +136,17 @@ Td3& Td3::built() {
   const double lr = config_.learning_rate.value(0, 0, 0.0);
   actor_optimizer_ = std::make_unique<torch::optim::Adam>(
       std::vector<torch::Tensor>{actor_flat_->values()}, torch::optim::AdamOptions(lr));
+  if (config_.closed_form_gradient && loss_is_builtin() &&
+      Td3ClosedForm::supports(actor_, actor_target_, critic_, critic_target_)) {
+    closed_form_.emplace(actor_, actor_target_, critic_, critic_target_);
+    closed_form_state_ = ClosedFormState::kUntried;
+  }
   critic_optimizer_ = std::make_unique<torch::optim::Adam>(
       std::vector<torch::Tensor>{critic_flat_->values()}, torch::optim::AdamOptions(lr));
   return *this;
 }
+
+bool Td3::loss_is_builtin() const { return typeid(*this) == typeid(Td3); }
 
 DeterministicActor Td3::make_actor() const {
   return DeterministicActor(observation_size_, actions_.dims(), config_.hidden);
@@ -217,13 +226,18 @@ std::vector<Eigen::VectorXf> Td3::act_deterministic(const torch::Tensor& observa
   return actions_.env_actions(built().actor_->forward(observations));
 }
 
+torch::Tensor Td3::draw_target_noise(std::int64_t rows) {
+  if (config_.target_policy_noise <= 0) return {};
+  return at::randn({rows, actions_.dims()}, generator_);
+}
+
 torch::Tensor Td3::compute_critic_loss(const ReplayBatch& batch) {
   torch::Tensor target;
   {
     torch::NoGradGuard no_grad;
     auto next_actions = actor_target_->forward(batch.next_observations);
-    if (config_.target_policy_noise > 0) {
-      const auto noise = at::randn(next_actions.sizes(), generator_, next_actions.options());
+    const auto noise = draw_target_noise(next_actions.size(0));
+    if (noise.defined()) {
       next_actions = smoothed_target_actions(next_actions, noise, config_.target_policy_noise,
                                              config_.target_noise_clip);
     }
@@ -248,28 +262,69 @@ double Td3::update() {
     }
   }
   const ReplayBatch batch = replay().sample(config_.batch_size);
-  const auto critic_loss = compute_critic_loss(batch);
-  critic_flat_->zero_grad();
-  critic_loss.backward();
-  critic_optimizer_->step();
-  stats_.critic_loss = critic_loss.item<double>();
-
-  if (++critic_updates_ % config_.policy_delay == 0) {
-    const auto actor_loss = compute_actor_loss(batch);
-    actor_flat_->zero_grad();
-    actor_loss.backward();  // also into the critics' gradients, zeroed before their next step
-    actor_optimizer_->step();
-    stats_.actor_loss = actor_loss.item<double>();
+  const bool actor_step = ++critic_updates_ % config_.policy_delay == 0;
+  if (closed_form_state_ == ClosedFormState::kOn) {
+    update_in_closed_form(batch, actor_step);
+  } else {
+    update_by_autograd(batch, actor_step);
+  }
+  if (actor_step) {
     torch::NoGradGuard no_grad;
-    stats_.saturation = (actor_->forward(batch.observations).abs() > 0.99f)
-                            .to(torch::kFloat32)
-                            .mean()
-                            .item<double>();
     critic_target_flat_->values().lerp_(critic_flat_->values(), config_.tau);
     actor_target_flat_->values().lerp_(actor_flat_->values(), config_.tau);
   }
   count_update();
   return stats_.critic_loss;
+}
+
+void Td3::update_by_autograd(const ReplayBatch& batch, bool actor_step) {
+  const bool compare = closed_form_state_ == ClosedFormState::kUntried;
+  const torch::Tensor generator_start = compare ? generator_.get_state() : torch::Tensor();
+  const auto critic_loss = compute_critic_loss(batch);
+  critic_flat_->zero_grad();
+  critic_loss.backward();
+  if (compare && !closed_form_agrees(*critic_flat_, "td3", "critic", [&] {
+        // The same draws of target noise as the autograd pass took.
+        const auto generator_now = generator_.get_state();
+        generator_.set_state(generator_start);
+        const auto noise = draw_target_noise(batch.observations.size(0));
+        generator_.set_state(generator_now);
+        closed_form_->critic_gradient(batch, actions_.to_unit(batch.actions), noise,
+                                      config_.target_policy_noise, config_.target_noise_clip);
+      })) {
+    closed_form_state_ = ClosedFormState::kOff;
+  }
+  critic_optimizer_->step();
+  stats_.critic_loss = critic_loss.item<double>();
+  if (!actor_step) return;
+
+  const auto actor_loss = compute_actor_loss(batch);
+  actor_flat_->zero_grad();
+  actor_loss.backward();  // also into the critics' gradients, zeroed before their next step
+  if (closed_form_state_ == ClosedFormState::kUntried) {
+    const bool agrees = closed_form_agrees(
+        *actor_flat_, "td3", "actor", [&] { closed_form_->actor_gradient(batch.observations); });
+    closed_form_state_ = agrees ? ClosedFormState::kOn : ClosedFormState::kOff;
+  }
+  actor_optimizer_->step();
+  stats_.actor_loss = actor_loss.item<double>();
+  torch::NoGradGuard no_grad;
+  stats_.saturation =
+      (actor_->forward(batch.observations).abs() > 0.99f).to(torch::kFloat32).mean().item<double>();
+}
+
+void Td3::update_in_closed_form(const ReplayBatch& batch, bool actor_step) {
+  const auto noise = draw_target_noise(batch.observations.size(0));
+  const auto critic =
+      closed_form_->critic_gradient(batch, actions_.to_unit(batch.actions), noise,
+                                    config_.target_policy_noise, config_.target_noise_clip);
+  critic_optimizer_->step();
+  stats_.critic_loss = critic.loss;
+  stats_.mean_q = critic.mean_q;
+  if (!actor_step) return;
+  stats_.actor_loss = closed_form_->actor_gradient(batch.observations);
+  actor_optimizer_->step();
+  stats_.saturation = closed_form_->saturation(batch.observations);
 }
 
 void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state) const {
@@ -282,7 +337,7 @@ void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state)
                                                {"perturbed_actor", perturbed_flat_->values()}});
   torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
-  state << critic_updates_ << ' ';
+  state << critic_updates_ << ' ' << static_cast<int>(closed_form_state_) << ' ';
   write_exact(state, parameter_sigma_);
   for (const double value :
        {stats_.critic_loss, stats_.actor_loss, stats_.mean_q, stats_.saturation}) {
@@ -309,7 +364,12 @@ void Td3::load_learner(const std::filesystem::path& folder, std::istream& state)
   restore_flat(*perturbed_flat_, saved[6], file, "perturbed_actor");
   torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
-  state >> critic_updates_;
+  int closed_form_state = 0;
+  state >> critic_updates_ >> closed_form_state;
+  const auto saved_state =
+      closed_form_state_from(closed_form_state, (folder / "state.txt").string());
+  // A run saved before its comparison is done compares on its next updates.
+  if (closed_form_) closed_form_state_ = saved_state;
   parameter_sigma_ = read_exact(state);
   for (double* value :
        {&stats_.critic_loss, &stats_.actor_loss, &stats_.mean_q, &stats_.saturation}) {

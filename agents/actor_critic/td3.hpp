@@ -17,6 +17,14 @@
 // make_critic(), explore(), compute_critic_loss(), compute_actor_loss(),
 // update(), export_policy(); networks are built on first use, so overrides
 // run. tests/agents/actor_critic/td3_test.cpp overrides them.
+//
+// The gradients are taken in closed form (agents/actor_critic/
+// td3_closed_form.hpp) where that is exactly right: the built-in actor and
+// critics with the built-in losses. A class derived from Td3 trains through
+// autograd and its compute_*_loss() hooks, unless it says its losses are the
+// built-in ones by overriding loss_is_builtin(). The first updates take both
+// ways and compare them (the critics' on the first, the actor's on the first
+// with an actor step); a disagreement is reported and autograd kept.
 
 #include <torch/torch.h>
 
@@ -30,7 +38,9 @@
 
 #include "agents/actor_critic/box_actions.hpp"
 #include "agents/actor_critic/deterministic_actor.hpp"
+#include "agents/actor_critic/td3_closed_form.hpp"
 #include "agents/actor_critic/twin_q.hpp"
+#include "agents/closed_form_check.hpp"
 #include "agents/off_policy_agent.hpp"
 #include "rl/flat_parameters.hpp"
 #include "rl/schedule.hpp"
@@ -65,6 +75,8 @@ struct Td3Config : OffPolicyConfig {
   double ou_theta = 0.15;
   double ou_dt = 0.01;
   bool twin_critics = true;  ///< false: one critic (DDPG)
+  /// The built-in networks' gradients in closed form (false: always autograd).
+  bool closed_form_gradient = true;
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
@@ -120,6 +132,13 @@ class Td3 : public OffPolicyAgent<Eigen::VectorXf> {
   /// One critic update; every policy_delay-th, an actor update and the
   /// targets' Polyak step. Returns the critic loss.
   double update() override;
+  /// Whether compute_*_loss() are Td3's own (true for Td3 itself, false for
+  /// any derived class unless it overrides this): only then may the update
+  /// take its gradients in closed form.
+  virtual bool loss_is_builtin() const;
+  /// Whether updates now take their gradients in closed form (once the first
+  /// updates have compared it with autograd).
+  bool uses_closed_form_gradient() const { return closed_form_state_ == ClosedFormState::kOn; }
   /// Saves the deterministic policy as TorchScript (obs -> action in the env's
   /// units; agents/actor_critic/tanh_policy_export.hpp) atomically. Override
   /// it for an actor of another type (the built-in one refuses it).
@@ -143,6 +162,12 @@ class Td3 : public OffPolicyAgent<Eigen::VectorXf> {
 
   /// This agent with its networks and optimizers built (on the first call).
   Td3& built();
+  /// The critics' step; whether this update also steps the actor is
+  /// `actor_step`. Each writes stats_.
+  void update_by_autograd(const ReplayBatch& batch, bool actor_step);
+  void update_in_closed_form(const ReplayBatch& batch, bool actor_step);
+  /// The target smoothing's draws for `rows` (undefined without smoothing).
+  torch::Tensor draw_target_noise(std::int64_t rows);
 
   Td3Config config_;
   int observation_size_;
@@ -155,6 +180,8 @@ class Td3 : public OffPolicyAgent<Eigen::VectorXf> {
   std::unique_ptr<torch::optim::Adam> actor_optimizer_, critic_optimizer_;
   std::int64_t critic_updates_ = 0;
   Td3Stats stats_;
+  std::optional<Td3ClosedForm> closed_form_;
+  ClosedFormState closed_form_state_ = ClosedFormState::kOff;
   torch::Tensor noise_state_;  ///< the Ornstein-Uhlenbeck noise, [num_envs, dims]
   /// Parameter noise: the actor with perturbed weights, and the perturbation's std.
   DeterministicActor perturbed_actor_{nullptr};

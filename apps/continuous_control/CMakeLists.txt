@@ -5,7 +5,7 @@ rl_target_warnings(rl_app_continuous_control)
 rl_target_torch_pch(rl_app_continuous_control)
 rl_ship_configs(rl_app_continuous_control continuous_control configs/sac_pendulum.yaml
   configs/td3_pendulum.yaml configs/ddpg_pendulum.yaml configs/td3_mountain_car.yaml
-  configs/sac_lunar_lander.yaml)
+  configs/sac_lunar_lander.yaml configs/td3_lunar_lander.yaml)
 
 add_executable(continuous_control main.cpp)
 target_link_libraries(continuous_control PRIVATE rl_app_continuous_control)
