@@ -1,6 +1,7 @@
 // continuous_control as a user runs it: SAC on Pendulum-v1 writes the run
-// folder's files and a policy that plays in the env's units, resumes after a
-// stop to the same numbers, and an env without Box actions is refused.
+// folder's files and a policy that plays in the env's units, every shipped
+// config runs, a stopped run resumes to the same numbers, and an env without
+// Box actions is refused.
 #include <gtest/gtest.h>
 #include <torch/script.h>
 
@@ -83,6 +84,24 @@ TEST(ContinuousControl_App, MountainCarRunsWithParameterNoiseAndNamesABadNoiseKi
                                  kShort + " --out " + fresh("bad_noise").string());
   EXPECT_NE(wrong.status, 0);
   EXPECT_NE(wrong.output.find("action_noise_type"), std::string::npos) << wrong.output;
+}
+
+TEST(ContinuousControl_App, SacAndTd3RunOnTheContinuousLunarLander) {
+  for (const std::string config : {"sac_lunar_lander", "td3_lunar_lander"}) {
+    const auto dir = fresh(config);
+    const auto result =
+        run_command(kContinuousControl + " --config " + config + kShort + " --out " + dir.string());
+    ASSERT_EQ(result.status, 0) << result.output;
+    const auto summary = read_json(dir / "summary.json");
+    EXPECT_EQ(summary["env"], "LunarLander-v3");
+    EXPECT_EQ(summary["env_kwargs"]["continuous"], "true");
+    EXPECT_EQ(summary["env_steps"], 1200);
+    // Two engines' throttles, each in [-1, 1].
+    auto policy = torch::jit::load((dir / "policy.pt").string());
+    const auto actions = policy.forward({torch::randn({64, 8})}).toTensor();
+    ASSERT_EQ(actions.sizes(), (std::vector<std::int64_t>{64, 2})) << config;
+    EXPECT_LE(actions.abs().max().item<float>(), 1.0f) << config;
+  }
 }
 
 TEST(ContinuousControl_App, AStoppedRunResumesToTheSameNumbers) {
