@@ -18,6 +18,7 @@ add_library(rl_agents
   policy_gradient/fast_actor_critic.cpp
   policy_gradient/fast_tanh.cpp
   value_based/dqn.cpp
+  value_based/dqn_closed_form.cpp
   learner_checkpoint.cpp
   tabular/planning.cpp
   policy_gradient/policy_export.cpp

@@ -76,6 +76,8 @@ void DqnConfig::bind(Config& config, const std::string& p) {
   config.bind(p + "v_max", &v_max, "c51's highest return");
   config.bind(p + "noisy", &noisy, "noisy layers (factorised Gaussian noise)");
   config.bind(p + "noisy_sigma", &noisy_sigma, "noisy layers' initial sigma0");
+  config.bind(p + "closed_form_gradient", &closed_form_gradient,
+              "the built-in network's gradient in closed form where exact (false: autograd)");
 }
 
 Dqn::Dqn(int observation_size, int num_actions, DqnConfig config, std::uint64_t seed)
@@ -103,11 +105,18 @@ Dqn& Dqn::built() {
   update_target_with(1.0);
   // The target is noisy too (with noise of its own): Rainbow's targets are.
   target_->train(config_.noisy);
+  if (config_.closed_form_gradient && loss_is_builtin() &&
+      DqnClosedForm::supports(online_, target_)) {
+    closed_form_.emplace(online_, target_);
+    closed_form_state_ = ClosedFormState::kUntried;
+  }
   optimizer_ = std::make_unique<torch::optim::Adam>(
       std::vector<torch::Tensor>{online_flat_->values()},
       torch::optim::AdamOptions(config_.learning_rate.value(0, 0, 0.0)));
   return *this;
 }
+
+bool Dqn::loss_is_builtin() const { return typeid(*this) == typeid(Dqn); }
 
 QNetwork Dqn::make_network() const {
   QNetworkOptions options{observation_size_, num_actions_, config_.hidden, config_.dueling};
@@ -280,19 +289,47 @@ double Dqn::update() {
     online_->reset_noise(noise_generator_);
     target_->reset_noise(noise_generator_);
   }
+  if (closed_form_state_ == ClosedFormState::kOn) {
+    gradient_in_closed_form(batch);
+    online_flat_->clip_gradient_norm(config_.max_grad_norm);
+  } else {
+    gradient_by_autograd(batch);
+    if (config_.max_grad_norm > 0)
+      torch::nn::utils::clip_grad_norm_(online_->parameters(), config_.max_grad_norm);
+  }
+  optimizer_->step();
+  if (config_.prioritized) replay().update_priorities(batch.indices, last_td_errors_);
+  count_update();
+  return last_loss_;
+}
+
+void Dqn::gradient_by_autograd(const ReplayBatch& batch) {
   const auto loss = compute_loss(batch);
   // Zeroed in place, not through the optimizer: the module's gradients are
   // views of the flat gradient, and an optimizer that unsets gradients
   // (LibTorch 2's zero_grad(set_to_none=true)) would cut them loose.
   online_flat_->zero_grad();
   loss.backward();
-  if (config_.max_grad_norm > 0)
-    torch::nn::utils::clip_grad_norm_(online_->parameters(), config_.max_grad_norm);
-  optimizer_->step();
-  if (config_.prioritized) replay().update_priorities(batch.indices, last_td_errors_);
-  count_update();
   last_loss_ = loss.item<double>();
-  return last_loss_;
+  if (closed_form_state_ == ClosedFormState::kUntried) {
+    const bool agrees =
+        closed_form_agrees(*online_flat_, "dqn", "Q-network", [&] { closed_form_step(batch); });
+    closed_form_state_ = agrees ? ClosedFormState::kOn : ClosedFormState::kOff;
+  }
+}
+
+DqnClosedForm::Step Dqn::closed_form_step(const ReplayBatch& batch) {
+  const auto loss =
+      loss_ == Loss::kHuber ? DqnClosedForm::Loss::kHuber : DqnClosedForm::Loss::kSquared;
+  return closed_form_->gradient(batch, config_.double_dqn, loss, config_.prioritized,
+                                closed_form_td_errors_);
+}
+
+void Dqn::gradient_in_closed_form(const ReplayBatch& batch) {
+  const auto step = closed_form_step(batch);
+  last_loss_ = step.loss;
+  last_mean_q_ = step.mean_q;
+  if (config_.prioritized) last_td_errors_ = closed_form_td_errors_.clone();
 }
 
 void Dqn::save_learner(const std::filesystem::path& folder, std::ostream& state) const {
@@ -306,7 +343,7 @@ void Dqn::save_learner(const std::filesystem::path& folder, std::ostream& state)
   if (config_.noisy) {
     save_tensor_archive(folder / "noise.pt", {{"generator", noise_generator_.get_state()}});
   }
-  state << next_target_update_ << ' ';
+  state << next_target_update_ << ' ' << static_cast<int>(closed_form_state_) << ' ';
   write_exact(state, last_loss_);
   write_exact(state, last_mean_q_);
 }
@@ -331,7 +368,12 @@ void Dqn::load_learner(const std::filesystem::path& folder, std::istream& state)
   if (config_.noisy) {
     noise_generator_.set_state(load_tensor_archive(folder / "noise.pt", {"generator"})[0]);
   }
-  state >> next_target_update_;
+  int closed_form_state = 0;
+  state >> next_target_update_ >> closed_form_state;
+  const auto saved_state =
+      closed_form_state_from(closed_form_state, (folder / "state.txt").string());
+  // A run saved before its first update compares the two ways on its next.
+  if (closed_form_) closed_form_state_ = saved_state;
   last_loss_ = read_exact(state);
   last_mean_q_ = read_exact(state);
 }

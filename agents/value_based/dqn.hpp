@@ -22,6 +22,14 @@
 // that an override of make_network() is the one that runs (C++ calls a base
 // class's own version of a virtual function from its constructor).
 // tests/agents/value_based/dqn_test.cpp overrides each hook.
+//
+// The gradient is taken in closed form (agents/value_based/dqn_closed_form.hpp)
+// where that is exactly right: the built-in network with one value per action
+// (no dueling head, distribution or noisy layers) and the built-in loss. A
+// class derived from Dqn trains through autograd and its compute_loss() hook,
+// unless it says its loss is the built-in one by overriding loss_is_builtin().
+// The first update takes both ways and compares them; a disagreement is
+// reported and autograd kept.
 
 #include <torch/torch.h>
 
@@ -33,7 +41,9 @@
 #include <string>
 #include <vector>
 
+#include "agents/closed_form_check.hpp"
 #include "agents/off_policy_agent.hpp"
+#include "agents/value_based/dqn_closed_form.hpp"
 #include "agents/value_based/q_network.hpp"
 #include "rl/flat_parameters.hpp"
 #include "rl/schedule.hpp"
@@ -67,6 +77,8 @@ struct DqnConfig : OffPolicyConfig {
   /// explore by themselves: give epsilon a constant 0 to explore by them alone.
   bool noisy = false;
   double noisy_sigma = 0.5;  ///< sigma0 of the noisy layers
+  /// The built-in network's gradient in closed form where it is exact (false: autograd).
+  bool closed_form_gradient = true;
 
   void validate() const;
   void bind(Config& config, const std::string& prefix = "");
@@ -97,6 +109,13 @@ class Dqn : public OffPolicyAgent<int> {
   /// One gradient step on a sampled minibatch, with fresh noise in both
   /// networks if they are noisy; returns the loss.
   double update() override;
+  /// Whether compute_loss() is Dqn's own (true for Dqn itself, false for any
+  /// derived class unless it overrides this): only then may the update take
+  /// its gradient in closed form.
+  virtual bool loss_is_builtin() const;
+  /// Whether updates now take their gradient in closed form (after the first
+  /// update has compared it with autograd).
+  bool uses_closed_form_gradient() const { return closed_form_state_ == ClosedFormState::kOn; }
   /// Saves the greedy policy as TorchScript (agents/value_based/q_policy_export.hpp)
   /// atomically to `path`. The built-in export writes out the built-in QNetwork;
   /// a subclass whose network computes something else must override this (the
@@ -136,6 +155,14 @@ class Dqn : public OffPolicyAgent<int> {
   void update_target_with(double tau);
   /// C51's or QR-DQN's loss per sample, [B]; sets last_mean_q_.
   torch::Tensor distributional_loss(const ReplayBatch& batch);
+  /// The gradient of the loss on `batch` into the online network's
+  /// gradients, through autograd (comparing the closed form on the first
+  /// update) or in closed form; sets last_loss_, last_mean_q_ and, with
+  /// prioritized replay, last_td_errors_.
+  void gradient_by_autograd(const ReplayBatch& batch);
+  void gradient_in_closed_form(const ReplayBatch& batch);
+  /// The closed form's gradient with this config's loss and replay.
+  DqnClosedForm::Step closed_form_step(const ReplayBatch& batch);
 
   DqnConfig config_;
   int observation_size_;
@@ -154,6 +181,9 @@ class Dqn : public OffPolicyAgent<int> {
   double last_loss_ = 0.0;
   double last_mean_q_ = 0.0;
   torch::Tensor last_td_errors_;
+  std::optional<DqnClosedForm> closed_form_;
+  ClosedFormState closed_form_state_ = ClosedFormState::kOff;
+  torch::Tensor closed_form_td_errors_;  ///< the closed form's buffer
 };
 
 }  // namespace rl
