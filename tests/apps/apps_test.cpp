@@ -353,7 +353,7 @@ nlohmann::json without_timings(nlohmann::json summary) {
 
 TEST(CartPoleDqn_App, ResumeAfterAKillEndsWithTheSameNumbers) {
   const std::string settings =
-      " --seed 5 --set total_steps=8000 --set checkpoint_every=3000 --set eval_episodes=10"
+      " --seed 6 --set total_steps=8000 --set checkpoint_every=3000 --set eval_episodes=10"
       " --set check.episodes=4 --set check.solved_return=200 --set check.min_gap=500"
       " --set n_step=3";
   const auto whole = scratch("whole");
