@@ -109,20 +109,31 @@ TrialResult read_trial(const std::filesystem::path& dir) {
   return result;
 }
 
-/// Names in order of `score`, best first.
-std::vector<std::size_t> ranking(const std::vector<double>& score) {
-  std::vector<std::size_t> order(score.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
+/// The configurations in order of a score, best first.
+struct Ranking {
+  std::vector<std::size_t> order;
+  std::vector<double> score;  ///< per configuration
+  /// Whether the k-th and the next score the same (a single seed's 500.0
+  /// and 500.0 rank nothing).
+  bool tied(std::size_t k) const { return score[order[k]] == score[order[k + 1]]; }
+};
+
+Ranking ranking(const std::vector<double>& score) {
+  Ranking r{std::vector<std::size_t>(score.size()), score};
+  std::iota(r.order.begin(), r.order.end(), 0);
+  std::stable_sort(r.order.begin(), r.order.end(),
                    [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
-  return order;
+  return r;
 }
 
-std::string ranking_text(const std::vector<ConfigResults>& results,
-                         const std::vector<std::size_t>& order) {
-  std::vector<std::string> names;
-  for (std::size_t i : order) names.push_back(results[i].config->name);
-  return fmt::format("{}", fmt::join(names, " > "));
+/// "A > B = C > D": ties named as such.
+std::string ranking_text(const std::vector<ConfigResults>& results, const Ranking& ranking) {
+  std::string text;
+  for (std::size_t k = 0; k < ranking.order.size(); ++k) {
+    if (k > 0) text += ranking.tied(k - 1) ? " = " : " > ";
+    text += results[ranking.order[k]].config->name;
+  }
+  return text;
 }
 
 constexpr std::size_t kSmoothing = 10;  // episodes in the curves' moving average
@@ -196,22 +207,24 @@ void plot_seeds(const std::vector<ConfigResults>& results, int seeds, Rng& rng,
 }
 
 /// Whether the single-seed ranking survives, in plain words.
-std::string verdict(const std::vector<ConfigResults>& results,
-                    const std::vector<std::size_t>& single_order,
-                    const std::vector<std::size_t>& iqm_order,
-                    const std::vector<std::vector<Interval>>& improvement, int seeds,
-                    int eval_episodes) {
+std::string verdict(const std::vector<ConfigResults>& results, const Ranking& single,
+                    const Ranking& iqm, const std::vector<std::vector<Interval>>& improvement,
+                    int seeds, int eval_episodes) {
+  const auto& single_order = single.order;
   std::ostringstream text;
   text << fmt::format("On one seed alone the evaluation ranks {}. Over {} seeds the IQM ranks {}",
-                      ranking_text(results, single_order), seeds, ranking_text(results, iqm_order));
-  text << (single_order == iqm_order ? ": the same order. " : ": a different order. ");
-  if (single_order.front() != iqm_order.front()) {
+                      ranking_text(results, single), seeds, ranking_text(results, iqm));
+  text << (single_order == iqm.order ? ": the same order. " : ": a different order. ");
+  if (single.tied(0)) {
+    text << "The single seed has no winner: its best scores tie. ";
+  } else if (single_order.front() != iqm.order.front()) {
     text << fmt::format("The single-seed winner, {}, is not the winner over seeds ({}). ",
                         results[single_order.front()].config->name,
-                        results[iqm_order.front()].config->name);
+                        results[iqm.order.front()].config->name);
   }
   std::vector<std::string> reversed, unclear;
   for (std::size_t k = 0; k + 1 < single_order.size(); ++k) {
+    if (single.tied(k)) continue;  // the single seed claims nothing between these two
     const auto a = single_order[k], b = single_order[k + 1];
     const Interval& p = improvement[a][b];
     const std::string step =
@@ -297,10 +310,10 @@ nlohmann::json run_workshop_mode(const WorkshopOptions& options) {
     single_eval.push_back(r.trials.front().eval);
     iqm_eval.push_back(r.iqm_eval.estimate);
   }
-  const auto single_order = ranking(single_eval);
-  const auto iqm_order = ranking(iqm_eval);
+  const Ranking single = ranking(single_eval);
+  const Ranking iqm = ranking(iqm_eval);
   const std::string words =
-      verdict(results, single_order, iqm_order, improvement, options.seeds, options.eval_episodes);
+      verdict(results, single, iqm, improvement, options.seeds, options.eval_episodes);
   plot_single_seed(results, options.first_seed, options.out / "single_seed.png");
   plot_seeds(results, options.seeds, rng, options.out / "seeds.png");
 
@@ -337,12 +350,12 @@ nlohmann::json run_workshop_mode(const WorkshopOptions& options) {
                                {"eval_episodes", options.eval_episodes},
                                {"seeds", options.seeds},
                                {"first_seed", options.first_seed},
-                               {"best_iqm_eval", iqm_eval[iqm_order.front()]},
+                               {"best_iqm_eval", iqm_eval[iqm.order.front()]},
                                {"bootstrap_resamples", options.resamples},
                                {"configs", config_rows},
-                               {"single_seed_ranking", ranking_text(results, single_order)},
-                               {"iqm_ranking", ranking_text(results, iqm_order)},
-                               {"ranking_survives", single_order == iqm_order},
+                               {"single_seed_ranking", ranking_text(results, single)},
+                               {"iqm_ranking", ranking_text(results, iqm)},
+                               {"ranking_survives", single.order == iqm.order},
                                {"finding", words},
                                {"train_seconds", seconds}};
   write_json_file(options.out / "summary.json", summary);

@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "apps/hyperparameter_study/workers.hpp"
 #include "apps/hyperparameter_study/workshop_mode.hpp"
@@ -83,6 +86,29 @@ TEST(WorkshopMode_App, ComparesTheFourConfigurationsOverSeeds) {
     EXPECT_TRUE(fs::exists(options.out / file)) << file;
   }
   EXPECT_FALSE(summary["finding"].get<std::string>().empty());
+  // The single-seed ranking names ties as ties: "A > B = C > D", each ">"
+  // a strictly higher evaluation, each "=" an equal one.
+  std::map<std::string, double> single_eval;
+  for (const auto& row : summary["configs"]) single_eval[row["name"]] = row["single_seed_eval"];
+  const std::string ranking = summary["single_seed_ranking"];
+  std::vector<std::string> order;
+  std::vector<char> relations;
+  std::size_t start = 0;
+  for (std::size_t at; (at = ranking.find_first_of(">=", start)) != std::string::npos;
+       start = at + 2) {
+    order.push_back(ranking.substr(start, at - 1 - start));
+    relations.push_back(ranking[at]);
+  }
+  order.push_back(ranking.substr(start));
+  ASSERT_EQ(order.size(), 4u) << ranking;
+  for (std::size_t k = 0; k < relations.size(); ++k) {
+    const double a = single_eval.at(order[k]), b = single_eval.at(order[k + 1]);
+    if (relations[k] == '=') {
+      EXPECT_EQ(a, b) << ranking;
+    } else {
+      EXPECT_GT(a, b) << ranking;
+    }
+  }
 
   // Again in the same folder: every trial is read back, none trained again.
   const auto trial = options.out / "trials" / "balanced" / "seed_2" / "summary.json";
