@@ -104,6 +104,8 @@ class Sac : public OffPolicyAgent<Eigen::VectorXf> {
   /// Whether compute_*_loss() are Sac's own (true for Sac itself, false for
   /// any derived class unless it overrides this): only then may the update
   /// take its gradients in closed form.
+  /// A class derived from one that answers true inherits that answer: one
+  /// that changes a loss must override this again.
   virtual bool loss_is_builtin() const;
   /// Whether updates now take their gradients in closed form (after the first
   /// update has compared it with autograd).

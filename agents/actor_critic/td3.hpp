@@ -135,6 +135,8 @@ class Td3 : public OffPolicyAgent<Eigen::VectorXf> {
   /// Whether compute_*_loss() are Td3's own (true for Td3 itself, false for
   /// any derived class unless it overrides this): only then may the update
   /// take its gradients in closed form.
+  /// A class derived from one that answers true inherits that answer: one
+  /// that changes a loss must override this again.
   virtual bool loss_is_builtin() const;
   /// Whether updates now take their gradients in closed form (once the first
   /// updates have compared it with autograd).

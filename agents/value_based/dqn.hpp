@@ -112,6 +112,8 @@ class Dqn : public OffPolicyAgent<int> {
   /// Whether compute_loss() is Dqn's own (true for Dqn itself, false for any
   /// derived class unless it overrides this): only then may the update take
   /// its gradient in closed form.
+  /// A class derived from one that answers true inherits that answer: one
+  /// that changes a loss must override this again.
   virtual bool loss_is_builtin() const;
   /// Whether updates now take their gradient in closed form (after the first
   /// update has compared it with autograd).

@@ -116,6 +116,25 @@ struct Ranking {
   /// Whether the k-th and the next score the same (a single seed's 500.0
   /// and 500.0 rank nothing).
   bool tied(std::size_t k) const { return score[order[k]] == score[order[k + 1]]; }
+  /// The configurations in runs of equal score, best run first.
+  std::vector<std::vector<std::size_t>> groups() const {
+    std::vector<std::vector<std::size_t>> runs;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      if (k == 0 || !tied(k - 1)) runs.emplace_back();
+      runs.back().push_back(order[k]);
+    }
+    return runs;
+  }
+  /// Whether `other` ranks every pair that this one ranks strictly the same
+  /// way (a tie here claims nothing, so any order of it agrees).
+  bool agrees_with(const Ranking& other) const {
+    for (std::size_t a = 0; a < score.size(); ++a) {
+      for (std::size_t b = 0; b < score.size(); ++b) {
+        if (score[a] > score[b] && !(other.score[a] > other.score[b])) return false;
+      }
+    }
+    return true;
+  }
 };
 
 Ranking ranking(const std::vector<double>& score) {
@@ -214,7 +233,7 @@ std::string verdict(const std::vector<ConfigResults>& results, const Ranking& si
   std::ostringstream text;
   text << fmt::format("On one seed alone the evaluation ranks {}. Over {} seeds the IQM ranks {}",
                       ranking_text(results, single), seeds, ranking_text(results, iqm));
-  text << (single_order == iqm.order ? ": the same order. " : ": a different order. ");
+  text << (single.agrees_with(iqm) ? ": the same order. " : ": a different order. ");
   if (single.tied(0)) {
     text << "The single seed has no winner: its best scores tie. ";
   } else if (single_order.front() != iqm.order.front()) {
@@ -222,18 +241,23 @@ std::string verdict(const std::vector<ConfigResults>& results, const Ranking& si
                         results[single_order.front()].config->name,
                         results[iqm.order.front()].config->name);
   }
+  // Each step of the single-seed ranking claims that every configuration
+  // above it beats every one just below it; within a tie it claims nothing.
   std::vector<std::string> reversed, unclear;
-  for (std::size_t k = 0; k + 1 < single_order.size(); ++k) {
-    if (single.tied(k)) continue;  // the single seed claims nothing between these two
-    const auto a = single_order[k], b = single_order[k + 1];
-    const Interval& p = improvement[a][b];
-    const std::string step =
-        fmt::format("{} over {} (P = {:.2f}, [{:.2f}, {:.2f}])", results[a].config->name,
-                    results[b].config->name, p.estimate, p.low, p.high);
-    if (p.high < 0.5) {
-      reversed.push_back(step);
-    } else if (p.low <= 0.5) {
-      unclear.push_back(step);
+  const auto groups = single.groups();
+  for (std::size_t g = 0; g + 1 < groups.size(); ++g) {
+    for (const std::size_t a : groups[g]) {
+      for (const std::size_t b : groups[g + 1]) {
+        const Interval& p = improvement[a][b];
+        const std::string step =
+            fmt::format("{} over {} (P = {:.2f}, [{:.2f}, {:.2f}])", results[a].config->name,
+                        results[b].config->name, p.estimate, p.low, p.high);
+        if (p.high < 0.5) {
+          reversed.push_back(step);
+        } else if (p.low <= 0.5) {
+          unclear.push_back(step);
+        }
+      }
     }
   }
   if (reversed.empty() && unclear.empty()) {
@@ -355,7 +379,7 @@ nlohmann::json run_workshop_mode(const WorkshopOptions& options) {
                                {"configs", config_rows},
                                {"single_seed_ranking", ranking_text(results, single)},
                                {"iqm_ranking", ranking_text(results, iqm)},
-                               {"ranking_survives", single.order == iqm.order},
+                               {"ranking_survives", single.agrees_with(iqm)},
                                {"finding", words},
                                {"train_seconds", seconds}};
   write_json_file(options.out / "summary.json", summary);

@@ -109,6 +109,18 @@ TEST(WorkshopMode_App, ComparesTheFourConfigurationsOverSeeds) {
       EXPECT_GT(a, b) << ranking;
     }
   }
+  // The ranking survives when the IQM orders every pair the single seed
+  // orders strictly the same way; a tie claims nothing.
+  bool survives = true;
+  for (const auto& x : summary["configs"]) {
+    for (const auto& y : summary["configs"]) {
+      if (x["single_seed_eval"].get<double>() > y["single_seed_eval"].get<double>() &&
+          !(x["iqm_eval"].get<double>() > y["iqm_eval"].get<double>())) {
+        survives = false;
+      }
+    }
+  }
+  EXPECT_EQ(summary["ranking_survives"].get<bool>(), survives);
 
   // Again in the same folder: every trial is read back, none trained again.
   const auto trial = options.out / "trials" / "balanced" / "seed_2" / "summary.json";

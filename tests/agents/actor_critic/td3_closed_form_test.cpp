@@ -119,16 +119,22 @@ void expect_agreement(Probe& agent, const ReplayBatch& batch) {
 }
 
 TEST(Td3ClosedForm_Unit, TheGradientsAreAutogradsWithSmoothingAtTheEdge) {
-  Probe agent(kObs, actions(), config(), 5);
+  // A tight clip on the target noise, so that both clips act on many rows.
+  Td3Config c = config();
+  c.target_noise_clip = 0.1;
+  Probe agent(kObs, actions(), c, 5);
   const auto batch = random_batch();
   near_the_edge(agent, batch.observations);
   const auto mu = agent.actor()->forward(batch.observations).select(1, 0);
   EXPECT_GT((mu > 0.99f).sum().item<int>(), 0) << "saturated rows";
   EXPECT_GT((mu < 0.99f).sum().item<int>(), 0) << "rows inside";
   auto generator = make_cpu_generator(kNoiseSeed);
-  const auto smoothed =
-      smoothed_target_actions(agent.actor_target()->forward(batch.next_observations),
-                              at::randn({kRows, kDims}, generator), 0.2, 0.5);
+  const auto noise = at::randn({kRows, kDims}, generator);
+  const double sigma = c.target_policy_noise, clip = c.target_noise_clip;
+  EXPECT_GT(((sigma * noise).abs() > clip).sum().item<int>(), 0) << "noise clipped";
+  EXPECT_GT(((sigma * noise).abs() < clip).sum().item<int>(), 0) << "noise kept";
+  const auto smoothed = smoothed_target_actions(
+      agent.actor_target()->forward(batch.next_observations), noise, sigma, clip);
   EXPECT_GT((smoothed.select(1, 0) == 1.0f).sum().item<int>(), 0) << "targets clipped at 1";
   expect_agreement(agent, batch);
 }

@@ -63,6 +63,14 @@ TEST_P(DqnClosedForm_Unit, TheGradientIsAutogradsForEveryTargetAndLoss) {
     torch::NoGradGuard no_grad;
     agent.target()->head()->bias.add_(torch::tensor({0.8f, -0.5f, 0.3f}));
   }
+  {
+    // Double DQN's choice differs from the target's own on some rows, so
+    // taking the wrong network's argmax would show.
+    torch::NoGradGuard no_grad;
+    const auto online_choice = agent.online()->forward(batch.next_observations).argmax(1);
+    const auto target_choice = agent.target()->forward(batch.next_observations).argmax(1);
+    ASSERT_GT((online_choice != target_choice).sum().item<int>(), 0);
+  }
   DqnClosedForm closed_form(agent.online(), agent.target());
   const auto [gradient, expected_loss, expected_mean_q] = agent.by_autograd(batch);
   agent.online_flat().gradients().fill_(123.0f);  // every entry must be overwritten
@@ -123,6 +131,7 @@ template <class Agent>
 std::unique_ptr<Agent> trained(DqnConfig c, int steps) {
   c.learning_starts = 40;
   c.batch_size = 32;
+  c.train_freq = 1;  // one update per step from step 40
   auto agent = std::make_unique<Agent>(4, 2, c, 2);
   auto env = make_vector_env<int>("CartPole-v1", {}, 1, AutoReset::kSameStep);
   agent->begin(env, 2);
@@ -145,8 +154,9 @@ TEST(DqnClosedFormNetworks_Unit, TheAgentUsesItOnlyWhereItIsExact) {
 }
 
 TEST(DqnClosedFormNetworks_Unit, ClosedFormUpdatesMatchAutogradOnes) {
-  // The first update is autograd's in both; the next ones differ only in how
-  // their gradients are taken, so the reported numbers agree to rounding.
+  // The first update (step 40) is autograd's in both; the next three differ
+  // only in how their gradients are taken, so the reported numbers agree to
+  // rounding.
   for (const bool prioritized : {false, true}) {
     auto on = config(true, "huber", prioritized);
     auto off = on;
