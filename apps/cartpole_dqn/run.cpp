@@ -71,7 +71,8 @@ nlohmann::json run(const RunRequest& request) {
   config.validate();
   if (request.dry_run) return dry_run_summary(binder);
   set_torch_threads(config.threads);
-  const auto run_dir = open_run_dir(request, "cartpole_dqn", binder);
+  const RunFolder folder = open_run_dir(request, "cartpole_dqn", binder);
+  const auto& run_dir = folder.path;
 
   // 2. Envs and agent.
   EnvMaker<int> make = [&] {

@@ -122,12 +122,12 @@ void load_run_config(Config& binder, const RunRequest& request, const std::strin
   for (const auto& [key, value] : parse_kwargs(options.kw)) kwargs[key] = value;
 }
 
-std::filesystem::path open_run_dir(const RunRequest& request, const std::string& app,
-                                   const Config& binder) {
+RunFolder open_run_dir(const RunRequest& request, const std::string& app, const Config& binder) {
   const bool resuming = !request.resume_dir.empty();
   const auto dir = prepare_run_dir(resuming ? request.resume_dir : request.options.out, app);
+  RunFolder folder{dir, RunLock(dir)};  // before any file of the run is written
   if (!resuming) write_file_atomically(dir / "config.yaml", binder.to_yaml());
-  return dir;
+  return folder;
 }
 
 nlohmann::json dry_run_summary(const Config& binder, const std::vector<std::string>& app_keys) {

@@ -18,6 +18,7 @@
 #include "apps/common/shipped_configs.hpp"
 #include "rl/config.hpp"
 #include "rl/parse.hpp"
+#include "rl/run_lock.hpp"
 #include "rl/training_run.hpp"
 
 namespace rl::app {
@@ -100,9 +101,16 @@ std::string chosen_algo(const RunRequest& request, const std::string& app,
                         const std::vector<std::string>& algos, const std::string& default_config,
                         const ShippedConfigs& shipped);
 
-/// The request's run folder, created, with config.yaml written unless resuming.
-std::filesystem::path open_run_dir(const RunRequest& request, const std::string& app,
-                                   const Config& binder);
+/// A run folder, and this process's lock on it (rl/run_lock.hpp), held while
+/// the object lives: keep it for the whole run.
+struct RunFolder {
+  std::filesystem::path path;
+  RunLock lock;
+};
+
+/// The request's run folder, created and locked (a second process on it is
+/// refused, naming the first), with config.yaml written unless resuming.
+RunFolder open_run_dir(const RunRequest& request, const std::string& app, const Config& binder);
 
 /// What a dry run returns: {"dry_run": true, "config": the YAML it would run,
 /// "objectives": the numeric keys its summary will have, the training run's and

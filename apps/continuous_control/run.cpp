@@ -119,7 +119,8 @@ nlohmann::json run(const RunRequest& request) {
   } else {
     td3.emplace(obs_size, actions, config.td3, request.options.seed);
   }
-  const auto run_dir = open_run_dir(request, "continuous_control", binder);
+  const RunFolder folder = open_run_dir(request, "continuous_control", binder);
+  const auto& run_dir = folder.path;
 
   // 3. Train, evaluate the saved policy, report.
   const std::string name = config.env + " " + config.algo_name();

@@ -92,7 +92,8 @@ nlohmann::json run(const RunRequest& request) {
   config.validate();
   if (request.dry_run)
     return dry_run_summary(binder, {"success_rate", "greedy_success_exact", "final_epsilon"});
-  const auto run_dir = open_run_dir(request, "frozen_lake", binder);
+  const RunFolder folder = open_run_dir(request, "frozen_lake", binder);
+  const auto& run_dir = folder.path;
 
   // 2. Env, agent, and the references the model allows.
   TabularTrainee::EnvMaker make = [&] { return make_env<int, int>(config.env, config.env_kwargs); };

@@ -104,7 +104,8 @@ nlohmann::json run(const RunRequest& request) {
   config.validate();
   if (request.dry_run) return dry_run_summary(binder);
   set_torch_threads(config.threads);
-  const auto run_dir = open_run_dir(request, "lunar_lander", binder);
+  const RunFolder folder = open_run_dir(request, "lunar_lander", binder);
+  const auto& run_dir = folder.path;
 
   RunSetup setup = run_setup(request, "lunar_lander", config.env + " " + config.algo, run_dir);
   setup.threads = config.threads;

@@ -336,7 +336,8 @@ nlohmann::json run(const RunRequest& request) {
                  "no_channel_together_iqm", "iql_return_iqm", "vdn_return_iqm", "qmix_return_iqm",
                  "mappo_return_iqm", "ippo_return_iqm"});
   }
-  const auto run_dir = open_run_dir(request, "multi_agent", binder);
+  const RunFolder folder = open_run_dir(request, "multi_agent", binder);
+  const auto& run_dir = folder.path;
   json summary;
   if (config.tabular()) {
     summary = compare_tabular(request, config, run_dir);

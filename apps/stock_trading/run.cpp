@@ -334,7 +334,8 @@ nlohmann::json run(const RunRequest& request) {
                                     "path_42_final_value", "fresh_mean_final_value"});
   }
   set_torch_threads(config.threads);
-  const auto run_dir = open_run_dir(request, "stock_trading", binder);
+  const RunFolder folder = open_run_dir(request, "stock_trading", binder);
+  const auto& run_dir = folder.path;
 
   json summary;
   if (config.workshop_env()) {

@@ -1,6 +1,7 @@
 // The apps as a user runs them: exit status, files written, JSON printed, and
 // one-line errors for bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -11,7 +12,9 @@
 #include <sstream>
 
 #include "envs/registry.hpp"
+#include "rl/files.hpp"
 #include "rl/render/canvas.hpp"
+#include "rl/run_lock.hpp"
 #include "rl/tensorboard.hpp"
 #include "tests/support/app_process.hpp"
 #include "tests/support/scratch.hpp"
@@ -382,6 +385,23 @@ TEST(CartPoleDqn_App, ResumeAfterAKillEndsWithTheSameNumbers) {
   const auto nothing = run(kCartPoleDqn + " --resume " + scratch("empty").string());
   EXPECT_EQ(nothing.status, 1);
   EXPECT_NE(nothing.output.find("config.yaml"), std::string::npos) << nothing.output;
+}
+
+TEST(CartPoleDqn_App, ARunFolderInUseIsRefusedAndKeepsItsFiles) {
+  const auto dir = scratch("in_use");
+  fs::create_directories(dir);
+  std::ofstream(dir / "config.yaml") << "env: CartPole-v1  # the running run's config\n";
+  const rl::RunLock held(dir);  // this test process stands for a run in progress
+  for (const std::string args : {" --set total_steps=500 --out ", " --resume "}) {
+    const auto refused = run(kCartPoleDqn + args + dir.string());
+    EXPECT_EQ(refused.status, 1) << refused.output;
+    EXPECT_NE(refused.output.find("is in use"), std::string::npos) << refused.output;
+    EXPECT_NE(refused.output.find("process " + std::to_string(getpid())), std::string::npos)
+        << refused.output;
+  }
+  EXPECT_EQ(rl::read_text_file(dir / "config.yaml"),
+            "env: CartPole-v1  # the running run's config\n");
+  EXPECT_FALSE(fs::exists(dir / "progress.csv"));
 }
 
 TEST(CartPoleDqn_App, SameSeedSameNumbersPinnedOrNot) {
