@@ -358,6 +358,7 @@ nlohmann::json run(const RunRequest& request) {
   }
   set_torch_threads(config.threads);
   const auto run_dir = prepare_run_dir(options.out, "windy_mountain_car");
+  const RunLock lock(run_dir);  // before any file of the run is written
   write_file_atomically(run_dir / "config.yaml", binder.to_yaml());
   return config.sweep ? run_sweep(config, request, run_dir) : run_single(config, request, run_dir);
 }
