@@ -35,6 +35,7 @@ add_library(rl_core
   numpy/random_state.cpp
   robust_stats.cpp
   running_stats.cpp
+  interrupt.cpp
   run_lock.cpp
   run_record.cpp
   training_run.cpp

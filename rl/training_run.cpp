@@ -9,6 +9,7 @@
 
 #include "rl/config.hpp"
 #include "rl/files.hpp"
+#include "rl/interrupt.hpp"
 #include "rl/plot.hpp"
 #include "rl/progress.hpp"
 #include "rl/random.hpp"
@@ -147,6 +148,28 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   std::int64_t next_every = every > 0 ? (trainee.budget_used() / every + 1) * every : -1;
   while (trainee.budget_used() < trainee.budget() && episodes_left() && !checks.stops_training() &&
          !stop_mean_reached && !pruned_ && !non_finite_) {
+    if (interrupt_requested()) {
+      // Ctrl-C or SIGTERM: keep the work. A checkpoint at this very step, then
+      // the summary so far; --resume continues as if nothing had happened.
+      progress.flush();
+      tensorboard.flush();
+      trainee.save_checkpoint(checkpoint_dir, save_run_state);
+      const nlohmann::json summary{{"app", setup_.app},
+                                   {"interrupted", true},
+                                   {"stopped", true},
+                                   {"env_steps", trainee.env_steps()},
+                                   {"episodes", returns_.size()},
+                                   {"train_mean_return_100", trailing_mean(returns_, 100)},
+                                   {"train_seconds", elapsed()},
+                                   {"checks", checks.to_json()}};
+      write_json_file(dir / "summary.json", summary);
+      if (!setup_.quiet) {
+        fmt::print(
+            "{}: interrupted after {} env steps, checkpoint saved; continue with --resume {}\n",
+            setup_.app, trainee.env_steps(), dir.string());
+      }
+      return summary;
+    }
     if (setup_.stop_after > 0 && trainee.env_steps() >= setup_.stop_after) {
       if (!setup_.quiet) {
         fmt::print("{}: stopped after {} env steps as asked; continue with --resume {}\n",

@@ -8,6 +8,7 @@
 #include <ctime>
 
 #include "rl/files.hpp"
+#include "rl/interrupt.hpp"
 
 namespace rl::app {
 namespace {
@@ -175,8 +176,9 @@ int run_main(int argc, char** argv, const std::string& description, const Shippe
   } catch (const CLI::ParseError& error) {
     return cli.exit(error);
   }
-  run(request);
-  return 0;
+  install_interrupt_handlers();
+  const nlohmann::json summary = run(request);
+  return summary.value("interrupted", false) ? kInterruptedStatus : 0;
 }
 
 std::string chosen_algo(const RunRequest& request, const std::string& app,

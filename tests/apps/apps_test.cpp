@@ -1,6 +1,8 @@
 // The apps as a user runs them: exit status, files written, JSON printed, and
 // one-line errors for bad input.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -402,6 +405,51 @@ TEST(CartPoleDqn_App, ARunFolderInUseIsRefusedAndKeepsItsFiles) {
   EXPECT_EQ(rl::read_text_file(dir / "config.yaml"),
             "env: CartPole-v1  # the running run's config\n");
   EXPECT_FALSE(fs::exists(dir / "progress.csv"));
+}
+
+TEST(CartPoleDqn_App, CtrlCKeepsTheWorkAndResumesToTheUninterruptedNumbers) {
+  const std::string settings =
+      " --seed 3 --set total_steps=30000 --set check.episodes=0 --set eval_episodes=5";
+  const auto whole = scratch("uninterrupted");
+  ASSERT_EQ(run(kCartPoleDqn + settings + " --out " + whole.string()).status, 0);
+
+  const auto dir = scratch("interrupted");
+  const std::string command = "exec " + kCartPoleDqn + settings + " --out " + dir.string() + " > " +
+                              scratch("interrupted.log").string() + " 2>&1";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Ctrl-C once training has logged twice, well before its end.
+  const auto logged_rows = [&] {
+    std::ifstream in(dir / "progress.csv");
+    return static_cast<int>(
+        std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n'));
+  };
+  for (int wait = 0; wait < 3000 && logged_rows() < 3; ++wait) usleep(10000);
+  kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << rl::read_text_file(scratch("interrupted.log"));
+  const auto so_far = read_json(dir / "summary.json");
+  EXPECT_TRUE(so_far["interrupted"].get<bool>());
+  EXPECT_LT(so_far["env_steps"].get<int>(), 30000);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint"));
+
+  const auto resumed = run(kCartPoleDqn + " --resume " + dir.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  const auto a = without_timings(read_json(whole / "summary.json"));
+  const auto b = without_timings(read_json(dir / "summary.json"));
+  for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates", "episodes",
+                          "train_mean_return_100"}) {
+    EXPECT_EQ(a[key], b[key]) << key;
+  }
+  EXPECT_FALSE(b.contains("interrupted"));
+  EXPECT_EQ(progress_without_times(whole / "progress.csv"),
+            progress_without_times(dir / "progress.csv"));
 }
 
 TEST(CartPoleDqn_App, SameSeedSameNumbersPinnedOrNot) {

@@ -1,0 +1,34 @@
+#include "rl/interrupt.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+
+namespace rl {
+namespace {
+
+std::atomic<int> interrupts{0};
+
+extern "C" void on_interrupt(int) {
+  if (interrupts.fetch_add(1) > 0) _exit(kInterruptedStatus);  // the second: at once
+  constexpr char kNote[] =
+      "\ninterrupted: finishing this step and saving a checkpoint (interrupt again to quit at "
+      "once)\n";
+  (void)!write(STDERR_FILENO, kNote, sizeof kNote - 1);  // async-signal-safe, unlike stdio
+}
+
+}  // namespace
+
+void install_interrupt_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+bool interrupt_requested() { return interrupts.load() > 0; }
+
+}  // namespace rl

@@ -1,0 +1,19 @@
+#pragma once
+// Ctrl-C (SIGINT) and SIGTERM during training. The first asks the run to stop
+// at the end of its current step: rl::TrainingRun then writes a checkpoint and
+// the summary so far (marked "interrupted"), and the app exits with
+// kInterruptedStatus; `--resume DIR` continues to the numbers of a run that
+// was never interrupted. The second exits at once, losing only what came
+// after the last checkpoint.
+
+namespace rl {
+
+/// The exit status of an interrupted run: 128 + SIGINT, as shells report it.
+constexpr int kInterruptedStatus = 130;
+
+/// Installs the handlers (for SIGINT and SIGTERM); an app's main calls it once.
+void install_interrupt_handlers();
+/// Whether an interrupt has asked the run to stop.
+bool interrupt_requested();
+
+}  // namespace rl
