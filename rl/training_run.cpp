@@ -69,8 +69,13 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   double seconds_before = 0;
   std::int64_t next_log = config_.log_every;
 
+  // An interrupted run's summary so far: summary.json is only ever a finished
+  // run's, which is how the study, the walk-forward and the workshop tell a
+  // finished run from one to resume.
+  const auto interrupted_file = dir / "interrupted.json";
   if (setup_.resuming) {
     trainee.load_checkpoint(checkpoint_dir);
+    std::filesystem::remove(interrupted_file);
     const auto record = RunRecord::load(checkpoint_dir);
     seed = record.seed;
     returns_ = record.episode_returns;
@@ -162,7 +167,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
                                    {"train_mean_return_100", trailing_mean(returns_, 100)},
                                    {"train_seconds", elapsed()},
                                    {"checks", checks.to_json()}};
-      write_json_file(dir / "summary.json", summary);
+      write_json_file(interrupted_file, summary);
       if (!setup_.quiet) {
         fmt::print(
             "{}: interrupted after {} env steps, checkpoint saved; continue with --resume {}\n",

@@ -26,6 +26,7 @@
 #include "apps/stock_trading/walk_forward.hpp"
 #include "apps/stock_trading/workshop_env.hpp"
 #include "rl/files.hpp"
+#include "rl/interrupt.hpp"
 #include "rl/stats.hpp"
 
 namespace rl::app::stock_trading {
@@ -209,7 +210,9 @@ json walk_forward(const RunConfig& config, RunRequest request, const fs::path& r
   request.options.seed =
       persisted_seed(request, run_dir, "walk_forward.json", "a stock_trading walk-forward");
   WalkForward walk(config, run_dir, request.options.seed, request.quiet);
-  if (!walk.run(request.stop_after)) return {{"stopped", true}};
+  if (!walk.run(request.stop_after)) {  // --stop-after, or an interrupt (checkpointed)
+    return {{"stopped", true}, {"interrupted", interrupt_requested()}};
+  }
 
   json selection;
   const auto periods = fold_backtests(walk, selection);

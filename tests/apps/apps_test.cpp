@@ -434,10 +434,11 @@ TEST(CartPoleDqn_App, CtrlCKeepsTheWorkAndResumesToTheUninterruptedNumbers) {
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130) << rl::read_text_file(scratch("interrupted.log"));
-  const auto so_far = read_json(dir / "summary.json");
+  const auto so_far = read_json(dir / "interrupted.json");
   EXPECT_TRUE(so_far["interrupted"].get<bool>());
   EXPECT_LT(so_far["env_steps"].get<int>(), 30000);
   EXPECT_TRUE(fs::exists(dir / "checkpoint"));
+  EXPECT_FALSE(fs::exists(dir / "summary.json")) << "summary.json is a finished run's";
 
   const auto resumed = run(kCartPoleDqn + " --resume " + dir.string());
   ASSERT_EQ(resumed.status, 0) << resumed.output;
@@ -447,7 +448,7 @@ TEST(CartPoleDqn_App, CtrlCKeepsTheWorkAndResumesToTheUninterruptedNumbers) {
                           "train_mean_return_100"}) {
     EXPECT_EQ(a[key], b[key]) << key;
   }
-  EXPECT_FALSE(b.contains("interrupted"));
+  EXPECT_FALSE(fs::exists(dir / "interrupted.json")) << "the resumed run is no longer interrupted";
   EXPECT_EQ(progress_without_times(whole / "progress.csv"),
             progress_without_times(dir / "progress.csv"));
 }
