@@ -22,12 +22,15 @@ bool closed_form_agrees(FlatParameters& flat, std::string_view agent, std::strin
   return false;
 }
 
-ClosedFormState closed_form_state_from(int saved, std::string_view source) {
+ClosedFormState read_closed_form_state(std::istream& line, bool available,
+                                       std::string_view source) {
+  int saved = -1;
+  line >> saved;
   if (saved < 0 || saved > 2) {
     throw std::runtime_error(
         fmt::format("{}: the closed-form state {} is not 0, 1 or 2", source, saved));
   }
-  return static_cast<ClosedFormState>(saved);
+  return available ? static_cast<ClosedFormState>(saved) : ClosedFormState::kOff;
 }
 
 }  // namespace rl

@@ -5,6 +5,7 @@
 // closed form of its built-in networks and losses.
 
 #include <functional>
+#include <istream>
 #include <string_view>
 
 #include "rl/flat_parameters.hpp"
@@ -25,8 +26,11 @@ enum class ClosedFormState { kOff = 0, kUntried = 1, kOn = 2 };
 bool closed_form_agrees(FlatParameters& flat, std::string_view agent, std::string_view what,
                         const std::function<void()>& closed_form);
 
-/// The state as a checkpoint's state line holds it; throws
-/// std::runtime_error naming `source` for a number that is not one.
-ClosedFormState closed_form_state_from(int saved, std::string_view source);
+/// The state a checkpoint's state line holds (an int, read from `line`) for
+/// an agent that has a closed form for its networks (`available`; kOff
+/// otherwise). A run saved before its comparison was done compares on its
+/// next updates. Throws std::runtime_error naming `source` for a number that
+/// is not a state.
+ClosedFormState read_closed_form_state(std::istream& line, bool available, std::string_view source);
 
 }  // namespace rl

@@ -42,7 +42,7 @@ function(rl_add_test name)
 endfunction()
 
 rl_add_test(rl_core_tests
-  SOURCES rl/config_test.cpp rl/files_test.cpp rl/run_lock_test.cpp rl/random_test.cpp rl/schedule_test.cpp
+  SOURCES rl/config_test.cpp rl/files_test.cpp rl/run_lock_test.cpp rl/interrupt_test.cpp rl/random_test.cpp rl/schedule_test.cpp
           rl/spaces_test.cpp rl/wrappers_test.cpp rl/env_checker_test.cpp rl/custom_env_test.cpp
           rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
           rl/normalize_test.cpp rl/numpy/random_state_test.cpp

@@ -294,12 +294,9 @@ void Sac::load_learner(const std::filesystem::path& folder, std::istream& state)
   torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
   torch::load(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
-  int closed_form_state = 0;
-  state >> gradient_steps_done_ >> closed_form_state;
-  const auto saved_state =
-      closed_form_state_from(closed_form_state, (folder / "state.txt").string());
-  // A run saved before its first update compares the two ways on its next.
-  if (closed_form_) closed_form_state_ = saved_state;
+  state >> gradient_steps_done_;
+  closed_form_state_ =
+      read_closed_form_state(state, closed_form_.has_value(), (folder / "state.txt").string());
   for (double* value : {&stats_.critic_loss, &stats_.actor_loss, &stats_.temperature_loss,
                         &stats_.ent_coef, &stats_.entropy, &stats_.mean_q, &stats_.saturation}) {
     *value = read_exact(state);

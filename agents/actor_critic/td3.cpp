@@ -364,12 +364,9 @@ void Td3::load_learner(const std::filesystem::path& folder, std::istream& state)
   restore_flat(*perturbed_flat_, saved[6], file, "perturbed_actor");
   torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
   torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
-  int closed_form_state = 0;
-  state >> critic_updates_ >> closed_form_state;
-  const auto saved_state =
-      closed_form_state_from(closed_form_state, (folder / "state.txt").string());
-  // A run saved before its comparison is done compares on its next updates.
-  if (closed_form_) closed_form_state_ = saved_state;
+  state >> critic_updates_;
+  closed_form_state_ =
+      read_closed_form_state(state, closed_form_.has_value(), (folder / "state.txt").string());
   parameter_sigma_ = read_exact(state);
   for (double* value :
        {&stats_.critic_loss, &stats_.actor_loss, &stats_.mean_q, &stats_.saturation}) {

@@ -368,12 +368,9 @@ void Dqn::load_learner(const std::filesystem::path& folder, std::istream& state)
   if (config_.noisy) {
     noise_generator_.set_state(load_tensor_archive(folder / "noise.pt", {"generator"})[0]);
   }
-  int closed_form_state = 0;
-  state >> next_target_update_ >> closed_form_state;
-  const auto saved_state =
-      closed_form_state_from(closed_form_state, (folder / "state.txt").string());
-  // A run saved before its first update compares the two ways on its next.
-  if (closed_form_) closed_form_state_ = saved_state;
+  state >> next_target_update_;
+  closed_form_state_ =
+      read_closed_form_state(state, closed_form_.has_value(), (folder / "state.txt").string());
   last_loss_ = read_exact(state);
   last_mean_q_ = read_exact(state);
 }

@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(rl_bench dqn_bench.cpp env_bench.cpp ppo_bench.cpp render_bench.cpp sac_bench.cpp td3_bench.cpp
+add_executable(rl_bench dqn_bench.cpp env_bench.cpp ppo_bench.cpp render_bench.cpp actor_critic_bench.cpp
                         study_bench.cpp tabular_bench.cpp)
 target_link_libraries(rl_bench PRIVATE rl::agents rl::envs benchmark::benchmark_main)
 rl_target_warnings(rl_bench)
