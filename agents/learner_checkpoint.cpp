@@ -4,7 +4,9 @@
 
 #include <stdexcept>
 
+#include "rl/checkpoint_folder.hpp"
 #include "rl/files.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -12,7 +14,7 @@ void save_tensor_archive(const std::filesystem::path& file,
                          const std::vector<std::pair<std::string, torch::Tensor>>& tensors) {
   torch::serialize::OutputArchive archive;
   for (const auto& [name, tensor] : tensors) archive.write(name, tensor.detach());
-  archive.save_to(file.string());
+  save_archive(archive, file);
 }
 
 std::vector<torch::Tensor> load_tensor_archive(const std::filesystem::path& file,
@@ -40,8 +42,8 @@ void save_learner_state(const std::filesystem::path& dir, const FlatParameters& 
   torch::serialize::OutputArchive archive;
   archive.write("parameters", parameters.values().detach());
   archive.write("generator", generator.get_state());
-  archive.save_to((dir / "learner.pt").string());
-  torch::save(optimizer, (dir / "optimizer.pt").string());
+  save_archive(archive, dir / "learner.pt");
+  save_value(optimizer, dir / "optimizer.pt");
 }
 
 void load_learner_state(const std::filesystem::path& dir, FlatParameters& parameters,
@@ -74,7 +76,7 @@ void write_agent_checkpoint(const std::filesystem::path& dir, const FlatParamete
                             torch::optim::Optimizer& optimizer, const at::Generator& generator,
                             const std::function<void(std::ostream&)>& write_state,
                             const std::function<void(const std::filesystem::path&)>& extra) {
-  write_folder_atomically(dir, [&](const std::filesystem::path& temporary) {
+  write_checkpoint_folder(dir, [&](const std::filesystem::path& temporary) {
     save_learner_state(temporary, parameters, optimizer, generator);
     std::ostringstream state;
     write_state(state);
@@ -87,6 +89,7 @@ std::istringstream read_agent_checkpoint(const std::filesystem::path& dir,
                                          FlatParameters& parameters,
                                          torch::optim::Optimizer& optimizer,
                                          at::Generator& generator) {
+  verify_checkpoint_folder(dir);
   load_learner_state(dir, parameters, optimizer, generator);
   return std::istringstream(read_text_file(dir / "state.txt"));
 }

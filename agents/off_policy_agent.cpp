@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "rl/checkpoint_folder.hpp"
 #include "rl/config.hpp"
 #include "rl/files.hpp"
 
@@ -144,7 +145,7 @@ void OffPolicyAgent<Act>::save_checkpoint(
   if (last_actions_.empty()) {
     throw std::logic_error(name_ + ": nothing to checkpoint before begin()");
   }
-  write_folder_atomically(dir, [&](const std::filesystem::path& temporary) {
+  write_checkpoint_folder(dir, [&](const std::filesystem::path& temporary) {
     replay_.save(temporary / "replay.pt");
     std::ostringstream state;
     state << name_ << ' ' << env_steps_ << ' ' << updates_ << ' ' << next_train_ << ' ';
@@ -159,9 +160,7 @@ void OffPolicyAgent<Act>::save_checkpoint(
 
 template <class Act>
 void OffPolicyAgent<Act>::load_checkpoint(const std::filesystem::path& dir, VectorEnv<Act>& env) {
-  if (!std::filesystem::exists(dir / "state.txt")) {
-    throw std::runtime_error(dir.string() + ": no checkpoint here (state.txt is missing)");
-  }
+  verify_checkpoint_folder(dir);
   begin(env, 0);  // builds the learner and shapes the n-step queues; the env is overwritten below
   replay_.load(dir / "replay.pt");
   std::istringstream state(read_text_file(dir / "state.txt"));

@@ -1,6 +1,8 @@
 # rl::core: the torch-free part of the library, which envs may use.
 add_library(rl_core
   config.cpp
+  crc32c.cpp
+  checkpoint_folder.cpp
   csv_log.cpp
   n_step.cpp
   diagnostics.cpp
@@ -73,6 +75,7 @@ add_library(rl_torch
   sequence_replay.cpp
   rollout_buffer.cpp
   torchscript_policy.cpp
+  torch_files.cpp
 )
 add_library(rl::torch ALIAS rl_torch)
 set_target_properties(rl_torch PROPERTIES EXPORT_NAME torch)

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "rl/rng_archive.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 namespace {
@@ -289,7 +290,7 @@ void ReplayBuffer::save(const std::filesystem::path& path) const {
   archive.write("max_priority", torch::tensor(max_priority_, torch::kFloat64));
   archive.write("position", torch::tensor(position_));
   write_rng(archive, "rng", rng_);
-  archive.save_to(path.string());
+  save_archive(archive, path);
 }
 
 void ReplayBuffer::load(const std::filesystem::path& path) {

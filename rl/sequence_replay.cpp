@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "rl/rng_archive.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -140,7 +141,7 @@ void SequenceReplay::save(const std::filesystem::path& path) const {
   archive.write("held", int64_tensor(held_));
   archive.write("counters", torch::tensor({next_slot_, used_slots_, complete_count_}));
   write_rng(archive, "rng", rng_);
-  archive.save_to(path.string());
+  save_archive(archive, path);
 }
 
 void SequenceReplay::load(const std::filesystem::path& path) {

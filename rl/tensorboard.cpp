@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
 #include <cstring>
 #include <optional>
 #include <stdexcept>
 
+#include "rl/crc32c.hpp"
 #include "rl/files.hpp"
 
 namespace rl {
@@ -54,19 +54,6 @@ double now_seconds() {
 
 std::uint32_t masked(std::uint32_t crc) { return ((crc >> 15) | (crc << 17)) + 0xa282ead8u; }
 
-const std::array<std::uint32_t, 256>& crc_table() {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? (c >> 1) ^ 0x82f63b78u : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  return table;
-}
-
 // A cursor over protocol-buffer bytes, for reading events back.
 struct Reader {
   std::string_view data;
@@ -110,12 +97,6 @@ T fixed(std::string_view bytes) {
 }
 
 }  // namespace
-
-std::uint32_t crc32c(std::string_view data) {
-  std::uint32_t crc = 0xffffffffu;
-  for (unsigned char byte : data) crc = crc_table()[(crc ^ byte) & 0xff] ^ (crc >> 8);
-  return crc ^ 0xffffffffu;
-}
 
 TensorBoardWriter::TensorBoardWriter(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);

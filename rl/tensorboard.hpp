@@ -33,9 +33,6 @@ class TensorBoardWriter {
   std::string records_;
 };
 
-/// CRC-32C (Castagnoli), as TFRecord uses; crc32c("123456789") == 0xE3069283.
-std::uint32_t crc32c(std::string_view data);
-
 /// A scalar read back from an event file (for tests and tools).
 struct ScalarEvent {
   std::string tag;

@@ -44,7 +44,8 @@ endfunction()
 rl_add_test(rl_core_tests
   SOURCES rl/config_test.cpp rl/files_test.cpp rl/run_lock_test.cpp rl/interrupt_test.cpp rl/random_test.cpp rl/schedule_test.cpp
           rl/spaces_test.cpp rl/wrappers_test.cpp rl/env_checker_test.cpp rl/custom_env_test.cpp
-          rl/tensorboard_test.cpp rl/vector_env_test.cpp rl/greedy_checks_test.cpp
+          rl/tensorboard_test.cpp rl/crc32c_test.cpp rl/checkpoint_folder_test.cpp
+          rl/vector_env_test.cpp rl/greedy_checks_test.cpp
           rl/normalize_test.cpp rl/numpy/random_state_test.cpp
           rl/numpy/generator_test.cpp
           rl/gae_test.cpp rl/stats_test.cpp rl/training_run_test.cpp rl/render_test.cpp
@@ -106,6 +107,7 @@ if(RL_BUILD_APPS)
   rl_add_test(rl_apps_tests
     SOURCES apps/apps_test.cpp apps/stock_trading_test.cpp apps/multi_agent_test.cpp
             apps/diagnostics_test.cpp apps/continuous_control_test.cpp
+            apps/checkpoint_damage_test.cpp
     LIBS rl::envs rl::torch FFmpeg::FFmpeg)
   target_compile_definitions(rl_apps_tests PRIVATE
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"

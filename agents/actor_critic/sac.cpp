@@ -11,6 +11,7 @@
 #include "agents/torch_generator.hpp"
 #include "rl/config.hpp"
 #include "rl/serialize.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -269,9 +270,9 @@ void Sac::save_learner(const std::filesystem::path& folder, std::ostream& state)
                                                {"critic_target", critic_target_flat_->values()},
                                                {"log_ent_coef", log_ent_coef_},
                                                {"generator", generator_.get_state()}});
-  torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
-  torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
-  torch::save(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
+  save_value(*actor_optimizer_, folder / "actor_optimizer.pt");
+  save_value(*critic_optimizer_, folder / "critic_optimizer.pt");
+  save_value(*ent_coef_optimizer_, folder / "ent_coef_optimizer.pt");
   state << gradient_steps_done_ << ' ' << static_cast<int>(closed_form_state_) << ' ';
   for (const double value : {stats_.critic_loss, stats_.actor_loss, stats_.temperature_loss,
                              stats_.ent_coef, stats_.entropy, stats_.mean_q, stats_.saturation}) {

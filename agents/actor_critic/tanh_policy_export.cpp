@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "rl/files.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 namespace {
@@ -45,8 +46,7 @@ torch::jit::Module export_tanh_policy(const Mlp& network, const Box& actions) {
 
 void save_tanh_policy(const Mlp& network, const Box& actions, const std::filesystem::path& path) {
   const auto module = export_tanh_policy(network, actions);
-  write_via_temporary(
-      path, [&](const std::filesystem::path& temporary) { module.save(temporary.string()); });
+  save_module(module, path);
 }
 
 }  // namespace rl

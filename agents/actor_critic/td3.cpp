@@ -11,6 +11,7 @@
 #include "agents/torch_generator.hpp"
 #include "rl/config.hpp"
 #include "rl/serialize.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -335,8 +336,8 @@ void Td3::save_learner(const std::filesystem::path& folder, std::ostream& state)
                                                {"generator", generator_.get_state()},
                                                {"exploration_noise", noise_state_},
                                                {"perturbed_actor", perturbed_flat_->values()}});
-  torch::save(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
-  torch::save(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
+  save_value(*actor_optimizer_, folder / "actor_optimizer.pt");
+  save_value(*critic_optimizer_, folder / "critic_optimizer.pt");
   state << critic_updates_ << ' ' << static_cast<int>(closed_form_state_) << ' ';
   write_exact(state, parameter_sigma_);
   for (const double value :

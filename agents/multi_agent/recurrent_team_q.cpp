@@ -8,6 +8,7 @@
 #include "agents/learner_checkpoint.hpp"
 #include "agents/torch_generator.hpp"
 #include "rl/serialize.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -186,7 +187,7 @@ void RecurrentTeamQ::save_checkpoint(
     replay_->save(folder / "replay.pt");
     torch::serialize::OutputArchive memory;
     memory.write("memory", memory_);
-    memory.save_to((folder / "memory.pt").string());
+    save_archive(memory, folder / "memory.pt");
     if (extra) extra(folder);
   });
 }

@@ -8,6 +8,7 @@
 #include "agents/multi_agent/team_q_parts.hpp"
 #include "agents/value_based/q_policy_export.hpp"
 #include "rl/files.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -99,11 +100,6 @@ std::string inputs_method(int num_agents) {
       "    assert obs.size(0) % {0} == 0, 'expected a whole number of teams of {0} agents'\n"
       "    return torch.cat([obs, self.ids.repeat(obs.size(0) // {0}, 1)], 1)\n",
       num_agents);
-}
-
-void save_module(const torch::jit::Module& module, const std::filesystem::path& path) {
-  write_via_temporary(
-      path, [&](const std::filesystem::path& temporary) { module.save(temporary.string()); });
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "agents/torch_generator.hpp"
 #include "rl/config.hpp"
 #include "rl/serialize.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -176,7 +177,7 @@ void TeamValueLearner::write_checkpoint(
       [&](const std::filesystem::path& folder) {
         torch::serialize::OutputArchive target;
         target.write("target", target_flat_->values().detach());
-        target.save_to((folder / "target.pt").string());
+        save_archive(target, folder / "target.pt");
         files(folder);
       });
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "rl/files.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 namespace {
@@ -81,8 +82,7 @@ torch::jit::Module export_actor_critic_policy(const ActorCritic& network,
 void save_actor_critic_policy(const ActorCritic& network, const std::filesystem::path& path,
                               const PolicyExportOptions& options) {
   const auto module = export_actor_critic_policy(network, options);
-  write_via_temporary(
-      path, [&](const std::filesystem::path& temporary) { module.save(temporary.string()); });
+  save_module(module, path);
 }
 
 }  // namespace rl

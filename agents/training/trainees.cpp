@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "rl/torch_files.hpp"
 #include "rl/torchscript_policy.hpp"
 
 namespace rl {
@@ -33,7 +34,7 @@ torch::Tensor tensor_of(const Matrix& observations) {
 }  // namespace
 
 void BestParameters::save(const std::filesystem::path& dir) const {
-  if (best_.defined()) torch::save(best_, (dir / "best.pt").string());
+  if (best_.defined()) save_value(best_, dir / "best.pt");
 }
 
 void BestParameters::load(const std::filesystem::path& dir) {

@@ -14,6 +14,7 @@
 #include "rl/config.hpp"
 #include "rl/files.hpp"
 #include "rl/serialize.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -337,9 +338,9 @@ void Dqn::save_learner(const std::filesystem::path& folder, std::ostream& state)
     torch::serialize::OutputArchive networks;
     networks.write("online", online_flat_->values().detach());
     networks.write("target", target_flat_->values().detach());
-    networks.save_to((folder / "networks.pt").string());
+    save_archive(networks, folder / "networks.pt");
   }
-  torch::save(*optimizer_, (folder / "optimizer.pt").string());
+  save_value(*optimizer_, folder / "optimizer.pt");
   if (config_.noisy) {
     save_tensor_archive(folder / "noise.pt", {{"generator", noise_generator_.get_state()}});
   }

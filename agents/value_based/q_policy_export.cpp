@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "rl/files.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl {
 
@@ -52,8 +53,7 @@ torch::jit::Module export_q_policy(const QNetwork& network) {
 
 void save_q_policy(const QNetwork& network, const std::filesystem::path& path) {
   const auto module = export_q_policy(network);
-  write_via_temporary(
-      path, [&](const std::filesystem::path& temporary) { module.save(temporary.string()); });
+  save_module(module, path);
 }
 
 }  // namespace rl

@@ -6,6 +6,7 @@
 
 #include "envs/finance/stock_trading.hpp"
 #include "rl/files.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl::app::stock_trading {
 
@@ -26,8 +27,7 @@ void export_position_policy(const std::filesystem::path& agent_policy, bool disc
         "def forward(self, obs: Tensor) -> Tensor:\n"
         "    return torch.clamp(self.agent.forward(obs).float().reshape(-1), 0.0, 1.0)\n");
   }
-  write_via_temporary(
-      out, [&](const std::filesystem::path& temporary) { module.save(temporary.string()); });
+  rl::save_module(module, out);
 }
 
 PositionPolicy::PositionPolicy(const std::filesystem::path& path) : path_(path) {

@@ -11,6 +11,7 @@
 #include "envs/registry.hpp"
 #include "rl/files.hpp"
 #include "rl/stats.hpp"
+#include "rl/torch_files.hpp"
 #include "rl/torchscript_policy.hpp"
 #include "rl/wrappers.hpp"
 
@@ -44,7 +45,7 @@ void export_raw_input_policy(const fs::path& agent_policy, const Eigen::VectorXf
   module.define(
       "def forward(self, obs: Tensor) -> Tensor:\n"
       "    return self.agent.forward(obs.float() * self.scale)\n");
-  write_via_temporary(out, [&](const fs::path& temporary) { module.save(temporary.string()); });
+  rl::save_module(module, out);
 }
 
 /// How one episode went.

@@ -4,6 +4,7 @@
 
 #include "rl/config.hpp"
 #include "rl/files.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl::app {
 
@@ -24,9 +25,6 @@ int LearnedPpo::act(const Eigen::VectorXf& observation) const {
   return static_cast<int>(policy_.forward({input}).toTensor().item<std::int64_t>());
 }
 
-void LearnedPpo::save(const std::filesystem::path& path) const {
-  write_via_temporary(
-      path, [&](const std::filesystem::path& temporary) { policy_.save(temporary.string()); });
-}
+void LearnedPpo::save(const std::filesystem::path& path) const { rl::save_module(policy_, path); }
 
 }  // namespace rl::app

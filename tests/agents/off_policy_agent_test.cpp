@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "envs/registry.hpp"
+#include "rl/checkpoint_folder.hpp"
 #include "rl/files.hpp"
 #include "tests/support/scratch.hpp"
 
@@ -125,9 +126,14 @@ TEST(OffPolicyAgent_Unit, ACheckpointOfAnotherAgentIsRefusedByName) {
   agent.begin(envs, 0);
   agent.step(envs);
   agent.save_checkpoint(dir, envs);
-  // Rewrite the tag as another agent's would read.
+  // The same checkpoint with the tag another agent's would carry, written whole
+  // (with its manifest), as that agent would write it.
   const auto text = read_text_file(dir / "state.txt");
-  write_file_atomically(dir / "state.txt", "dqn" + text.substr(std::string("counting").size()));
+  write_checkpoint_folder(dir, [&](const std::filesystem::path& folder) {
+    std::filesystem::copy(dir, folder, std::filesystem::copy_options::recursive);
+    write_file_atomically(folder / "state.txt",
+                          "dqn" + text.substr(std::string("counting").size()));
+  });
   CountingAgent other(cadence(0, 1, 1));
   try {
     other.load_checkpoint(dir, envs);

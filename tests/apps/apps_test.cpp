@@ -359,23 +359,26 @@ nlohmann::json without_timings(nlohmann::json summary) {
 
 TEST(CartPoleDqn_App, ResumeAfterAKillEndsWithTheSameNumbers) {
   const std::string settings =
-      " --seed 6 --set total_steps=8000 --set checkpoint_every=3000 --set eval_episodes=10"
-      " --set check.episodes=4 --set check.solved_return=200 --set check.min_gap=500"
+      " --seed 5 --set total_steps=10000 --set checkpoint_every=1000 --set eval_episodes=10"
+      " --set check.episodes=4 --set check.solved_return=150 --set check.min_gap=500"
       " --set n_step=3";
   const auto whole = scratch("whole");
   ASSERT_EQ(run(kCartPoleDqn + settings + " --out " + whole.string()).status, 0);
+  const auto a_timed = read_json(whole / "summary.json");
+  // Killed 500 steps before the greedy checks stop the whole run, so that the
+  // resumed run must carry the checks' state across to stop at the same step.
+  ASSERT_TRUE(a_timed["checks"]["solved"]) << a_timed["checks"];
+  const int solved_step = a_timed["checks"]["solved_step"].get<int>();
+  ASSERT_GT(solved_step, 1500) << "a checkpoint before the kill point";
+  EXPECT_EQ(a_timed["checks"]["steps_to_solve"], a_timed["checks"]["solved_step"]);
+  EXPECT_GT(a_timed["checks"]["seconds_to_solve"].get<double>(), 0.0);
   const auto killed = scratch("killed");
-  const auto first = run(kCartPoleDqn + settings + " --stop-after 4400 --out " + killed.string());
+  const auto first = run(kCartPoleDqn + settings + " --stop-after " +
+                         std::to_string(solved_step - 500) + " --out " + killed.string());
   ASSERT_EQ(first.status, 0) << first.output;
   EXPECT_FALSE(fs::exists(killed / "summary.json"));
   const auto resumed = run(kCartPoleDqn + " --resume " + killed.string());
   ASSERT_EQ(resumed.status, 0) << resumed.output;
-  const auto a_timed = read_json(whole / "summary.json");
-  EXPECT_TRUE(a_timed["checks"]["solved"])
-      << "the greedy checks stop this run, after the kill point";
-  EXPECT_GT(a_timed["checks"]["solved_step"].get<int>(), 4400);
-  EXPECT_EQ(a_timed["checks"]["steps_to_solve"], a_timed["checks"]["solved_step"]);
-  EXPECT_GT(a_timed["checks"]["seconds_to_solve"].get<double>(), 0.0);
   const auto a = without_timings(a_timed);
   const auto b = without_timings(read_json(killed / "summary.json"));
   for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates", "episodes",

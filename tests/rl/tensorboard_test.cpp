@@ -10,11 +10,6 @@
 namespace rl {
 namespace {
 
-TEST(Crc32c_Unit, KnownVectors) {
-  EXPECT_EQ(crc32c("123456789"), 0xE3069283u);
-  EXPECT_EQ(crc32c(""), 0u);
-}
-
 TEST(TensorBoard_Unit, ScalarsReadBackWithTheirTagsAndSteps) {
   const auto dir = testing::scratch_path("tensorboard_test", "events");
   std::filesystem::remove_all(dir);
