@@ -104,6 +104,7 @@ struct VideoWriter::Encoder {
   std::vector<std::uint8_t> padded;  ///< MP4: a frame padded to even sides, RGB
   GifPalette palette;
   std::int64_t next_pts = 0;
+  bool header_written = false, trailer_written = false;
 
   ~Encoder() {
     sws_freeContext(to_yuv);
@@ -111,6 +112,9 @@ struct VideoWriter::Encoder {
     av_frame_free(&picture);
     avcodec_free_context(&codec);
     if (format) {
+      // An abandoned video still gets its trailer (into the partial file, which
+      // is removed): FFmpeg's GIF muxer frees the packet it holds back only there.
+      if (header_written && !trailer_written) av_write_trailer(format);
       if (format->pb) avio_closep(&format->pb);
       avformat_free_context(format);
     }
@@ -158,6 +162,7 @@ struct VideoWriter::Encoder {
     const int written = avformat_write_header(format, &options);
     av_dict_free(&options);
     check(written, path, "the header");
+    header_written = true;
     picture->format = codec->pix_fmt;
     picture->width = coded_width;
     picture->height = coded_height;
@@ -205,6 +210,7 @@ struct VideoWriter::Encoder {
   void close(const fs::path& path) {
     check(avcodec_send_frame(codec, nullptr), path, "encoding");
     drain(path);
+    trailer_written = true;  // tried once, whatever it says
     check(av_write_trailer(format), path, "the trailer");
     check(avio_closep(&format->pb), path, "closing the file");
   }

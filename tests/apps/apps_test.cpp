@@ -20,6 +20,7 @@
 #include "rl/run_lock.hpp"
 #include "rl/tensorboard.hpp"
 #include "tests/support/app_process.hpp"
+#include "tests/support/interrupted_run.hpp"
 #include "tests/support/scratch.hpp"
 #include "tests/support/video_probe.hpp"
 
@@ -410,50 +411,50 @@ TEST(CartPoleDqn_App, ARunFolderInUseIsRefusedAndKeepsItsFiles) {
   EXPECT_FALSE(fs::exists(dir / "progress.csv"));
 }
 
-TEST(CartPoleDqn_App, CtrlCKeepsTheWorkAndResumesToTheUninterruptedNumbers) {
-  const std::string settings =
-      " --seed 3 --set total_steps=30000 --set check.episodes=0 --set eval_episodes=5";
-  const auto whole = scratch("uninterrupted");
-  ASSERT_EQ(run(kCartPoleDqn + settings + " --out " + whole.string()).status, 0);
-
-  const auto dir = scratch("interrupted");
-  const std::string command = "exec " + kCartPoleDqn + settings + " --out " + dir.string() + " > " +
-                              scratch("interrupted.log").string() + " 2>&1";
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Ctrl-C once training has logged twice, well before its end.
-  const auto logged_rows = [&] {
-    std::ifstream in(dir / "progress.csv");
-    return static_cast<int>(
-        std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n'));
-  };
-  for (int wait = 0; wait < 3000 && logged_rows() < 3; ++wait) usleep(10000);
-  kill(child, SIGINT);
-  int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130) << rl::read_text_file(scratch("interrupted.log"));
+/// Ctrl-C once `app` (run with `settings`) is a fifth of the way: it exits with
+/// 130, keeps a checkpoint and its summary so far, and --resume ends with the
+/// numbers of the same run never interrupted.
+void expect_ctrl_c_resumes_to_the_whole_run(const std::string& app, const std::string& settings,
+                                            const std::string& name) {
+  const auto whole = scratch(name + "-uninterrupted");
+  ASSERT_EQ(run(app + settings + " --out " + whole.string()).status, 0);
+  const auto dir = scratch(name + "-interrupted");
+  const auto interrupted = rl::testing::run_interrupted(app + settings + " --out " + dir.string(),
+                                                        20, scratch(name + ".log"));
+  ASSERT_EQ(interrupted.status, 130) << interrupted.output;
   const auto so_far = read_json(dir / "interrupted.json");
   EXPECT_TRUE(so_far["interrupted"].get<bool>());
-  EXPECT_LT(so_far["env_steps"].get<int>(), 30000);
+  EXPECT_LT(so_far["env_steps"], read_json(whole / "summary.json")["env_steps"]);
   EXPECT_TRUE(fs::exists(dir / "checkpoint"));
   EXPECT_FALSE(fs::exists(dir / "summary.json")) << "summary.json is a finished run's";
 
-  const auto resumed = run(kCartPoleDqn + " --resume " + dir.string());
+  const auto resumed = run(app + " --resume " + dir.string());
   ASSERT_EQ(resumed.status, 0) << resumed.output;
   const auto a = without_timings(read_json(whole / "summary.json"));
   const auto b = without_timings(read_json(dir / "summary.json"));
   for (const char* key : {"eval_mean_return", "eval_std_return", "env_steps", "updates", "episodes",
                           "train_mean_return_100"}) {
-    EXPECT_EQ(a[key], b[key]) << key;
+    EXPECT_EQ(a[key], b[key]) << name << ": " << key;
   }
   EXPECT_FALSE(fs::exists(dir / "interrupted.json")) << "the resumed run is no longer interrupted";
   EXPECT_EQ(progress_without_times(whole / "progress.csv"),
-            progress_without_times(dir / "progress.csv"));
+            progress_without_times(dir / "progress.csv"))
+      << name;
+}
+
+TEST(CartPoleDqn_App, CtrlCKeepsTheWorkAndResumesToTheUninterruptedNumbers) {
+  expect_ctrl_c_resumes_to_the_whole_run(
+      kCartPoleDqn,
+      " --seed 3 --set total_steps=30000 --set check.episodes=0 --set eval_episodes=5", "dqn");
+}
+
+TEST(LunarLander_App, CtrlCDuringPpoOnLunarLanderResumesToTheUninterruptedNumbers) {
+  expect_ctrl_c_resumes_to_the_whole_run(
+      kLunarLander,
+      " --config ppo --seed 2 --set total_steps=163840 --set n_steps=128"
+      " --set log_every=4096 --set check.episodes=0"
+      " --set eval_episodes=3",
+      "ppo");
 }
 
 TEST(CartPoleDqn_App, SameSeedSameNumbersPinnedOrNot) {

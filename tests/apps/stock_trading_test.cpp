@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tests/support/app_process.hpp"
+#include "tests/support/interrupted_run.hpp"
 #include "tests/support/scratch.hpp"
 #include "tests/support/video_probe.hpp"
 
@@ -172,6 +173,27 @@ TEST(StockTrading_App, ResumeAfterAStopEndsWithTheSameNumbers) {
   ASSERT_EQ(finished.status, 0) << finished.output;
   EXPECT_EQ(text_of(resumed / "metrics.csv"), text_of(whole / "metrics.csv"));
   EXPECT_EQ(text_of(resumed / "trades.csv"), text_of(whole / "trades.csv"));
+}
+
+TEST(StockTrading_App, CtrlCKeepsTheWalkForwardAndResumesToTheSameNumbers) {
+  const std::string settings =
+      " --set algos=dqn --set seeds=1 --set test_years=2000 --set dqn.total_steps=30000"
+      " --set dqn.learning_starts=500 --set check.every=5000 --set bootstrap_resamples=200"
+      " --set checkpoint_every=2000 --seed 5";
+  const auto whole = scratch("ctrl_c_whole");
+  ASSERT_EQ(run_command(kStockTrading + settings + " --out " + whole.string()).status, 0);
+  const auto dir = scratch("ctrl_c");
+  // The walk-forward's runs print no progress line: Ctrl-C once the first has
+  // written its first checkpoint.
+  const auto interrupted = rl::testing::run_interrupted(
+      kStockTrading + settings + " --out " + dir.string(),
+      [&] { return rl::testing::checkpoint_written(dir); }, scratch("ctrl_c.log"));
+  ASSERT_EQ(interrupted.status, 130) << interrupted.output;
+  EXPECT_FALSE(fs::exists(dir / "summary.json")) << "summary.json is a finished run's";
+  const auto finished = run_command(kStockTrading + " --resume " + dir.string());
+  ASSERT_EQ(finished.status, 0) << finished.output;
+  EXPECT_EQ(text_of(dir / "metrics.csv"), text_of(whole / "metrics.csv"));
+  EXPECT_EQ(text_of(dir / "trades.csv"), text_of(whole / "trades.csv"));
 }
 
 TEST(StockTrading_App, WorkshopEnvComparesPath42AndFreshPaths) {

@@ -46,6 +46,10 @@ const Warning* find(const Diagnostics& d, const std::string& code) {
   }
   return nullptr;
 }
+// A pointer into a temporary would dangle: name the Diagnostics first.
+const Warning* find(Diagnostics&& d, const std::string& code) = delete;
+
+bool warned(const Diagnostics& d, const std::string& code) { return find(d, code) != nullptr; }
 
 const std::vector<std::string> kPolicyGradient{
     "env_steps",  "mean_return_100",    "entropy",   "approx_kl",   "clip_fraction",
@@ -232,15 +236,15 @@ TEST(DiagnosticRules_Unit, TrainingThatStillExploresAtTheEndOfItsBudgetIsNamed) 
              120);
   }
   RunOutcome outcome{10000, /*eval_mean_return=*/300, /*train_recent_mean=*/110, true};
-  const Warning* w =
-      find(rows.run(value_based_rules(sound_settings()), outcome), "exploration_left_high");
+  const Diagnostics at_budget = rows.run(value_based_rules(sound_settings()), outcome);
+  const Warning* w = find(at_budget, "exploration_left_high");
   ASSERT_NE(w, nullptr);
   EXPECT_EQ(w->step, 10000);
   EXPECT_NE(w->message.find("epsilon.end"), std::string::npos);
   // Stopped early (solved), a run ends mid-schedule by design.
   outcome.ended_at_budget = false;
-  EXPECT_EQ(find(rows.run(value_based_rules(sound_settings()), outcome), "exploration_left_high"),
-            nullptr);
+  EXPECT_FALSE(
+      warned(rows.run(value_based_rules(sound_settings()), outcome), "exploration_left_high"));
 }
 
 TEST(DiagnosticRules_Unit, SettingsThatUndoReplayAndTheTargetNetworkAreNamed) {
@@ -284,7 +288,8 @@ TEST(DiagnosticRules_Unit, ATemperatureThatCollapsesOrExplodesIsNamed) {
                    {"saturation", 0.3}},
                   -1200);
   }
-  const Warning* up = find(exploding.run(actor_critic_rules()), "temperature_exploded");
+  const Diagnostics exploded = exploding.run(actor_critic_rules());
+  const Warning* up = find(exploded, "temperature_exploded");
   ASSERT_NE(up, nullptr);
   EXPECT_EQ(up->step, 5000);  // 2^8 = 256
 }
@@ -309,7 +314,7 @@ TEST(DiagnosticRules_Unit, DivergingCriticsAndSaturatedActionsAreNamed) {
   EXPECT_EQ(saturated->step, 11000);
   // A run that reached its goal is not told about saturated actions: a
   // solved Pendulum swings at full torque.
-  EXPECT_EQ(find(rows.run(actor_critic_rules()), "actions_saturated"), nullptr);
+  EXPECT_FALSE(warned(rows.run(actor_critic_rules()), "actions_saturated"));
 }
 
 TEST(DiagnosticRules_Unit, AHealthySacRunRaisesNothing) {
