@@ -247,7 +247,12 @@ void Config::load_file(const std::filesystem::path& path) {
 }
 
 void Config::set(const std::string& assignment) {
-  auto [key, value] = split_assignment(assignment, "--set");
+  std::string key, value;
+  try {
+    std::tie(key, value) = split_assignment(assignment, "--set");
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError(error.what());  // the config's own error, as every other bad --set
+  }
   const std::string where = "--set " + assignment;
   if (Field* field = find(key)) {
     if (field->is_map) {

@@ -3,6 +3,7 @@
 // the whole text must be the value, so "1.5x", "" and "yes please" are rejected
 // rather than read as 1.5, 0 or true.
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -20,6 +21,11 @@ std::vector<std::string> split_list(const std::string& text, char separator = ',
 
 /// "key=value" -> {key, value}; throws std::invalid_argument naming `what` if there is
 /// no '=' or the key is empty.
+/// Where `text` stops being well-formed UTF-8 (an invalid, overlong or
+/// truncated sequence, a surrogate, or a code point past U+10FFFF); nullopt if
+/// it is UTF-8 throughout.
+std::optional<std::size_t> first_invalid_utf8(const std::string& text);
+
 std::pair<std::string, std::string> split_assignment(const std::string& text,
                                                      const std::string& what);
 

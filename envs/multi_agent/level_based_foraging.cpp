@@ -62,11 +62,11 @@ void ForagingParams::validate() const {
     if (!ok) throw std::invalid_argument("Level-Based Foraging: " + what);
   };
   require(players >= 1 && players <= 32, fmt::format("players must be 1 to 32, got {}", players));
-  require(
-      players < rows * cols,
-      fmt::format("{} players do not fit on a {}x{} field with room to move", players, rows, cols));
   require(rows >= 3 && cols >= 3 && rows <= 256 && cols <= 256,
           fmt::format("the field must be 3x3 to 256x256, got {}x{}", rows, cols));
+  require(  // after the sides' limits, so that rows * cols cannot overflow
+      players < rows * cols,
+      fmt::format("{} players do not fit on a {}x{} field with room to move", players, rows, cols));
   require(min_player_level >= 1 && min_player_level <= max_player_level,
           fmt::format("player levels must satisfy 1 <= min <= max, got {} and {}", min_player_level,
                       max_player_level));

@@ -6,13 +6,14 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
+#include <limits>
 #include <memory>
 #include <regex>
 
 #include "envs/multi_agent/coop_goal.hpp"
 #include "envs/multi_agent/level_based_foraging.hpp"
 #include "envs/registry_entries.hpp"
+#include "rl/parse.hpp"
 
 namespace rl {
 namespace {
@@ -53,16 +54,20 @@ std::unique_ptr<MultiAgentEnv> build_foraging(const KwargReader& kw) {
   params.players = kw.integer("players", params.players);
   params.min_player_level = kw.integer("min_player_level", params.min_player_level);
   params.max_player_level = kw.integer("max_player_level", params.max_player_level);
-  const std::string field = kw.text("field_size", "8x8");
-  int rows = 0, cols = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(field.c_str(), "%d%c%d%c", &rows, &x, &cols, &extra) == 3 && x == 'x') {
-    params.rows = rows, params.cols = cols;
-  } else if (std::sscanf(field.c_str(), "%d%c", &rows, &extra) == 1) {
-    params.rows = params.cols = rows;
-  } else {
+  // "ROWSxCOLS" or one side; each a whole number that fits an int (the field's
+  // own limits are ForagingParams::validate's).
+  const std::vector<std::string> sides = split_list(kw.text("field_size", "8x8"), 'x');
+  std::vector<int> lengths;
+  for (const auto& side : sides) {
+    const auto length = parse_int(side);
+    if (!length || *length < 0 || *length > std::numeric_limits<int>::max()) break;
+    lengths.push_back(static_cast<int>(*length));
+  }
+  if (lengths.size() != sides.size() || lengths.empty() || lengths.size() > 2) {
     kw.fail("field_size", "is not ROWSxCOLS or one side");
   }
+  params.rows = lengths.front();
+  params.cols = lengths.back();
   params.min_food_level = kw.integer("min_food_level", params.min_food_level);
   if (kw.has("max_food_level") && !kw.text("max_food_level", "").empty()) {
     params.max_food_level = kw.integer("max_food_level", 0);

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "rl/checkpoint_folder.hpp"
@@ -133,6 +134,14 @@ TEST(CheckpointDamage_App, ATeamRefusesEachDamagedFileByName) {
   expect_every_damaged_file_refused(kMultiAgent, run, fs::path("qmix") / "seed-3" / "checkpoint");
 }
 
+// progress.csv without its last column, the wall seconds, which differ from run to run.
+std::string progress_without_seconds(const fs::path& file) {
+  std::istringstream in(rl::read_text_file(file));
+  std::string text;
+  for (std::string line; std::getline(in, line);) text += line.substr(0, line.rfind(',')) + "\n";
+  return text;
+}
+
 // Runs `command` in a shell whose files may not grow past `max_file_bytes`
 // (RLIMIT_FSIZE, with SIGXFSZ ignored so that a write past it fails with EFBIG
 // as a write to a full disk fails with ENOSPC); its status and output.
@@ -187,8 +196,8 @@ TEST(CheckpointDamage_App, AFullDiskStopsTheRunAndKeepsTheLastWholeCheckpoint) {
        {"eval_mean_return", "env_steps", "updates", "episodes", "train_mean_return_100"}) {
     EXPECT_EQ(a[key], b[key]) << key;
   }
-  EXPECT_EQ(rl::read_text_file(whole / "progress.csv").size(),
-            rl::read_text_file(run / "progress.csv").size());
+  EXPECT_EQ(progress_without_seconds(whole / "progress.csv"),
+            progress_without_seconds(run / "progress.csv"));
 }
 
 }  // namespace

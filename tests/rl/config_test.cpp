@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rl/parse.hpp"
+
 namespace rl {
 namespace {
 
@@ -72,7 +74,8 @@ TEST_F(Config_Unit, BadValuesNameTheKey) {
   EXPECT_NE(message.find("q_learning, sarsa"), std::string::npos) << message;
   message = error_of([&] { config.set("verbose=maybe"); });
   EXPECT_NE(message.find("verbose"), std::string::npos) << message;
-  EXPECT_THROW(config.set("no_equals_sign"), std::invalid_argument);
+  EXPECT_NE(error_of([&] { config.set("no_equals_sign"); }).find("expected key=value"),
+            std::string::npos);
   EXPECT_EQ(sample.episodes, 10) << "a failed load must not half-apply a bad value";
 }
 
@@ -82,6 +85,40 @@ TEST_F(Config_Unit, MalformedYamlIsAnErrorWithALine) {
   EXPECT_NE(message.find("bad.yaml"), std::string::npos) << message;
   EXPECT_NE(message.find("malformed YAML"), std::string::npos) << message;
   EXPECT_FALSE(error_of([&] { config.load_file("/nonexistent/run.yaml"); }).empty());
+}
+
+TEST_F(Config_Unit, TextThatIsNotUtf8IsRefusedWithItsLine) {
+  // Latin-1's e-acute, as an editor set to it would save "algorithm: sarsa # é".
+  const auto message = error_of(
+      [&] { config.load_string("episodes: 5\nalgorithm: sarsa # \xE9\n", "latin1.yaml"); });
+  EXPECT_NE(message.find("latin1.yaml:2: not UTF-8 text (byte 0xE9)"), std::string::npos)
+      << message;
+  EXPECT_EQ(sample.episodes, 10);
+  // yaml-cpp reads the escape \_ (U+00A0) as the Latin-1 byte 0xA0: refused too.
+  const auto escaped =
+      error_of([&] { config.load_string("episodes: 5\nalgorithm: \"sar\\_sa\"\n", "esc.yaml"); });
+  EXPECT_NE(escaped.find("esc.yaml:2: a value that is not printable UTF-8"), std::string::npos)
+      << escaped;
+  const auto control = error_of([&] { config.load_string("episodes: 5\x01\n", "nul.yaml"); });
+  EXPECT_NE(control.find("nul.yaml:1: a control character (byte 0x01)"), std::string::npos)
+      << control;
+  config.load_string("env_kwargs: {name: \"caf\xC3\xA9 \xE2\x82\xAC \xF0\x9D\x84\x9E\"}\n",
+                     "utf8.yaml");
+  EXPECT_EQ(sample.env_kwargs.at("name"), "caf\xC3\xA9 \xE2\x82\xAC \xF0\x9D\x84\x9E");
+}
+
+TEST(Parse_Unit, FirstInvalidUtf8FindsEveryKindOfBadSequence) {
+  EXPECT_EQ(first_invalid_utf8("plain ASCII"), std::nullopt);
+  EXPECT_EQ(first_invalid_utf8("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9D\x84\x9E \xF4\x8F\xBF\xBF"),
+            std::nullopt);
+  EXPECT_EQ(first_invalid_utf8("ab\x80"), 2u);            // a continuation byte alone
+  EXPECT_EQ(first_invalid_utf8("a\xC0\x80"), 1u);         // overlong NUL
+  EXPECT_EQ(first_invalid_utf8("\xE0\x80\xAF"), 0u);      // overlong '/'
+  EXPECT_EQ(first_invalid_utf8("x\xED\xA0\x80"), 1u);     // a UTF-16 surrogate
+  EXPECT_EQ(first_invalid_utf8("\xF4\x90\x80\x80"), 0u);  // past U+10FFFF
+  EXPECT_EQ(first_invalid_utf8("\xE2\x82"), 0u);          // cut short
+  EXPECT_EQ(first_invalid_utf8("\xE2\x82x"), 0u);         // broken off
+  EXPECT_EQ(first_invalid_utf8("\xFF"), 0u);
 }
 
 TEST_F(Config_Unit, YamlOutputReadsBackToTheSameValues) {

@@ -127,6 +127,16 @@ TEST(LevelBasedForaging_Unit, IdsGiveTheRegisteredKeywords) {
                std::invalid_argument);
   EXPECT_THROW(make("Foraging-8x8-2p-2f-v3"), std::invalid_argument);
   EXPECT_THROW(make_multi_agent("Foraging-3x3-9p-1f-v3"), std::invalid_argument) << "no room";
+  // Sides past an int, or whose product is: refused by name, not wrapped (found by fuzzing).
+  for (const std::string id :
+       {"Foraging-22222222222x5252-5p-3f-v3", "Foraging-99999x99999-2p-1f-v3"}) {
+    try {
+      make_multi_agent(id);
+      ADD_FAILURE() << id << " was built";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find("field"), std::string::npos) << error.what();
+    }
+  }
 }
 
 TEST(LevelBasedForaging_Unit, FoodIsSpacedOffTheBorderAndMasksAreTheValidActions) {

@@ -78,6 +78,9 @@ TEST(StudyFile_Unit, RefusesBadFilesNamingTheLineAndTheReason) {
   };
   const std::vector<Case> cases{
       {with("sampler: tpe", "sampler: annealing"), "study.yaml:10: sampler: 'annealing' is not"},
+      // Latin-1 text: refused by its line before its name reaches the storage as JSON.
+      {with("name: frozen-lake-alpha", "name: \xE9tude"),
+       "study.yaml:1: not UTF-8 text (byte 0xE9)"},
       {with("pruner: median", "pruner: hyperband"), "study.yaml:11: pruner: 'hyperband'"},
       {with("direction: maximize", "direction: up"), "study.yaml:7: direction: 'up'"},
       {with("trials: 40", "trials: 0"), "study.yaml:9: trials: must be at least 1"},
