@@ -76,7 +76,9 @@ void ForagingParams::validate() const {
                       min_food_level));
   require(max_num_food >= 1 && max_num_food <= 64,
           fmt::format("max_num_food must be 1 to 64, got {}", max_num_food));
-  require(sight >= 1, fmt::format("sight must be >= 1, got {}", sight));
+  // A sight of the field's longest side already sees all of it (and 2 * sight
+  // must not overflow): 1 to 256, as the sides.
+  require(sight >= 1 && sight <= 256, fmt::format("sight must be 1 to 256, got {}", sight));
   require(max_episode_steps >= 1,
           fmt::format("max_episode_steps must be >= 1, got {}", max_episode_steps));
   require(penalty >= 0, fmt::format("penalty must be >= 0, got {}", penalty));

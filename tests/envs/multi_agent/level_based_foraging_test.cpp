@@ -137,6 +137,8 @@ TEST(LevelBasedForaging_Unit, IdsGiveTheRegisteredKeywords) {
       EXPECT_NE(std::string(error.what()).find("field"), std::string::npos) << error.what();
     }
   }
+  EXPECT_THROW(make_multi_agent("Foraging-7x8-2p-2f-v3", {{"sight", "2128180619"}}),
+               std::invalid_argument);
 }
 
 TEST(LevelBasedForaging_Unit, FoodIsSpacedOffTheBorderAndMasksAreTheValidActions) {
