@@ -54,19 +54,6 @@ void write_via_temporary(const fs::path& path, const std::function<void(const fs
   rename_into_place(temporary, path);
 }
 
-void write_folder_atomically(const fs::path& dir,
-                             const std::function<void(const fs::path&)>& writer) {
-  const fs::path temporary = dir.string() + ".tmp";
-  const fs::path old = dir.string() + ".old";
-  fs::remove_all(temporary);
-  fs::create_directories(temporary);
-  writer(temporary);
-  fs::remove_all(old);
-  if (fs::exists(dir)) fs::rename(dir, old);
-  fs::rename(temporary, dir);
-  fs::remove_all(old);
-}
-
 void write_json_file(const fs::path& path, const nlohmann::json& value) {
   write_file_atomically(path, value.dump(2) + "\n");
 }

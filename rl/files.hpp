@@ -20,12 +20,6 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 void write_via_temporary(const std::filesystem::path& path,
                          const std::function<void(const std::filesystem::path&)>& writer);
 
-/// Lets `writer` fill a temporary folder beside `dir`, then swaps it in for
-/// `dir`: the old folder is removed only once the new one is whole, so `dir`
-/// is always one complete set of files (a checkpoint).
-void write_folder_atomically(const std::filesystem::path& dir,
-                             const std::function<void(const std::filesystem::path&)>& writer);
-
 /// Pretty-printed JSON, written atomically.
 void write_json_file(const std::filesystem::path& path, const nlohmann::json& value);
 

@@ -341,12 +341,7 @@ TEST(CartPoleDqn_App, TrainsExportsAndEvaluatesItsPolicyAgain) {
       << "the saved policy is the evaluated one";
 }
 
-std::string progress_without_times(const fs::path& file) {
-  std::ifstream in(file);
-  std::string text, line;
-  while (std::getline(in, line)) text += line.substr(0, line.rfind(',')) + "\n";  // drop seconds
-  return text;
-}
+using rl::testing::progress_without_times;
 
 /// A summary without the timings that differ from run to run (the greedy
 /// checks' seconds), to compare a resumed run with a whole one.

@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "rl/checkpoint_folder.hpp"
@@ -49,12 +48,15 @@ void damage(const fs::path& file, Damage how) {
   std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
 }
 
-// `run` was stopped with a checkpoint at `checkpoint` (relative to it). Each
-// file of that checkpoint is damaged, in a copy of the run, both ways; --resume
-// must refuse it by the file's name and keep it as it was. The undamaged run
-// then resumes.
-void expect_every_damaged_file_refused(const std::string& app, const fs::path& run,
-                                       const fs::path& checkpoint) {
+// `app` with `settings` (which stop it after a checkpoint) runs into a fresh
+// folder `folder`, whose checkpoint is at `checkpoint`. Each file of that
+// checkpoint is damaged, in a copy of the run, both ways; --resume must refuse
+// it by the file's name and keep it as it was. The undamaged run then resumes.
+void expect_every_damaged_file_refused(const std::string& app, const std::string& settings,
+                                       const std::string& folder, const fs::path& checkpoint) {
+  const auto run = fresh(folder);
+  const auto stopped = run_command(app + settings + " --out " + run.string());
+  ASSERT_EQ(stopped.status, 0) << stopped.output;
   const auto manifest = read_json(run / checkpoint / rl::kCheckpointManifest);
   ASSERT_GE(manifest["files"].size(), 4u) << manifest;
   for (const auto& entry : manifest["files"]) {
@@ -89,57 +91,36 @@ void expect_every_damaged_file_refused(const std::string& app, const fs::path& r
 }
 
 TEST(CheckpointDamage_App, DqnRefusesEachDamagedFileByName) {
-  const auto run = fresh("dqn");
-  const auto stopped =
-      run_command(kCartPoleDqn +
-                  " --set total_steps=3000 --set checkpoint_every=1000 --set eval_episodes=2"
-                  " --set check.episodes=2 --set check.min_gap=500 --set n_step=3"
-                  " --stop-after 1500 --out " +
-                  run.string());
-  ASSERT_EQ(stopped.status, 0) << stopped.output;
-  expect_every_damaged_file_refused(kCartPoleDqn, run, "checkpoint");
+  expect_every_damaged_file_refused(
+      kCartPoleDqn,
+      " --set total_steps=3000 --set checkpoint_every=1000 --set eval_episodes=2"
+      " --set check.episodes=2 --set check.min_gap=500 --set n_step=3 --stop-after 1500",
+      "dqn", "checkpoint");
 }
 
 TEST(CheckpointDamage_App, PpoRefusesEachDamagedFileByName) {
-  const auto run = fresh("ppo");
-  const auto stopped = run_command(
-      kLunarLander +
+  expect_every_damaged_file_refused(
+      kLunarLander,
       " --config ppo_cartpole --set total_steps=6144 --set checkpoint_every=2048"
-      " --set normalize_observation=true --set eval_episodes=2 --stop-after 3000 --out " +
-      run.string());
-  ASSERT_EQ(stopped.status, 0) << stopped.output;
-  expect_every_damaged_file_refused(kLunarLander, run, "checkpoint");
+      " --set normalize_observation=true --set eval_episodes=2 --stop-after 3000",
+      "ppo", "checkpoint");
 }
 
 TEST(CheckpointDamage_App, SacRefusesEachDamagedFileByName) {
-  const auto run = fresh("sac");
-  const auto stopped =
-      run_command(kContinuousControl +
-                  " --set total_steps=1200 --set learning_starts=200 --set eval_episodes=2"
-                  " --set check.episodes=0 --set checkpoint_every=600 --stop-after 700 --out " +
-                  run.string());
-  ASSERT_EQ(stopped.status, 0) << stopped.output;
-  expect_every_damaged_file_refused(kContinuousControl, run, "checkpoint");
+  expect_every_damaged_file_refused(
+      kContinuousControl,
+      " --set total_steps=1200 --set learning_starts=200 --set eval_episodes=2"
+      " --set check.episodes=0 --set checkpoint_every=600 --stop-after 700",
+      "sac", "checkpoint");
 }
 
 TEST(CheckpointDamage_App, ATeamRefusesEachDamagedFileByName) {
-  const auto run = fresh("qmix");
-  const auto stopped = run_command(
-      kMultiAgent +
+  expect_every_damaged_file_refused(
+      kMultiAgent,
       " --config foraging --env Foraging-5x5-2p-1f-coop-v3 --set algos=qmix --set seeds=1"
       " --set team_q.total_steps=2000 --set team_q.learning_starts=500 --set check.episodes=0"
-      " --set eval_episodes=2 --set checkpoint_every=1000 --seed 3 --stop-after 1500 --out " +
-      run.string());
-  ASSERT_EQ(stopped.status, 0) << stopped.output;
-  expect_every_damaged_file_refused(kMultiAgent, run, fs::path("qmix") / "seed-3" / "checkpoint");
-}
-
-// progress.csv without its last column, the wall seconds, which differ from run to run.
-std::string progress_without_seconds(const fs::path& file) {
-  std::istringstream in(rl::read_text_file(file));
-  std::string text;
-  for (std::string line; std::getline(in, line);) text += line.substr(0, line.rfind(',')) + "\n";
-  return text;
+      " --set eval_episodes=2 --set checkpoint_every=1000 --seed 3 --stop-after 1500",
+      "qmix", fs::path("qmix") / "seed-3" / "checkpoint");
 }
 
 // Runs `command` in a shell whose files may not grow past `max_file_bytes`
@@ -196,8 +177,8 @@ TEST(CheckpointDamage_App, AFullDiskStopsTheRunAndKeepsTheLastWholeCheckpoint) {
        {"eval_mean_return", "env_steps", "updates", "episodes", "train_mean_return_100"}) {
     EXPECT_EQ(a[key], b[key]) << key;
   }
-  EXPECT_EQ(progress_without_seconds(whole / "progress.csv"),
-            progress_without_seconds(run / "progress.csv"));
+  EXPECT_EQ(rl::testing::progress_without_times(whole / "progress.csv"),
+            rl::testing::progress_without_times(run / "progress.csv"));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "rl/checkpoint_folder.hpp"
 #include "rl/files.hpp"
 #include "tests/support/scratch.hpp"
 
@@ -69,7 +70,7 @@ class ScriptedTrainee : public Trainee {
   }
   void save_checkpoint(const std::filesystem::path& dir,
                        const std::function<void(const std::filesystem::path&)>& extra) override {
-    write_folder_atomically(dir, [&](const std::filesystem::path& tmp) {
+    write_checkpoint_folder(dir, [&](const std::filesystem::path& tmp) {
       write_file_atomically(tmp / "state.txt", fmt::format("{} {} {}", steps_, updates_, skill_));
       extra(tmp);
     });

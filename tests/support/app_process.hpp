@@ -28,6 +28,15 @@ inline CommandResult run_command(const std::string& command) {
   return result;
 }
 
+/// progress.csv without its last column, the wall seconds that differ from
+/// run to run: what a resumed run must reproduce.
+inline std::string progress_without_times(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string text, line;
+  while (std::getline(in, line)) text += line.substr(0, line.rfind(',')) + "\n";
+  return text;
+}
+
 inline nlohmann::json read_json(const std::filesystem::path& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
