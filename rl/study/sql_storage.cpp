@@ -5,7 +5,7 @@
 //
 //   studies(study_id, name UNIQUE, direction, spec JSON, created)
 //   trials(trial_id, study_id, number, state, params JSON, value, worker,
-//          run_dir, started, finished, heartbeat, retry_of, UNIQUE(study_id, number))
+//          run_dir, started, finished, heartbeat, retry_of, paused, UNIQUE(study_id, number))
 //   intermediate_values(trial_id, step, value, PRIMARY KEY(trial_id, step))
 //   retry_queue(study_id, failed_number, params JSON, taken, UNIQUE(study_id, failed_number))
 //
@@ -14,6 +14,8 @@
 // lock on PostgreSQL): trial numbers, the budget and the retry queue are
 // decided by one writer at a time, while readers go on. Times are Unix seconds.
 // NaN is stored as NULL in both databases, so both read back the same.
+// Schema versions: 1, the first; 2 added trials.paused (a version-1 storage is
+// upgraded in place when opened, its trials unpaused).
 
 #include <fmt/format.h>
 
@@ -80,7 +82,7 @@ std::string Row::text_at(int column) const {
 
 namespace {
 
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 /// The schema, with the dialect's id and real column types put in.
@@ -105,6 +107,7 @@ CREATE TABLE trials(
   finished {real},
   heartbeat {real} NOT NULL,
   retry_of INTEGER,
+  paused INTEGER NOT NULL DEFAULT 0,
   UNIQUE(study_id, number));
 CREATE INDEX trials_by_state ON trials(study_id, state);
 CREATE TABLE intermediate_values(
@@ -210,6 +213,21 @@ class SqlStorage : public StudyStorage {
     Transaction transaction(*db_, TransactionKind::kWrite);
     require_study(study);
 
+    const auto paused = db_->query(
+        "SELECT trial_id FROM trials WHERE study_id = ?1 AND state = 'RUNNING' AND paused = 1 "
+        "ORDER BY number LIMIT 1",
+        {integer(study)});
+    if (!paused.empty()) {
+      const std::int64_t id = paused.front().int_at(0);
+      db_->query("UPDATE trials SET paused = 0, worker = ?2, heartbeat = ?3 WHERE trial_id = ?1",
+                 {integer(id), worker, real(now_seconds())});
+      for (auto& stored : load_trials(study)) {
+        if (stored.id != id) continue;
+        transaction.commit();
+        return std::move(stored);
+      }
+    }
+
     const auto counted = db_->query(
         "SELECT COUNT(*) FROM trials WHERE study_id = ?1 "
         "AND state IN ('COMPLETE', 'PRUNED', 'RUNNING')",
@@ -308,6 +326,14 @@ class SqlStorage : public StudyStorage {
     transaction.commit();
   }
 
+  void pause(std::int64_t trial_id) override {
+    std::lock_guard lock(mutex_);
+    Transaction transaction(*db_, TransactionKind::kWrite);
+    require_running(trial_id, "pause");
+    db_->query("UPDATE trials SET paused = 1 WHERE trial_id = ?1", {integer(trial_id)});
+    transaction.commit();
+  }
+
   std::vector<int> fail_stale_trials(int study, double stale_after_seconds) override {
     if (!(stale_after_seconds >= 0)) {
       throw std::invalid_argument(
@@ -319,7 +345,7 @@ class SqlStorage : public StudyStorage {
     const double now = now_seconds();
     const auto stale = db_->query(
         "SELECT trial_id, number, params, retry_of FROM trials WHERE study_id = ?1 "
-        "AND state = 'RUNNING' AND heartbeat < ?2 ORDER BY number",
+        "AND state = 'RUNNING' AND paused = 0 AND heartbeat < ?2 ORDER BY number",
         {integer(study), real(now - stale_after_seconds)});
     std::vector<int> failed;
     for (const auto& row : stale) {
@@ -364,6 +390,9 @@ class SqlStorage : public StudyStorage {
       }
       db_->execute_script(schema_sql(*db_));
       db_->set_schema_version(kSchemaVersion);
+    } else if (version == 1) {
+      db_->execute_script("ALTER TABLE trials ADD COLUMN paused INTEGER NOT NULL DEFAULT 0;");
+      db_->set_schema_version(kSchemaVersion);
     }
     transaction.commit();
   }
@@ -398,8 +427,8 @@ class SqlStorage : public StudyStorage {
 
   /// Throws unless the trial exists and is RUNNING; `action` names the call.
   void require_running(std::int64_t trial_id, const char* action) const {
-    const auto found =
-        db_->query("SELECT number, state FROM trials WHERE trial_id = ?1", {integer(trial_id)});
+    const auto found = db_->query("SELECT number, state, paused FROM trials WHERE trial_id = ?1",
+                                  {integer(trial_id)});
     if (found.empty()) throw unknown_trial(trial_id);
     const std::string state = found.front().text_at(1);
     if (state != "RUNNING") {
@@ -408,6 +437,11 @@ class SqlStorage : public StudyStorage {
           "worker?)",
           action, found.front().int_at(0), trial_id, db_->where(), state));
     }
+    if (found.front().int_at(2) != 0) {
+      throw TrialNotRunning(
+          fmt::format("cannot {} trial {} (id {}) in {}: it is paused, waiting to be resumed",
+                      action, found.front().int_at(0), trial_id, db_->where()));
+    }
   }
 
   /// Every trial of `study` with its intermediate values, inside the caller's
@@ -415,7 +449,7 @@ class SqlStorage : public StudyStorage {
   std::vector<StoredTrial> load_trials(int study) const {
     const auto rows = db_->query(
         "SELECT trial_id, number, state, params, value, worker, run_dir, started, finished, "
-        "heartbeat, retry_of FROM trials WHERE study_id = ?1 ORDER BY number",
+        "heartbeat, retry_of, paused FROM trials WHERE study_id = ?1 ORDER BY number",
         {integer(study)});
     std::vector<StoredTrial> stored;
     std::map<std::int64_t, std::size_t> index_of_id;
@@ -441,6 +475,7 @@ class SqlStorage : public StudyStorage {
       trial.finished = row.is_null(8) ? 0.0 : row.double_at(8);
       trial.heartbeat = row.double_at(9);
       if (!row.is_null(10)) trial.retry_of = static_cast<int>(row.int_at(10));
+      trial.paused = row.int_at(11) != 0;
       index_of_id[trial.id] = stored.size();
       stored.push_back(std::move(trial));
     }

@@ -4,7 +4,9 @@
 // continues where it stopped. Every state change is one transaction; a worker that dies leaves a
 // RUNNING trial whose heartbeat goes stale, which the next worker fails and puts back in the queue
 // with the same parameters, so no trial is lost or counted twice (Optuna's
-// heartbeat_interval / fail_stale_trials with RetryFailedTrialCallback).
+// heartbeat_interval / fail_stale_trials with RetryFailedTrialCallback). A worker that is
+// interrupted (Ctrl-C) with its trial's runs checkpointed pauses the trial instead: the next
+// start_trial resumes it under its own number, so the study goes on as if never interrupted.
 //
 //   auto storage = open_storage("sqlite:///runs/study.db");   // or a file path, or postgresql://
 //   const int study = storage->open_study("frozen-lake-alpha", Direction::kMaximize, spec);
@@ -48,6 +50,9 @@ struct StoredTrial {
   double heartbeat = 0;  ///< Unix seconds of the worker's last sign of life
   /// The number of the failed trial whose parameters this one tries again.
   std::optional<int> retry_of;
+  /// RUNNING, but handed back by an interrupted worker (pause()): nobody runs it
+  /// until start_trial resumes it.
+  bool paused = false;
 };
 
 /// A trial that is no longer RUNNING was reported on, heartbeaten or
@@ -70,15 +75,17 @@ class StudyStorage {
   virtual int open_study(const std::string& name, Direction direction,
                          const nlohmann::json& spec) = 0;
 
-  /// Starts the next trial of `study` in one transaction: a queued retry (a
-  /// stale trial's parameters) if there is one, else the parameters `sample`
-  /// returns given every trial so far. Its number is one more than the
-  /// largest so far. Returns nullopt, starting nothing, if `budget` trials
-  /// are already COMPLETE, PRUNED or RUNNING (FAIL does not count: its retry
-  /// does). `sample` runs inside the transaction and must not call the
-  /// storage; an exception from it (e.g. GridExhausted) starts nothing and
-  /// propagates. Throws std::invalid_argument for an unknown study or a
-  /// negative budget.
+  /// Starts the next trial of `study` in one transaction: the paused trial
+  /// with the smallest number if there is one, resumed as it was (its id,
+  /// number, parameters, intermediate values and start time; the budget is
+  /// not asked, since it counted all along); else a queued retry (a stale
+  /// trial's parameters); else the parameters `sample` returns given every
+  /// trial so far. A new trial's number is one more than the largest so far.
+  /// Returns nullopt, starting nothing, if `budget` trials are already
+  /// COMPLETE, PRUNED or RUNNING (FAIL does not count: its retry does). `sample` runs inside the
+  /// transaction and must not call the storage; an exception from it (e.g. GridExhausted) starts
+  /// nothing and propagates. Throws std::invalid_argument for an unknown study or a negative
+  /// budget.
   virtual std::optional<StoredTrial> start_trial(
       int study, const std::string& worker, int budget,
       const std::function<Params(const std::vector<Trial>& history)>& sample) = 0;
@@ -100,7 +107,14 @@ class StudyStorage {
   /// trial, a state of RUNNING, COMPLETE without a value or FAIL with one.
   virtual void finish(std::int64_t trial_id, TrialState state, std::optional<double> value) = 0;
 
-  /// Fails every RUNNING trial of `study` whose heartbeat is older than
+  /// Hands a RUNNING trial back, for a worker that stops early (interrupted)
+  /// having left its runs resumable: the trial stays RUNNING, so it still
+  /// counts toward the budget, but it is never failed as stale; the next
+  /// start_trial resumes it first. Throws TrialNotRunning if it is not RUNNING
+  /// or already paused, std::invalid_argument for an unknown trial.
+  virtual void pause(std::int64_t trial_id) = 0;
+
+  /// Fails every RUNNING, unpaused trial of `study` whose heartbeat is older than
   /// `stale_after_seconds`, and queues its parameters for a retry (at most
   /// once per failed trial). A stale trial that was itself a retry is failed
   /// without another one (RetryFailedTrialCallback's max_retry=1), so

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -462,21 +463,98 @@ TEST_P(StudyStorage_Unit, ARetryCountsTowardTheBudgetAndItsFailDoesNot) {
   EXPECT_EQ(storage->trials(study).size(), 3u);  // FAIL, its retry, one more
 }
 
+TEST_P(StudyStorage_Unit, APausedTrialIsResumedFirstUnderItsOwnNumberAndNeverGoesStale) {
+  const auto path = fresh("pause");
+  auto storage = open_storage(path);
+  const int study = storage->open_study("s", Direction::kMaximize, study_spec());
+  const auto first = storage->start_trial(study, "w1", 3, sample_seen);
+  const auto second = storage->start_trial(study, "w2", 3, sample_seen);
+  storage->report(second->id, 1, 0.25);
+  storage->set_run_dir(second->id, "trials/1");
+  storage->pause(second->id);
+  storage->pause(first->id);
+  EXPECT_THROW(storage->pause(first->id), TrialNotRunning) << "paused twice";
+  EXPECT_THROW(storage->report(first->id, 1, 1.0), TrialNotRunning);
+  EXPECT_THROW(storage->heartbeat(first->id), TrialNotRunning);
+  EXPECT_THROW(storage->finish(first->id, TrialState::kComplete, 1.0), TrialNotRunning);
+  EXPECT_THROW(storage->pause(first->id + second->id + 100), std::invalid_argument);
+  {
+    const auto trials = storage->trials(study);
+    ASSERT_EQ(trials.size(), 2u);
+    EXPECT_TRUE(trials[0].paused && trials[1].paused);
+    EXPECT_EQ(trials[0].trial.state, TrialState::kRunning);
+  }
+  // A paused trial whose heartbeat is old is not stale: its worker left it on purpose.
+  age_heartbeat(path, first->id);
+  EXPECT_EQ(storage->fail_stale_trials(study, 60), std::vector<int>{});
+
+  // Resumed first, the smaller number first, even with the budget reached.
+  const auto resumed = storage->start_trial(study, "w3", 2, sample_never);
+  ASSERT_TRUE(resumed);
+  EXPECT_EQ(resumed->id, first->id);
+  EXPECT_EQ(resumed->trial.number, 0);
+  EXPECT_EQ(resumed->trial.params, first->trial.params);
+  EXPECT_EQ(resumed->worker, "w3");
+  EXPECT_FALSE(resumed->paused);
+  EXPECT_DOUBLE_EQ(resumed->started, first->started);
+  const auto again = storage->start_trial(study, "w4", 2, sample_never);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->trial.number, 1);
+  EXPECT_EQ(again->run_dir, "trials/1");
+  EXPECT_EQ(again->trial.intermediate_values, (std::map<std::int64_t, double>{{1, 0.25}}));
+  EXPECT_FALSE(storage->start_trial(study, "w5", 2, sample_never)) << "a paused trial counted";
+
+  // Resumed trials are running again: they beat, report, finish and can go stale.
+  storage->heartbeat(resumed->id);
+  storage->report(again->id, 2, 0.5);
+  storage->finish(resumed->id, TrialState::kComplete, 1.0);
+  age_heartbeat(path, again->id);
+  EXPECT_EQ(storage->fail_stale_trials(study, 60), std::vector<int>{1});
+  const auto trials = storage->trials(study);
+  EXPECT_EQ(trials[0].trial.state, TrialState::kComplete);
+  EXPECT_EQ(trials[1].trial.state, TrialState::kFail);
+  EXPECT_EQ(trials[1].trial.intermediate_values.size(), 2u);
+}
+
+TEST_P(StudyStorage_Unit, AVersionOneStorageIsUpgradedInPlace) {
+  const auto path = fresh("upgrade");
+  {
+    auto storage = open_storage(path);
+    const int study = storage->open_study("s", Direction::kMaximize, study_spec());
+    const auto trial = storage->start_trial(study, "w", 5, sample_seen);
+    storage->finish(trial->id, TrialState::kComplete, 2.5);
+    storage->start_trial(study, "w", 5, sample_seen);
+  }
+  // What version 1 wrote: no paused column.
+  raw(path, "ALTER TABLE trials DROP COLUMN paused");
+  raw(path, postgres() ? "UPDATE rl_schema SET version = 1" : "PRAGMA user_version = 1");
+
+  auto storage = open_storage(path);
+  EXPECT_EQ(raw(path, postgres() ? "SELECT version FROM rl_schema" : "PRAGMA user_version"), "2");
+  const int study = storage->open_study("s", Direction::kMaximize, study_spec());
+  auto trials = storage->trials(study);
+  ASSERT_EQ(trials.size(), 2u);
+  EXPECT_EQ(trials[0].trial.value, 2.5);
+  EXPECT_FALSE(trials[1].paused);
+  storage->pause(trials[1].id);
+  EXPECT_TRUE(storage->trials(study)[1].paused);
+}
+
 TEST(SqliteStorage_Unit, UsesAWalJournalAndAVersionedSchemaAndRefusesOtherFiles) {
   const auto path = fresh_db("schema.db");
   open_sqlite_storage(path)->open_study("s", Direction::kMaximize, study_spec());
   EXPECT_EQ(raw_sql(path, "PRAGMA journal_mode"), "wal");
-  EXPECT_EQ(raw_sql(path, "PRAGMA user_version"), "1");
+  EXPECT_EQ(raw_sql(path, "PRAGMA user_version"), "2");
   EXPECT_EQ(raw_sql(path,
                     "SELECT group_concat(name) FROM (SELECT name FROM sqlite_master "
                     "WHERE type = 'table' ORDER BY name)"),
             "intermediate_values,retry_queue,studies,trials");
   open_sqlite_storage(path);  // an existing storage opens again
 
-  raw_sql(path, "PRAGMA user_version = 2");
+  raw_sql(path, "PRAGMA user_version = 3");
   const auto newer = message_of<std::runtime_error>([&] { open_sqlite_storage(path); });
   EXPECT_NE(newer.find(path), std::string::npos) << newer;
-  EXPECT_NE(newer.find("schema version 2 is newer"), std::string::npos) << newer;
+  EXPECT_NE(newer.find("schema version 3 is newer"), std::string::npos) << newer;
 
   const auto foreign = fresh_db("foreign.db");
   raw_sql(foreign, "CREATE TABLE studies(study_id INTEGER PRIMARY KEY, study_name TEXT)");
@@ -661,7 +739,7 @@ TEST(PostgresStorage_Unit, VersionsItsSchemaAndRefusesOtherDatabases) {
   if (postgres_server().empty()) GTEST_SKIP() << "no PostgreSQL server (RL_TEST_POSTGRES)";
   const auto url = fresh_postgres("schema");
   open_storage(url)->open_study("s", Direction::kMaximize, study_spec());
-  EXPECT_EQ(raw_postgres(url, "SELECT version FROM rl_schema"), "1");
+  EXPECT_EQ(raw_postgres(url, "SELECT version FROM rl_schema"), "2");
   EXPECT_EQ(raw_postgres(url,
                          "SELECT string_agg(table_name, ',' ORDER BY table_name) FROM "
                          "information_schema.tables WHERE table_schema = current_schema()"),
@@ -672,9 +750,9 @@ TEST(PostgresStorage_Unit, VersionsItsSchemaAndRefusesOtherDatabases) {
             "double precision");
   open_storage(url);  // an existing storage opens again
 
-  raw_postgres(url, "UPDATE rl_schema SET version = 2");
+  raw_postgres(url, "UPDATE rl_schema SET version = 3");
   const auto newer = message_of<std::runtime_error>([&] { open_storage(url); });
-  EXPECT_NE(newer.find("schema version 2 is newer"), std::string::npos) << newer;
+  EXPECT_NE(newer.find("schema version 3 is newer"), std::string::npos) << newer;
 
   const auto foreign = fresh_postgres("foreign");
   raw_postgres(foreign, "CREATE TABLE studies(study_id INTEGER PRIMARY KEY, study_name TEXT)");
