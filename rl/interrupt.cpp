@@ -13,8 +13,8 @@ std::atomic<int> interrupts{0};
 extern "C" void on_interrupt(int) {
   if (interrupts.fetch_add(1) > 0) _exit(kInterruptedStatus);  // the second: at once
   constexpr char kNote[] =
-      "\ninterrupted: finishing this step and saving a checkpoint (interrupt again to quit at "
-      "once)\n";
+      "\ninterrupted: finishing this step, then stopping with the work kept (interrupt again to "
+      "quit at once)\n";
   (void)!write(STDERR_FILENO, kNote, sizeof kNote - 1);  // async-signal-safe, unlike stdio
 }
 

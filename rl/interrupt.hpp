@@ -1,10 +1,12 @@
 #pragma once
 // Ctrl-C (SIGINT) and SIGTERM during training. The first asks the run to stop
 // at the end of its current step: rl::TrainingRun then writes a checkpoint and
-// the summary so far (interrupted.json, marked "interrupted"; summary.json is
-// only ever a finished run's), and the app exits with kInterruptedStatus; `--resume DIR` continues
-// to the numbers of a run that was never interrupted. The second exits at once, losing only what
-// came after the last checkpoint.
+// the summary so far (interrupted.json, marked "interrupted", and "resumable"
+// unless the trainee keeps no checkpoints, as runs of seconds do; summary.json
+// is only ever a finished run's), and the app exits with kInterruptedStatus;
+// `--resume DIR` continues to the numbers of a run that was never interrupted.
+// The hyperparameter study pauses its trials the same way. The second exits
+// at once, losing only what came after the last checkpoint.
 
 namespace rl {
 

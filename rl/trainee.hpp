@@ -93,6 +93,9 @@ class Trainee {
     filming_ = std::move(recording);
   }
 
+  /// Whether save_checkpoint() works: a trainee of runs that last seconds may
+  /// keep none (an interrupted run of it is run again, not resumed).
+  virtual bool keeps_checkpoints() const { return true; }
   /// A whole checkpoint into `dir`, atomically: the agent, its envs, and the
   /// run's own files written by `extra` into the new folder.
   virtual void save_checkpoint(const std::filesystem::path& dir,

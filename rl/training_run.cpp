@@ -72,10 +72,13 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   // An interrupted run's summary so far: summary.json is only ever a finished
   // run's, which is how the study, the walk-forward and the workshop tell a
   // finished run from one to resume.
+  // A run that goes on (resumed, or started again in its folder) is no longer
+  // interrupted, and one started again is not finished.
   const auto interrupted_file = dir / "interrupted.json";
+  std::filesystem::remove(interrupted_file);
+  if (!setup_.resuming) std::filesystem::remove(dir / "summary.json");
   if (setup_.resuming) {
     trainee.load_checkpoint(checkpoint_dir);
-    std::filesystem::remove(interrupted_file);
     const auto record = RunRecord::load(checkpoint_dir);
     seed = record.seed;
     returns_ = record.episode_returns;
@@ -158,9 +161,11 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       // the summary so far; --resume continues as if nothing had happened.
       progress.flush();
       tensorboard.flush();
-      trainee.save_checkpoint(checkpoint_dir, save_run_state);
+      const bool resumable = trainee.keeps_checkpoints();
+      if (resumable) trainee.save_checkpoint(checkpoint_dir, save_run_state);
       const nlohmann::json summary{{"app", setup_.app},
                                    {"interrupted", true},
+                                   {"resumable", resumable},
                                    {"stopped", true},
                                    {"env_steps", trainee.env_steps()},
                                    {"episodes", returns_.size()},
@@ -168,10 +173,15 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
                                    {"train_seconds", elapsed()},
                                    {"checks", checks.to_json()}};
       write_json_file(interrupted_file, summary);
-      if (!setup_.quiet) {
+      if (!setup_.quiet && resumable) {
         fmt::print(
             "{}: interrupted after {} env steps, checkpoint saved; continue with --resume {}\n",
             setup_.app, trainee.env_steps(), dir.string());
+      } else if (!setup_.quiet) {
+        fmt::print(
+            "{}: interrupted after {} env steps; this run keeps no checkpoints: run it "
+            "again\n",
+            setup_.app, trainee.env_steps());
       }
       return summary;
     }

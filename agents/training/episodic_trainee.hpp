@@ -24,6 +24,7 @@ class EpisodicTrainee : public Trainee {
   void start_interval() override { interval_episodes_ = 0, interval_length_ = 0; }
 
   /// Runs of seconds keep no checkpoints: both throw std::invalid_argument.
+  bool keeps_checkpoints() const override { return false; }
   void save_checkpoint(const std::filesystem::path& dir,
                        const std::function<void(const std::filesystem::path&)>& extra) override;
   void load_checkpoint(const std::filesystem::path& dir) override;

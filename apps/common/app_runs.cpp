@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <filesystem>
 #include <map>
 #include <stdexcept>
 
@@ -13,6 +14,7 @@
 #include "apps/multi_agent/run.hpp"
 #include "apps/stock_trading/run.hpp"
 #include "apps/windy_mountain_car/run.hpp"
+#include "rl/files.hpp"
 
 namespace rl::app {
 namespace {
@@ -40,6 +42,25 @@ const AppRun& find_app_run(const std::string& name) {
                                             fmt::join(app_run_names(), ", ")));
   }
   return found->second;
+}
+
+bool resumable_run(const std::filesystem::path& dir) {
+  const auto marker = dir / "interrupted.json";
+  if (!std::filesystem::exists(marker)) return false;
+  return nlohmann::json::parse(read_text_file(marker)).value("resumable", false);
+}
+
+nlohmann::json run_or_resume(const std::string& name, RunRequest request) {
+  const std::filesystem::path dir = request.options.out;
+  if (std::filesystem::exists(dir / "summary.json")) {
+    return nlohmann::json::parse(read_text_file(dir / "summary.json"));
+  }
+  if (resumable_run(dir)) {
+    request.resume_dir = dir.string();
+    request.options = CommonOptions{};  // the run's own config.yaml holds them
+    request.algo.clear();
+  }
+  return find_app_run(name)(request);
 }
 
 std::vector<std::string> app_run_names() {

@@ -8,6 +8,7 @@
 //   request.quiet = true;
 //   const nlohmann::json summary = find_app_run("cartpole_dqn")(request);
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -19,5 +20,16 @@ namespace rl::app {
 const AppRun& find_app_run(const std::string& name);
 /// The names of the apps whose runs are here.
 std::vector<std::string> app_run_names();
+/// Whether the run folder `dir` holds an interrupted run that can go on from
+/// a checkpoint (its interrupted.json says so; a run of seconds keeps none).
+bool resumable_run(const std::filesystem::path& dir);
+
+/// The finished summary of the run `request` asks of app `name`, whatever its
+/// folder (request.options.out) already holds: a finished run's summary.json
+/// is read back; an interrupted run is resumed if it can be (resumable_run),
+/// or else run again from its start (the same seed gives the same numbers);
+/// anything else is run. May return an interrupted run's summary so
+/// far again ("interrupted": true), if interrupted anew.
+nlohmann::json run_or_resume(const std::string& name, RunRequest request);
 
 }  // namespace rl::app

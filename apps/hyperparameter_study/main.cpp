@@ -11,6 +11,7 @@
 #include "apps/common/app.hpp"
 #include "apps/hyperparameter_study/study_mode.hpp"
 #include "apps/hyperparameter_study/workshop_mode.hpp"
+#include "rl/interrupt.hpp"
 
 int main(int argc, char** argv) {
   using namespace rl::app;
@@ -58,14 +59,15 @@ int main(int argc, char** argv) {
       return cli.exit(error);
     }
     options.out = prepare_run_dir(out, "hyperparameter_study");
+    rl::install_interrupt_handlers();
     if (!study_file.empty()) {
       study_options.study_file = study_file;
       study_options.workers = options.workers;
       study_options.out = options.out;
-      study::run_study_mode(study_options);
-      return 0;
+      const auto summary = study::run_study_mode(study_options);
+      return summary.value("interrupted", false) ? rl::kInterruptedStatus : 0;
     }
-    study::run_workshop_mode(options);
-    return 0;
+    const auto summary = study::run_workshop_mode(options);
+    return summary.value("interrupted", false) ? rl::kInterruptedStatus : 0;
   });
 }

@@ -16,6 +16,7 @@
 #include "apps/hyperparameter_study/workers.hpp"
 #include "rl/csv_log.hpp"
 #include "rl/files.hpp"
+#include "rl/interrupt.hpp"
 #include "rl/random.hpp"
 #include "rl/robust_stats.hpp"
 #include "rl/stats.hpp"
@@ -130,32 +131,48 @@ class Heartbeat {
   std::thread thread_;
 };
 
-/// Trains one trial's runs; returns its end state and value.
-std::pair<TrialState, std::optional<double>> run_trial(const StudyFile& file,
-                                                       const StudyOptions& options,
-                                                       rl::study::StudyStorage& storage,
-                                                       int study_id, const StoredTrial& stored,
-                                                       rl::study::Pruner* pruner) {
+/// How a trial's runs ended: its end state and value, or interrupted (Ctrl-C),
+/// its runs left to resume.
+struct TrialOutcome {
+  TrialState state = TrialState::kFail;
+  std::optional<double> value;
+  bool interrupted = false;
+};
+
+/// Trains one trial's runs, or the rest of a resumed trial's (a seed whose run
+/// finished is read back, an interrupted one resumed). A new trial's runs
+/// start afresh, whatever their folders hold (another study's trial of the
+/// same number, in a study folder shared by several studies).
+TrialOutcome run_trial(const StudyFile& file, const StudyOptions& options,
+                       rl::study::StudyStorage& storage, int study_id, const StoredTrial& stored,
+                       rl::study::Pruner* pruner) {
   Trial trial = stored.trial;
   std::vector<double> values;
   for (int k = 0; k < file.seeds_per_trial; ++k) {
+    if (interrupt_requested()) return {TrialState::kRunning, std::nullopt, true};
     RunRequest request = request_for(file, trial.params);
     request.options.seed = static_cast<std::uint64_t>(trial.number) *
                                static_cast<std::uint64_t>(file.seeds_per_trial) +
                            static_cast<std::uint64_t>(k);
-    request.options.out =
-        (options.out / "trials" / std::to_string(trial.number) / fmt::format("seed_{}", k))
-            .string();
+    const auto run_dir =
+        options.out / "trials" / std::to_string(trial.number) / fmt::format("seed_{}", k);
+    request.options.out = run_dir.string();
     if (k == 0 && pruner) {
-      // The first seed's checks are the trial's intermediate values, one step per check.
-      request.callbacks.on_check = [&, step = std::int64_t{0}](double mean, std::int64_t) mutable {
+      // The first seed's checks are the trial's intermediate values, one step
+      // per check; a resumed run goes on from its checkpoint's last check (a
+      // run started again reports its steps again, which keeps the first).
+      const bool resumed = stored.resumed && resumable_run(run_dir);
+      request.callbacks.on_check = [&, step = resumed ? trial.last_step().value_or(0) : 0](
+                                       double mean, std::int64_t) mutable {
         ++step;
         storage.report(stored.id, step, mean);
         trial.intermediate_values.emplace(step, mean);
         return !pruner->should_prune(trial, plain(storage.trials(study_id)), kCheckDirection);
       };
     }
-    const nlohmann::json summary = find_app_run(file.app)(request);
+    const nlohmann::json summary =
+        stored.resumed ? run_or_resume(file.app, request) : find_app_run(file.app)(request);
+    if (summary.value("interrupted", false)) return {TrialState::kRunning, std::nullopt, true};
     if (summary.value("pruned", false)) {
       // A pruned trial's value is its last check's return (Optuna's rule) only
       // when that is in the objective's terms; else it has none (NaN is stored
@@ -211,7 +228,7 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
   char host[256] = {};
   gethostname(host, sizeof host - 1);
   const std::string name = fmt::format("{}:{}", host, getpid());
-  while (true) {
+  while (!interrupt_requested()) {
     for (int number : storage->fail_stale_trials(study_id, options.stale_after_seconds)) {
       if (!options.quiet)
         fmt::print("worker {}: trial {} went stale: failed, retried\n", worker, number);
@@ -227,19 +244,30 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
     if (!started) break;
     storage->set_run_dir(started->id,
                          (options.out / "trials" / std::to_string(started->trial.number)).string());
-    TrialState state = TrialState::kFail;
-    std::optional<double> value;
+    TrialOutcome outcome;
     {
       // Four beats per stale period: one late beat does not fail a live trial.
       Heartbeat heartbeat(url, started->id, options.stale_after_seconds / 4);
       try {
-        std::tie(state, value) =
-            run_trial(file, options, *storage, study_id, *started, pruner.get());
+        outcome = run_trial(file, options, *storage, study_id, *started, pruner.get());
       } catch (const std::exception& error) {
         fmt::print(stderr, "worker {}: trial {} failed: {}\n", worker, started->trial.number,
                    error.what());
       }
     }
+    if (outcome.interrupted) {
+      // Its runs are checkpointed: the next start_trial, here or in another
+      // worker, resumes the trial under its own number.
+      storage->pause(started->id);
+      if (!options.quiet) {
+        fmt::print("worker {}: trial {} interrupted: paused, to be resumed\n", worker,
+                   started->trial.number);
+        std::fflush(stdout);
+      }
+      break;
+    }
+    const TrialState state = outcome.state;
+    const std::optional<double> value = outcome.value;
     storage->finish(started->id, state, value);
     if (!options.quiet) {
       fmt::print("worker {}: trial {} {}{} {} {}\n", worker, started->trial.number,
@@ -258,16 +286,17 @@ constexpr std::uint64_t kFreshSeedBase = 1'000'000;
 /// The study's final word: its best configuration (best_config.yaml) and its
 /// starting point (the study file's config and sets, without the parameters)
 /// re-run on seeds no trial used. A study only wins if its best holds there.
-nlohmann::json fresh_seed_verdict(const StudyFile& file, const StudyOptions& options) {
+std::optional<nlohmann::json> fresh_seed_verdict(const StudyFile& file,
+                                                 const StudyOptions& options) {
   const int seeds = file.fresh_seeds;
   const auto dir = options.out / "fresh_seeds";
   auto run_dir = [&](bool is_best, int i) {
     return dir / (is_best ? "best" : "baseline") / fmt::format("seed_{}", kFreshSeedBase + i);
   };
   run_in_workers(options.workers, 2 * seeds, [&](int job) {
+    if (interrupt_requested()) return;
     const bool is_best = job % 2 == 0;
     const int i = job / 2;
-    if (std::filesystem::exists(run_dir(is_best, i) / "summary.json")) return;  // a resumed study
     RunRequest request = request_for(file, {});
     if (is_best) {
       request.options.config = (options.out / "best_config.yaml").string();
@@ -276,8 +305,9 @@ nlohmann::json fresh_seed_verdict(const StudyFile& file, const StudyOptions& opt
     }
     request.options.seed = kFreshSeedBase + static_cast<std::uint64_t>(i);
     request.options.out = run_dir(is_best, i).string();
-    find_app_run(file.app)(request);
+    run_or_resume(file.app, request);  // a resumed study's finished runs are read back
   });
+  if (interrupt_requested()) return std::nullopt;
   std::vector<nlohmann::json> best_summaries, baseline_summaries;
   for (int i = 0; i < seeds; ++i) {
     for (bool is_best : {true, false}) {
@@ -329,21 +359,33 @@ nlohmann::json fresh_seed_verdict(const StudyFile& file, const StudyOptions& opt
                            "study's value was luck on its own seeds."
                          : "the study's best does not clearly beat its starting config (the "
                            "interval covers 0.5): it may be luck on its own seeds.");
-  return {{"seeds", seeds},
-          {"first_seed", kFreshSeedBase},
-          {"best_values", best_values},
-          {"baseline_values", baseline_values},
-          {"best_iqm", best_iqm.estimate},
-          {"best_iqm_ci", {best_iqm.low, best_iqm.high}},
-          {"baseline_iqm", baseline_iqm.estimate},
-          {"baseline_iqm_ci", {baseline_iqm.low, baseline_iqm.high}},
-          {"probability_best_is_better", beats.estimate},
-          {"probability_best_is_better_ci", {beats.low, beats.high}},
-          {"best_median", median(best_values)},
-          {"baseline_median", median(baseline_values)},
-          {"holds", holds},
-          {"finding", words},
-          {"report", reported}};
+  return nlohmann::json{{"seeds", seeds},
+                        {"first_seed", kFreshSeedBase},
+                        {"best_values", best_values},
+                        {"baseline_values", baseline_values},
+                        {"best_iqm", best_iqm.estimate},
+                        {"best_iqm_ci", {best_iqm.low, best_iqm.high}},
+                        {"baseline_iqm", baseline_iqm.estimate},
+                        {"baseline_iqm_ci", {baseline_iqm.low, baseline_iqm.high}},
+                        {"probability_best_is_better", beats.estimate},
+                        {"probability_best_is_better_ci", {beats.low, beats.high}},
+                        {"best_median", median(best_values)},
+                        {"baseline_median", median(baseline_values)},
+                        {"holds", holds},
+                        {"finding", words},
+                        {"report", reported}};
+}
+
+/// A study stopped by Ctrl-C or SIGTERM: its trials are paused in the storage
+/// and their runs checkpointed; the same command goes on from there. No
+/// summary.json: that is only ever a finished study's.
+nlohmann::json interrupted_study(const StudyOptions& options) {
+  if (!options.quiet) {
+    fmt::print(
+        "hyperparameter_study: interrupted; the trials in progress are paused and their runs "
+        "checkpointed: run the same command again to go on\n");
+  }
+  return {{"app", "hyperparameter_study"}, {"mode", "study"}, {"interrupted", true}};
 }
 
 }  // namespace
@@ -404,6 +446,7 @@ nlohmann::json run_study_mode(const StudyOptions& options) {
   } catch (const std::runtime_error& error) {
     lost_workers = error.what();
   }
+  if (interrupt_requested()) return interrupted_study(options);
 
   const auto storage = rl::study::open_storage(storage_url(options));
   const int study_id = storage->open_study(file.name, file.direction, file.spec());
@@ -453,7 +496,9 @@ nlohmann::json run_study_mode(const StudyOptions& options) {
     write_file_atomically(options.out / "best_config.yaml",
                           dry_run(file, best->trial.params).at("config").get<std::string>());
     if (file.fresh_seeds > 0 && lost_workers.empty()) {
-      summary["fresh_seeds"] = fresh_seed_verdict(file, options);
+      const auto verdict = fresh_seed_verdict(file, options);
+      if (!verdict) return interrupted_study(options);
+      summary["fresh_seeds"] = *verdict;
     }
   } else {
     summary["best_value"] = nullptr;

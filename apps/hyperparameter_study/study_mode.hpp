@@ -41,7 +41,12 @@ struct StudyOptions {
 void check_study(const rl::study::StudyFile& file);
 
 /// Runs (or joins, or continues) the study to its budget and writes its files;
-/// returns the summary.
+/// returns the summary. Interrupted (Ctrl-C, SIGTERM: rl/interrupt.hpp), its
+/// trials in progress finish their step, checkpoint and are paused in the
+/// storage, no file of a finished study is written, and the summary is
+/// {"interrupted": true}: the same options later go on to the numbers of a
+/// study never interrupted (one worker; with several, the order trials finish
+/// in is the machine's).
 nlohmann::json run_study_mode(const StudyOptions& options);
 
 }  // namespace rl::app::study

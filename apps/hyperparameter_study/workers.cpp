@@ -1,14 +1,19 @@
 #include "apps/hyperparameter_study/workers.hpp"
 
 #include <fmt/format.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "rl/interrupt.hpp"
 
 namespace rl::app::study {
 
@@ -19,11 +24,18 @@ void run_in_workers(int workers, int jobs, const std::function<void(int job)>& r
     return;
   }
   std::fflush(nullptr);  // or buffered output would be printed once per child
+  const pid_t parent = getpid();
   std::vector<pid_t> children;
   for (int worker = 0; worker < workers; ++worker) {
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("fork failed: cannot start a worker process");
     if (pid == 0) {
+      // Interrupts come from the parent, once each (a terminal's Ctrl-C reaches
+      // the whole process group, and a second one would quit the worker at
+      // once); a parent that quits at once takes its workers with it.
+      signal(SIGINT, SIG_IGN);
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) _exit(1);  // it quit before prctl
       int status = 0;
       try {
         for (int job = worker; job < jobs; job += workers) run_job(job);
@@ -38,14 +50,34 @@ void run_in_workers(int workers, int jobs, const std::function<void(int job)>& r
     }
     children.push_back(pid);
   }
+  // Waits for every worker, passing an interrupt (Ctrl-C, SIGTERM) on to each
+  // once as SIGTERM: each finishes its step, checkpoints and returns.
   std::vector<int> failed;
-  for (int worker = 0; worker < workers; ++worker) {
-    int status = 0;
-    if (waitpid(children[static_cast<std::size_t>(worker)], &status, 0) < 0 || !WIFEXITED(status) ||
-        WEXITSTATUS(status) != 0) {
-      failed.push_back(worker);
+  std::vector<bool> running(children.size(), true);
+  bool passed_on = false;
+  for (std::size_t left = children.size(); left > 0;) {
+    if (interrupt_requested() && !passed_on) {
+      for (std::size_t k = 0; k < children.size(); ++k) {
+        if (running[k]) kill(children[k], SIGTERM);
+      }
+      passed_on = true;
     }
+    bool reaped = false;
+    for (std::size_t k = 0; k < children.size(); ++k) {
+      if (!running[k]) continue;
+      int status = 0;
+      const pid_t done = waitpid(children[k], &status, WNOHANG);
+      if (done == 0) continue;
+      running[k] = false;
+      reaped = true;
+      --left;
+      if (done < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        failed.push_back(static_cast<int>(k));
+      }
+    }
+    if (!reaped && left > 0) usleep(20'000);  // polled: a blocking wait would not see interrupts
   }
+  std::sort(failed.begin(), failed.end());
   if (!failed.empty()) {
     throw std::runtime_error(fmt::format("{} of {} workers failed (workers {})", failed.size(),
                                          workers, fmt::join(failed, ", ")));

@@ -10,6 +10,7 @@
 #include "apps/common/app_runs.hpp"
 #include "apps/hyperparameter_study/workers.hpp"
 #include "rl/files.hpp"
+#include "rl/interrupt.hpp"
 #include "rl/plot.hpp"
 #include "rl/robust_stats.hpp"
 #include "rl/stats.hpp"
@@ -80,10 +81,11 @@ std::filesystem::path trial_dir(const WorkshopOptions& options, const WorkshopCo
   return options.out / "trials" / slug(config.name) / fmt::format("seed_{}", seed);
 }
 
-/// Trains one trial in-process unless its run folder already holds its summary.
+/// Trains one trial in-process, or resumes it, unless its run folder already
+/// holds its summary (a study run again after a kill or Ctrl-C).
 void run_trial(const WorkshopOptions& options, const WorkshopConfig& config, std::uint64_t seed) {
+  if (interrupt_requested()) return;
   const auto dir = trial_dir(options, config, seed);
-  if (std::filesystem::exists(dir / "summary.json")) return;  // a resumed study
   RunRequest request;
   request.options.config = "workshop";
   request.options.sets = trial_sets(config, options);
@@ -96,7 +98,7 @@ void run_trial(const WorkshopOptions& options, const WorkshopConfig& config, std
   request.callbacks.on_finish = [](nlohmann::json& summary, const RunHistory* history) {
     if (history) summary["episode_returns"] = history->episode_returns;
   };
-  find_app_run("cartpole_dqn")(request);
+  run_or_resume("cartpole_dqn", request);
 }
 
 TrialResult read_trial(const std::filesystem::path& dir) {
@@ -305,6 +307,14 @@ nlohmann::json run_workshop_mode(const WorkshopOptions& options) {
     run_trial(options, configs[static_cast<std::size_t>(job) % configs.size()],
               options.first_seed + static_cast<std::uint64_t>(job) / configs.size());
   });
+  if (interrupt_requested()) {
+    if (!options.quiet) {
+      fmt::print(
+          "hyperparameter_study: interrupted; the runs in progress are checkpointed: run the "
+          "same command again to go on\n");
+    }
+    return {{"app", "hyperparameter_study"}, {"mode", "workshop"}, {"interrupted", true}};
+  }
 
   std::vector<ConfigResults> results;
   Rng rng(derive_seed(0, "workshop bootstrap"));

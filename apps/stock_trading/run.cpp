@@ -209,9 +209,15 @@ json walk_forward(const RunConfig& config, RunRequest request, const fs::path& r
   // The folds' seeds and the bootstrap's come from the walk-forward's seed.
   request.options.seed =
       persisted_seed(request, run_dir, "walk_forward.json", "a stock_trading walk-forward");
+  // interrupted.json marks a walk-forward stopped by Ctrl-C, as TrainingRun marks a run.
+  const auto interrupted_file = run_dir / "interrupted.json";
+  fs::remove(interrupted_file);
   WalkForward walk(config, run_dir, request.options.seed, request.quiet);
   if (!walk.run(request.stop_after)) {  // --stop-after, or an interrupt (checkpointed)
-    return {{"stopped", true}, {"interrupted", interrupt_requested()}};
+    const json stopped{
+        {"stopped", true}, {"interrupted", interrupt_requested()}, {"resumable", true}};
+    if (interrupt_requested()) write_json_file(interrupted_file, stopped);
+    return stopped;
   }
 
   json selection;

@@ -224,6 +224,7 @@ class SqlStorage : public StudyStorage {
       for (auto& stored : load_trials(study)) {
         if (stored.id != id) continue;
         transaction.commit();
+        stored.resumed = true;
         return std::move(stored);
       }
     }

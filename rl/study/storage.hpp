@@ -53,6 +53,9 @@ struct StoredTrial {
   /// RUNNING, but handed back by an interrupted worker (pause()): nobody runs it
   /// until start_trial resumes it.
   bool paused = false;
+  /// Set in what start_trial returns for a paused trial it resumed (whose
+  /// runs may have checkpoints to go on from); false as read by trials().
+  bool resumed = false;
 };
 
 /// A trial that is no longer RUNNING was reported on, heartbeaten or

@@ -312,6 +312,108 @@ TEST(StudyMode_App, TwoCommandsJoinOneStudyThroughTheirStorage) {
     EXPECT_EQ(summary["n_trials"], 10) << "each command reports the whole study";
   }
 }
+
+/// A short DQN study whose trials resume from a checkpoint: each of its runs
+/// is a second or so, long enough to be interrupted in.
+std::string dqn_study(const std::string& name) {
+  return "name: " + name +
+         "\n"
+         "app: cartpole_dqn\n"
+         "config: tuned\n"
+         "sets: [total_steps=6000, check.every=1500, check.episodes=3, "
+         "check.stop_when_solved=false,\n"
+         "       eval_episodes=3, checkpoint_every=0, threads=1]\n"
+         "objective: eval_mean_return\n"
+         "direction: maximize\n"
+         "trials: 4\n"
+         "sampler: tpe\n"
+         "pruner: median\n"
+         "fresh_seeds: 0\n"
+         "params:\n"
+         "  learning_rate.start: {type: float, low: 0.0005, high: 0.005, log: true}\n"
+         "  gamma: {type: float, low: 0.95, high: 0.999}\n";
+}
+
+/// Waits until trial `number`'s first run has started (its config.yaml is written).
+bool wait_for_run(const StudyOptions& options, int number) {
+  const auto config = options.out / "trials" / std::to_string(number) / "seed_0" / "config.yaml";
+  for (int tries = 0; tries < 6000 && !fs::exists(config); ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return fs::exists(config);
+}
+
+/// What a study's trials came to, without times or workers.
+std::vector<std::string> outcomes(const std::vector<StoredTrial>& trials) {
+  std::vector<std::string> rows;
+  for (const auto& t : trials) {
+    rows.push_back(fmt::format("{} {} {} {} {}", t.trial.number,
+                               rl::study::to_string(t.trial.state),
+                               nlohmann::json(t.trial.params).dump(),
+                               t.trial.value ? fmt::format("{}", *t.trial.value) : "none",
+                               nlohmann::json(t.trial.intermediate_values).dump()));
+  }
+  return rows;
+}
+
+TEST(StudyMode_App, CtrlCPausesTheTrialAndTheSameCommandGoesOnToTheUninterruptedNumbers) {
+  const auto dir = fresh_dir("ctrl_c");
+  fs::create_directories(dir / "whole");
+  fs::create_directories(dir / "interrupted");
+  const auto whole = options_for(dir / "whole", dqn_study("ctrl-c"));
+  const auto options = options_for(dir / "interrupted", dqn_study("ctrl-c"));
+  EXPECT_EQ(wait_exit(start_command(whole, 1)), 0);
+
+  // Ctrl-C in trial 1's run: exit status 130, the trial paused (still
+  // RUNNING, never failed as stale) and its run checkpointed.
+  const pid_t command = start_command(options, 1);
+  ASSERT_TRUE(wait_for_run(options, 1)) << "trial 1 never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(command, SIGINT);
+  EXPECT_EQ(wait_exit(command), 130);
+  const auto paused = stored_trials(options, "ctrl-c");
+  ASSERT_EQ(paused.size(), 2u) << "a trial started after the interrupt";
+  EXPECT_EQ(paused[0].trial.state, TrialState::kComplete);
+  EXPECT_EQ(paused[1].trial.state, TrialState::kRunning);
+  EXPECT_TRUE(paused[1].paused);
+  EXPECT_TRUE(fs::exists(options.out / "trials" / "1" / "seed_0" / "interrupted.json"));
+  EXPECT_FALSE(fs::exists(options.out / "summary.json")) << "only a finished study has one";
+
+  // The same command again, after the stale period: it resumes trial 1 from
+  // its checkpoint and ends where the uninterrupted study did.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2100));
+  EXPECT_EQ(wait_exit(start_command(options, 1)), 0);
+  const auto resumed = stored_trials(options, "ctrl-c");
+  EXPECT_EQ(outcomes(resumed), outcomes(stored_trials(whole, "ctrl-c")));
+  EXPECT_EQ(resumed[1].id, paused[1].id) << "trial 1 was not resumed in place";
+  const auto summary = nlohmann::json::parse(read_text_file(options.out / "summary.json"));
+  const auto whole_summary = nlohmann::json::parse(read_text_file(whole.out / "summary.json"));
+  EXPECT_EQ(summary["best_value"], whole_summary["best_value"]);
+  EXPECT_EQ(summary["best_params"], whole_summary["best_params"]);
+}
+
+TEST(StudyMode_App, CtrlCReachesEveryWorkerOnceAndTheStudyLosesNoTrial) {
+  // A terminal's Ctrl-C reaches the whole process group; the workers take
+  // theirs from the command, once, and pause their trials. frozen_lake does
+  // not resume: its paused trials' runs start again, to the same numbers.
+  const auto dir = fresh_dir("ctrl_c_workers");
+  const auto options = options_for(dir, lake_study("ctrl-c-workers", "slippery_8x8", 8));
+  const pid_t command = start_command(options, 2);
+  ASSERT_TRUE(wait_for_running(options, "ctrl-c-workers", 2)) << "no trial started";
+  kill(-command, SIGINT);
+  EXPECT_EQ(wait_exit(command), 130);
+  int paused = 0;
+  for (const auto& t : stored_trials(options, "ctrl-c-workers")) {
+    EXPECT_NE(t.trial.state, TrialState::kFail) << "trial " << t.trial.number;
+    paused += t.paused;
+  }
+  EXPECT_GE(paused, 1) << "no worker paused its trial";
+  std::this_thread::sleep_for(std::chrono::milliseconds(2100));  // past the stale period
+  EXPECT_EQ(wait_exit(start_command(options, 2)), 0);
+  const auto trials = stored_trials(options, "ctrl-c-workers");
+  expect_whole_study(trials, 8);
+  for (const auto& t : trials) EXPECT_NE(t.trial.state, TrialState::kFail) << t.trial.number;
+}
 #endif
 
 }  // namespace

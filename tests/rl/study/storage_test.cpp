@@ -496,6 +496,8 @@ TEST_P(StudyStorage_Unit, APausedTrialIsResumedFirstUnderItsOwnNumberAndNeverGoe
   EXPECT_EQ(resumed->trial.params, first->trial.params);
   EXPECT_EQ(resumed->worker, "w3");
   EXPECT_FALSE(resumed->paused);
+  EXPECT_TRUE(resumed->resumed);
+  EXPECT_FALSE(storage->trials(study)[0].resumed) << "resumed is start_trial's word alone";
   EXPECT_DOUBLE_EQ(resumed->started, first->started);
   const auto again = storage->start_trial(study, "w4", 2, sample_never);
   ASSERT_TRUE(again);
