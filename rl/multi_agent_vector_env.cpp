@@ -2,13 +2,33 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
 
+#include "rl/non_finite.hpp"
 #include "rl/serialize.hpp"
 
 namespace rl {
+namespace {
+
+/// Throws NonFiniteStep for the first NaN or infinity in `values` (row r is
+/// agent r's, or the one row of a global state), named `what` of env `e`.
+template <class Values>
+void require_finite(const Values& values, const char* what, int e, std::int64_t step) {
+  for (Eigen::Index r = 0; r < values.rows(); ++r) {
+    for (Eigen::Index c = 0; c < values.cols(); ++c) {
+      if (std::isfinite(values(r, c))) continue;
+      throw NonFiniteStep(values.rows() == 1 && values.cols() == 1
+                              ? fmt::format("the {} of env {}", what, e)
+                              : fmt::format("the {} of env {}, row {} column {}", what, e, r, c),
+                          values(r, c), step);
+    }
+  }
+}
+
+}  // namespace
 
 MultiAgentVectorEnv::MultiAgentVectorEnv(std::vector<std::unique_ptr<MultiAgentEnv>> envs,
                                          AutoReset mode)
@@ -41,6 +61,8 @@ MultiAgentVectorEnv::MultiAgentVectorEnv(std::vector<std::unique_ptr<MultiAgentE
 }
 
 void MultiAgentVectorEnv::copy_in(int e, const MultiAgentEnv& env) {
+  require_finite(env.observations(), "observations", e, steps_);
+  require_finite(env.global_state().transpose(), "global state", e, steps_);
   observations_.middleRows(static_cast<Eigen::Index>(e) * num_agents(), num_agents()) =
       env.observations();
   states_.row(e) = env.global_state().transpose();
@@ -91,6 +113,8 @@ void MultiAgentVectorEnv::step(const std::vector<int>& actions) {
     }
     std::copy(actions.begin() + e * agents, actions.begin() + (e + 1) * agents, joint_.begin());
     const auto status = single.step(joint_);
+    require_finite(single.rewards().transpose(), "rewards", e, steps_);
+    require_finite(single.observations(), "observations", e, steps_);
     ++steps_;
     rewards_.row(e) = single.rewards().transpose();
     terminated_[k] = status.terminated;

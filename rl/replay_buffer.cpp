@@ -214,6 +214,22 @@ void ReplayBuffer::store(const float* observation, float reward, const float* ne
   size_ = std::min(size_ + 1, capacity_);
 }
 
+std::size_t ReplayBuffer::transition_bytes() const {
+  const std::size_t action_bytes =
+      action_spec_.kind == ActionSpec::Kind::kContinuous ? sizeof(float) : sizeof(std::int64_t);
+  return 2 * sizeof(float) * static_cast<std::size_t>(observation_size_) +
+         action_bytes * static_cast<std::size_t>(action_spec_.dims) + 4 * sizeof(float);
+}
+
+std::size_t ReplayBuffer::bytes() const {
+  std::size_t held = 0;
+  for (const auto* column : {&observations_, &next_observations_, &actions_, &rewards_,
+                             &terminated_, &truncated_, &discounts_}) {
+    held += column->nbytes();
+  }
+  return held + tree_.size() * sizeof(double);
+}
+
 ReplayBatch ReplayBuffer::sample(int batch_size, double beta) {
   if (size_ == 0) throw std::logic_error("ReplayBuffer: sample() from an empty buffer");
   if (batch_size <= 0) {

@@ -125,6 +125,13 @@ class ReplayBuffer {
   const ActionSpec& action_spec() const { return action_spec_; }
   /// Values per action (1 for discrete actions).
   int action_dims() const { return action_spec_.dims; }
+  /// The bytes one stored transition takes: two observations of floats, the
+  /// action (int64s or floats), and reward, terminated, truncated and discount
+  /// (a float each).
+  std::size_t transition_bytes() const;
+  /// The bytes the buffer holds, all allocated when it is made and none after:
+  /// capacity() * transition_bytes(), and the sum tree's doubles when prioritized.
+  std::size_t bytes() const;
   /// Where the next transition goes (the oldest record once full).
   std::int64_t position() const { return position_; }
   bool truncated_at(std::int64_t index) const { return truncated_.data_ptr<float>()[index] != 0; }

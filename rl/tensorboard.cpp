@@ -1,8 +1,10 @@
 #include "rl/tensorboard.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <optional>
@@ -108,6 +110,28 @@ TensorBoardWriter::TensorBoardWriter(const std::filesystem::path& dir) {
   append_event(first);
 }
 
+TensorBoardWriter::TensorBoardWriter(const std::filesystem::path& path, std::uint64_t bytes)
+    : path_(path), written_(bytes) {
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path, error);
+  if (error || size < bytes) {
+    throw std::runtime_error(fmt::format(
+        "{}: cannot go on with this event file: it {} (the checkpoint recorded {} bytes)",
+        path.string(), error ? "is missing" : fmt::format("has only {} bytes", size), bytes));
+  }
+  if (::truncate(path.c_str(), static_cast<off_t>(bytes)) != 0) {
+    throw std::runtime_error(
+        fmt::format("cannot cut {} back to {} bytes: {}", path.string(), bytes, strerror(errno)));
+  }
+}
+
+TensorBoardWriter::~TensorBoardWriter() {
+  try {
+    flush();
+  } catch (const std::exception&) {  // a destructor does not throw; flush() cut its part back
+  }
+}
+
 void TensorBoardWriter::add_scalar(const std::string& tag, double value, std::int64_t step) {
   std::string summary_value;
   put_bytes(summary_value, 1, tag);
@@ -149,13 +173,36 @@ void TensorBoardWriter::add_text(const std::string& tag, const std::string& text
 void TensorBoardWriter::append_event(const std::string& data) {
   std::string length;
   put_fixed(length, static_cast<std::uint64_t>(data.size()));
-  records_ += length;
-  put_fixed(records_, masked(crc32c(length)));
-  records_ += data;
-  put_fixed(records_, masked(crc32c(data)));
+  pending_ += length;
+  put_fixed(pending_, masked(crc32c(length)));
+  pending_ += data;
+  put_fixed(pending_, masked(crc32c(data)));
+  if (pending_.size() >= kPendingBytes) flush();
 }
 
-void TensorBoardWriter::flush() const { write_file_atomically(path_, records_); }
+void TensorBoardWriter::flush() {
+  if (pending_.empty()) return;
+  const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), strerror(errno)));
+  }
+  std::size_t done = 0;
+  while (done < pending_.size()) {
+    const ssize_t wrote = ::write(fd, pending_.data() + done, pending_.size() - done);
+    if (wrote < 0 && errno == EINTR) continue;
+    if (wrote <= 0) {
+      const int cause = wrote < 0 ? errno : ENOSPC;
+      // The file must end with a whole record: cut the part appended back off.
+      (void)!::ftruncate(fd, static_cast<off_t>(written_));
+      ::close(fd);
+      throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), strerror(cause)));
+    }
+    done += static_cast<std::size_t>(wrote);
+  }
+  ::close(fd);
+  written_ += pending_.size();
+  pending_.clear();
+}
 
 std::vector<ScalarEvent> read_scalar_events(const std::filesystem::path& path) {
   const std::string content = read_text_file(path);
@@ -163,11 +210,14 @@ std::vector<ScalarEvent> read_scalar_events(const std::filesystem::path& path) {
   Reader file{content};
   try {
     while (!file.done()) {
+      if (file.data.size() - file.at < 12) break;  // a cut last record
       const auto length_bytes = file.take(8);
       if (fixed<std::uint32_t>(file.take(4)) != masked(crc32c(length_bytes))) {
         throw std::runtime_error("length CRC mismatch");
       }
-      const auto data = file.take(fixed<std::uint64_t>(length_bytes));
+      const auto length = fixed<std::uint64_t>(length_bytes);
+      if (file.data.size() - file.at < length + 4) break;  // a cut last record
+      const auto data = file.take(length);
       if (fixed<std::uint32_t>(file.take(4)) != masked(crc32c(data))) {
         throw std::runtime_error("data CRC mismatch");
       }

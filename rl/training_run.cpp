@@ -10,6 +10,7 @@
 #include "rl/config.hpp"
 #include "rl/files.hpp"
 #include "rl/interrupt.hpp"
+#include "rl/non_finite.hpp"
 #include "rl/plot.hpp"
 #include "rl/progress.hpp"
 #include "rl/random.hpp"
@@ -59,8 +60,6 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   columns.insert(columns.end(), {"updates", "seconds"});
   progress_.emplace(dir / "progress.csv", columns);
   CsvLog& progress = *progress_;
-  tensorboard_.emplace(dir / "tensorboard");
-  TensorBoardWriter& tensorboard = *tensorboard_;
   report_warnings_as_they_come();
   rules_ = trainee.diagnostic_rules();
   for (auto& rule : run_rules(target(), &returns_, &end_steps_)) rules_.push_back(std::move(rule));
@@ -71,9 +70,9 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
 
   // An interrupted run's summary so far: summary.json is only ever a finished
   // run's, which is how the study, the walk-forward and the workshop tell a
-  // finished run from one to resume.
-  // A run that goes on (resumed, or started again in its folder) is no longer
-  // interrupted, and one started again is not finished.
+  // finished run from one to resume. A run that goes on (resumed, or started
+  // again in its folder) is no longer interrupted, and one started again is
+  // not finished.
   const auto interrupted_file = dir / "interrupted.json";
   std::filesystem::remove(interrupted_file);
   if (!setup_.resuming) std::filesystem::remove(dir / "summary.json");
@@ -88,6 +87,15 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       progress.add_row(row);
       observe_row(row);  // the rules see the whole run, not only its resumed part
     }
+    // The event file goes on from where the checkpoint left it (the warnings
+    // of the rows above are in it); a checkpoint without one starts a new file.
+    const auto events = record.extra.value("tensorboard", nlohmann::json::object());
+    if (events.contains("file")) {
+      tensorboard_.emplace(
+          dir / "tensorboard" /
+              std::filesystem::path(events.at("file").get<std::string>()).filename(),
+          events.at("bytes").get<std::uint64_t>());
+    }
     seconds_before = record.train_seconds;
     next_log = record.extra.value("next_log", next_log);
     trainee.load_state(record.extra.value("trainee", nlohmann::json::object()));
@@ -96,6 +104,8 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
     trainee.begin(derive_seed(seed, "env"));
   }
   setup_.seed = seed;
+  if (!tensorboard_) tensorboard_.emplace(dir / "tensorboard");
+  TensorBoardWriter& tensorboard = *tensorboard_;
 
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -140,7 +150,11 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
               checks.to_json(),
               progress.rows(),
               elapsed(),
-              {{"next_log", next_log}, {"trainee", trainee.state()}}}
+              {{"next_log", next_log},
+               {"trainee", trainee.state()},
+               {"tensorboard",
+                {{"file", tensorboard.path().filename().string()},
+                 {"bytes", tensorboard.bytes_written()}}}}}
         .save(folder);
     trainee.save_best(folder);
   };
@@ -192,7 +206,13 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       }
       return {{"stopped", true}, {"env_steps", trainee.env_steps()}};  // like a kill
     }
-    trainee.advance();
+    try {
+      trainee.advance();
+    } catch (const NonFiniteStep& bad) {  // from the envs: nothing after it can be trusted
+      stop_for_non_finite(bad.quantity(), bad.value(), bad.env_step(), checks.count() > 0,
+                          "Look for a division by zero, or a simulation that blew up, in the env.");
+      break;
+    }
     const std::int64_t steps = trainee.env_steps();
     const int window = config_.check.trigger_window;
     auto check_if_due = [&] {
@@ -397,26 +417,31 @@ nlohmann::json TrainingRun::evaluate_and_report(Trainee& trainee,
 
 void TrainingRun::stop_if_not_finite(const std::vector<Metric>& metrics, std::int64_t steps,
                                      bool checked) {
-  if (non_finite_) return;
   for (const auto& metric : metrics) {
     if (std::isfinite(metric.value)) continue;
-    non_finite_ = true;
-    const std::string shipped = checked ? "the best checked policy is the one shipped"
-                                : last_good_step_ >= 0
-                                    ? fmt::format(
-                                          "the policy of step {}, the last whose numbers "
-                                          "were finite, is the one shipped",
-                                          last_good_step_)
-                                    : "no earlier policy was kept";
-    diagnostics_.warn("non_finite",
-                      fmt::format("{} became {} at step {}: training stopped there, since "
-                                  "nothing learned from it can be trusted ({}). Lower "
-                                  "learning_rate, clip the gradients (max_grad_norm), or "
-                                  "scale the reward down.",
-                                  metric.column, metric.value, steps, shipped),
-                      steps);
+    stop_for_non_finite(metric.column, metric.value, steps, checked,
+                        "Lower learning_rate, clip the gradients (max_grad_norm), or scale the "
+                        "reward down.");
     return;
   }
+}
+
+void TrainingRun::stop_for_non_finite(const std::string& quantity, double value, std::int64_t steps,
+                                      bool checked, const std::string& advice) {
+  if (non_finite_) return;
+  non_finite_ = true;
+  const std::string shipped = checked ? "the best checked policy is the one shipped"
+                              : last_good_step_ >= 0
+                                  ? fmt::format(
+                                        "the policy of step {}, the last whose numbers "
+                                        "were finite, is the one shipped",
+                                        last_good_step_)
+                                  : "no earlier policy was kept";
+  diagnostics_.warn("non_finite",
+                    fmt::format("{} became {} at step {}: training stopped there, since nothing "
+                                "learned from it can be trusted ({}). {}",
+                                quantity, value, steps, shipped, advice),
+                    steps);
 }
 
 void TrainingRun::keep_finite_policy(Trainee& trainee, double seconds) {

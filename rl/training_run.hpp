@@ -123,6 +123,10 @@ class TrainingRun {
   /// Stops the run at the first metric that is NaN or infinite, with a
   /// warning that names it, the step, and the policy that will be shipped.
   void stop_if_not_finite(const std::vector<Metric>& metrics, std::int64_t steps, bool checked);
+  /// The non_finite warning: `quantity` became `value` at env step `steps`;
+  /// the run stops there; `advice` says what to try.
+  void stop_for_non_finite(const std::string& quantity, double value, std::int64_t steps,
+                           bool checked, const std::string& advice);
   /// Keeps the current policy (Trainee::keep_best) as the one to ship if a
   /// later metric goes NaN, unless one was kept too recently.
   void keep_finite_policy(Trainee& trainee, double seconds);

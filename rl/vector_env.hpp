@@ -20,8 +20,13 @@
 //   transition (obs, action, reward, final obs) is complete in one step.
 // Either way a truncated episode is not a terminal state: bootstrap from its
 // final observation.
+//
+// Every observation and reward is checked to be finite as it arrives: a NaN or
+// an infinity throws NonFiniteStep (rl/non_finite.hpp) naming it, the env and
+// the step.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <istream>
 #include <memory>
 #include <optional>
@@ -31,6 +36,7 @@
 #include <vector>
 
 #include "rl/env.hpp"
+#include "rl/non_finite.hpp"
 #include "rl/serialize.hpp"
 #include "rl/wrappers.hpp"
 
@@ -89,6 +95,20 @@ class VectorEnv {
   Eigen::Map<Eigen::VectorXf> row(Observations& buffer, int i) {
     return {buffer.data() + static_cast<Eigen::Index>(i) * buffer.cols(), buffer.cols()};
   }
+  /// Throws NonFiniteStep unless env i's observation and `reward` are finite.
+  void require_finite(int i, double reward) const {
+    const float* observation =
+        observations_.data() + static_cast<Eigen::Index>(i) * observations_.cols();
+    for (Eigen::Index j = 0; j < observations_.cols(); ++j) {
+      if (!std::isfinite(observation[j])) {
+        throw NonFiniteStep("observation[" + std::to_string(j) + "] of env " + std::to_string(i),
+                            observation[j], total_steps_);
+      }
+    }
+    if (!std::isfinite(reward)) {
+      throw NonFiniteStep("the reward of env " + std::to_string(i), reward, total_steps_);
+    }
+  }
 
   std::vector<std::unique_ptr<Single>> envs_;
   AutoReset mode_;
@@ -139,6 +159,7 @@ const typename VectorEnv<Act>::Observations& VectorEnv<Act>::reset(
     env(i).reset(
         seed ? std::optional<std::uint64_t>(*seed + static_cast<std::uint64_t>(i)) : std::nullopt,
         row(observations_, i));
+    require_finite(i, 0.0);
     running_[static_cast<std::size_t>(i)] = {};
     pending_reset_[static_cast<std::size_t>(i)] = 0;
   }
@@ -156,12 +177,14 @@ void VectorEnv<Act>::step(const std::vector<Act>& actions) {
     const auto k = static_cast<std::size_t>(i);
     if (pending_reset_[k]) {
       env(i).reset(std::nullopt, row(observations_, i));
+      require_finite(i, 0.0);
       pending_reset_[k] = 0;
       rewards_[i] = 0.0f;
       terminated_[k] = truncated_[k] = 0;
       continue;
     }
     const StepStatus status = env(i).step(actions[k], row(observations_, i));
+    require_finite(i, status.reward);
     ++total_steps_;
     rewards_[i] = static_cast<float>(status.reward);
     terminated_[k] = status.terminated;
@@ -178,6 +201,7 @@ void VectorEnv<Act>::step(const std::vector<Act>& actions) {
     } else {
       row(final_observations_, i) = row(observations_, i);
       env(i).reset(std::nullopt, row(observations_, i));
+      require_finite(i, 0.0);
     }
   }
 }

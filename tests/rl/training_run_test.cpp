@@ -7,11 +7,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "rl/checkpoint_folder.hpp"
 #include "rl/files.hpp"
+#include "rl/non_finite.hpp"
+#include "rl/tensorboard.hpp"
 #include "tests/support/scratch.hpp"
 
 namespace rl {
@@ -240,6 +243,39 @@ TEST(TrainingRun_Unit, CheckEveryChecksAtMultiplesOfTheBudgetAndOnceAtTheEnd) {
             summary["train_seconds"].get<double>());
 }
 
+/// A trainee whose envs hand it a NaN observation at step 100.
+class BlowsUpTrainee : public ScriptedTrainee {
+ public:
+  using ScriptedTrainee::ScriptedTrainee;
+  void advance() override {
+    if (env_steps() == 100) throw NonFiniteStep("observation[2] of env 0", std::nan(""), 100);
+    ScriptedTrainee::advance();
+  }
+};
+
+TEST(TrainingRun_Unit, ANonFiniteObservationStopsTheRunThereAndShipsTheLastFinitePolicy) {
+  BlowsUpTrainee trainee(300);
+  TrainingRunConfig config;
+  config.eval_episodes = 2;
+  const auto setup = setup_in("non_finite_observation");
+  const auto summary = TrainingRun(setup, config).train(trainee);
+  EXPECT_EQ(summary["env_steps"], 100) << "stopped at the step that broke";
+  std::string message;
+  for (const auto& w : summary["warnings"]) {
+    if (w["code"] == "non_finite") {
+      message = w["message"].get<std::string>();
+      EXPECT_EQ(w["step"], 100);
+    }
+  }
+  EXPECT_NE(message.find("observation[2] of env 0 became nan at step 100"), std::string::npos)
+      << summary["warnings"].dump(2);
+  EXPECT_NE(message.find("the last whose numbers were finite"), std::string::npos) << message;
+  // The policy kept before it, at a log row (skill = steps / 10), is the one shipped.
+  EXPECT_TRUE(std::isfinite(summary["eval_mean_return"].get<double>()));
+  EXPECT_GE(summary["eval_mean_return"].get<double>(), 1.0);
+  EXPECT_LE(summary["eval_mean_return"].get<double>(), 10.0);
+}
+
 TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   TrainingRunConfig config;
   config.checkpoint_every = 50;
@@ -248,7 +284,8 @@ TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   config.check.trigger_margin = 990;
   config.check.min_gap = 30;
   ScriptedTrainee whole_trainee(300);
-  auto whole = TrainingRun(setup_in("whole"), config).train(whole_trainee);
+  const auto whole_setup = setup_in("whole");
+  auto whole = TrainingRun(whole_setup, config).train(whole_trainee);
 
   auto setup = setup_in("killed");
   setup.stop_after = 170;
@@ -270,6 +307,22 @@ TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   EXPECT_EQ(resumed["checks"], whole["checks"]);
   EXPECT_EQ(resumed["eval_mean_return"], whole["eval_mean_return"]);
   EXPECT_TRUE(resumed["resumed"].get<bool>());
+
+  // One event file, going on from the checkpoint: the killed run's events
+  // after it are gone, and the scalars are the whole run's, once each.
+  auto scalars = [](const std::filesystem::path& run_dir) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(run_dir / "tensorboard")) {
+      files.push_back(entry.path());
+    }
+    EXPECT_EQ(files.size(), 1u);
+    std::vector<std::string> events;
+    for (const auto& e : read_scalar_events(files.front())) {
+      if (e.tag != "charts/SPS") events.push_back(fmt::format("{} {} {}", e.tag, e.step, e.value));
+    }
+    return events;
+  };
+  EXPECT_EQ(scalars(setup.run_dir), scalars(whole_setup.run_dir));
 }
 
 }  // namespace

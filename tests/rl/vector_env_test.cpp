@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "envs/classic_control/cart_pole.hpp"
 #include "envs/registry.hpp"
@@ -215,6 +218,68 @@ TEST(MultiDiscreteEnv_Unit, FlatFaceChecksActionsAndPassesTheChecker) {
   const auto results = check_env([] { return std::make_unique<PaintEnv>(); }, 0);
   for (const auto& r : results) {
     EXPECT_EQ(r.status, CheckResult::Status::kPass) << r.name << ": " << r.detail;
+  }
+}
+
+/// A 3-float env whose step `bad_step` (counted from 1 since construction)
+/// returns `bad` as observation[1], or as the reward when `in_reward`.
+class BlowsUp : public Env<Eigen::VectorXf, int> {
+ public:
+  BlowsUp(int bad_step, float bad, bool in_reward)
+      : Env("BlowsUp", Box(3, -10.0f, 10.0f), Discrete(2)),
+        bad_step_(bad_step),
+        bad_(bad),
+        in_reward_(in_reward) {}
+
+ protected:
+  void do_reset(std::optional<std::uint64_t>, ObservationRef<Eigen::VectorXf> out) override {
+    out.setZero();
+  }
+  StepStatus do_step(const int&, ObservationRef<Eigen::VectorXf> out) override {
+    out.setConstant(0.5f);
+    const bool bad = ++steps_ == bad_step_;
+    if (bad && !in_reward_) out[1] = bad_;
+    return {bad && in_reward_ ? double(bad_) : 1.0, steps_ % 4 == 0, false};
+  }
+
+ private:
+  int bad_step_, steps_ = 0;
+  float bad_;
+  bool in_reward_;
+};
+
+VectorEnv<int> two_that_blow_up(int bad_step, float bad, bool in_reward, AutoReset mode) {
+  std::vector<std::unique_ptr<VectorEnv<int>::Single>> envs;
+  envs.push_back(std::make_unique<BlowsUp>(1000, 0.0f, false));  // env 0 stays finite
+  envs.push_back(std::make_unique<BlowsUp>(bad_step, bad, in_reward));
+  VectorEnv<int> vec(std::move(envs), mode);
+  vec.reset(0);
+  return vec;
+}
+
+TEST(VectorEnv_Unit, ANonFiniteObservationOrRewardIsRefusedNamingItsEnvAndStep) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const AutoReset mode : {AutoReset::kNextStep, AutoReset::kSameStep}) {
+    for (const auto& [value, in_reward, quantity] :
+         {std::tuple{nan, false, "observation[1] of env 1"},
+          std::tuple{-inf, false, "observation[1] of env 1"},
+          std::tuple{inf, true, "the reward of env 1"}}) {
+      auto vec = two_that_blow_up(6, value, in_reward, mode);  // step 6: after an autoreset
+      int steps = 0;
+      try {
+        for (; steps < 10; ++steps) vec.step({0, 1});
+        ADD_FAILURE() << quantity << " went through";
+      } catch (const NonFiniteStep& bad) {
+        EXPECT_EQ(bad.quantity(), quantity);
+        EXPECT_TRUE(in_reward ? std::isinf(bad.value()) : !std::isfinite(bad.value()));
+        // Five steps of both envs before it (autoreset steps are not env steps),
+        // and env 0's in the step that broke.
+        EXPECT_EQ(bad.env_step(), 11);
+        EXPECT_EQ(steps, mode == AutoReset::kNextStep ? 6 : 5);
+        EXPECT_NE(std::string(bad.what()).find(quantity), std::string::npos) << bad.what();
+      }
+    }
   }
 }
 
