@@ -35,6 +35,7 @@ find_package(Cairo REQUIRED)
 find_package(FFmpeg REQUIRED)
 find_package(box2d 2.4 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(Libpqxx REQUIRED)
 
 add_subdirectory(rl)

@@ -3,6 +3,7 @@ add_library(rl_core
   config.cpp
   crc32c.cpp
   checkpoint_folder.cpp
+  torchscript_file.cpp
   csv_log.cpp
   n_step.cpp
   diagnostics.cpp
@@ -63,7 +64,7 @@ target_include_directories(rl_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR
                                           $<INSTALL_INTERFACE:${RL_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rl_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp Cairo::Cairo FFmpeg::FFmpeg SQLite::SQLite3 Libpqxx::pqxx)
+  PRIVATE yaml-cpp Cairo::Cairo FFmpeg::FFmpeg SQLite::SQLite3 Libpqxx::pqxx ZLIB::ZLIB)
 target_compile_features(rl_core PUBLIC cxx_std_17)
 rl_target_warnings(rl_core)
 

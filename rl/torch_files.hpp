@@ -5,7 +5,8 @@
 // short file and report nothing, and a checkpoint made of it would look whole.
 // These serialise into memory and write through write_file_atomically, which
 // checks every write and syncs: the file is whole and in place, or an error
-// names it and the previous file is untouched.
+// names it and the previous file is untouched. TorchScript files are read the
+// other way round: checked by our own reader first (load_module).
 
 #include <torch/script.h>
 #include <torch/serialize.h>
@@ -14,6 +15,7 @@
 #include <sstream>
 
 #include "rl/files.hpp"
+#include "rl/torchscript_file.hpp"
 
 namespace rl {
 
@@ -22,6 +24,12 @@ void save_archive(torch::serialize::OutputArchive& archive, const std::filesyste
 
 /// A TorchScript module into `path`.
 void save_module(const torch::jit::Module& module, const std::filesystem::path& path);
+
+/// The TorchScript module in `path`, read by check_torchscript_file() before
+/// LibTorch sees it (rl/torchscript_file.hpp). Throws PolicyFileError naming
+/// the file: the check's reason, or LibTorch's first line if it refuses a file
+/// the check let through.
+torch::jit::Module load_module(const std::filesystem::path& path);
 
 /// What torch::save(value, path) writes (a tensor, a module's or an
 /// optimizer's state), into `path`.

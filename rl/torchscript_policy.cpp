@@ -5,18 +5,14 @@
 
 #include <stdexcept>
 
+#include "rl/torch_files.hpp"
+
 namespace rl {
 
 TorchScriptPolicy::TorchScriptPolicy(const std::filesystem::path& path, int observation_size,
                                      int num_actions, int probe_rows)
     : path_(path), num_actions_(num_actions) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
-  try {
-    module_ = torch::jit::load(path.string());
-  } catch (const c10::Error& error) {
-    throw std::runtime_error(path.string() + ": not a TorchScript file (" +
-                             std::string(error.what_without_backtrace()).substr(0, 200) + ")");
-  }
+  module_ = load_module(path);
   module_.eval();
   has_memory_ = module_.find_method("initial_memory").has_value();
   const auto probe = torch::zeros({probe_rows, observation_size});

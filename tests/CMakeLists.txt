@@ -88,7 +88,7 @@ rl_add_test(rl_agents_tests
           agents/multi_agent/independent_q_learning_test.cpp
   LIBS rl::agents rl::envs)
 rl_add_test(rl_torch_tests
-  SOURCES rl/replay_buffer_test.cpp rl/sequence_replay_test.cpp rl/rollout_buffer_test.cpp rl/flat_parameters_test.cpp
+  SOURCES rl/replay_buffer_test.cpp rl/torchscript_file_test.cpp rl/sequence_replay_test.cpp rl/rollout_buffer_test.cpp rl/flat_parameters_test.cpp
           agents/off_policy_agent_test.cpp agents/value_based/dqn_test.cpp
           agents/value_based/rainbow_test.cpp agents/value_based/dqn_closed_form_test.cpp
           agents/actor_critic/sac_test.cpp agents/actor_critic/sac_closed_form_test.cpp

@@ -149,7 +149,7 @@ template <class Agent>
 Evaluation ActorCriticTrainee<Agent>::evaluate_policy_file(const std::filesystem::path& path,
                                                            int episodes, std::uint64_t seed) {
   const auto env = this->filmed(this->make_evaluation_env());
-  auto policy = torch::jit::load(path.string());
+  auto policy = load_module(path);
   const int obs_size = this->agent_.observation_size();
   return evaluate<Eigen::VectorXf, Eigen::VectorXf>(
       *env, episodes, seed, [&](const Eigen::VectorXf& obs) -> Eigen::VectorXf {
@@ -262,7 +262,7 @@ template <class Act, class Agent>
 Evaluation PolicyGradientTrainee<Act, Agent>::evaluate_policy_file(
     const std::filesystem::path& path, int episodes, std::uint64_t seed) {
   const auto env = this->filmed(this->make_evaluation_env());
-  auto policy = torch::jit::load(path.string());
+  auto policy = load_module(path);
   const auto& actions = this->agent_.actions();
   const int obs_size = this->agent_.observation_size();
   return evaluate<Eigen::VectorXf, Act>(*env, episodes, seed, [&](const Eigen::VectorXf& obs) {

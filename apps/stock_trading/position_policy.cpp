@@ -13,7 +13,7 @@ namespace rl::app::stock_trading {
 void export_position_policy(const std::filesystem::path& agent_policy, bool discrete_actions,
                             const std::filesystem::path& out) {
   torch::jit::Module module("rl.StockTradingPositions");
-  module.register_module("agent", torch::jit::load(agent_policy.string()));
+  module.register_module("agent", rl::load_module(agent_policy));
   if (discrete_actions) {
     module.register_buffer("positions", torch::tensor({static_cast<float>(kDiscretePositions[0]),
                                                        static_cast<float>(kDiscretePositions[1]),
@@ -31,12 +31,7 @@ void export_position_policy(const std::filesystem::path& agent_policy, bool disc
 }
 
 PositionPolicy::PositionPolicy(const std::filesystem::path& path) : path_(path) {
-  try {
-    module_ = torch::jit::load(path.string());
-  } catch (const std::exception& error) {
-    throw std::runtime_error(
-        fmt::format("{}: not a TorchScript policy ({})", path.string(), error.what()));
-  }
+  module_ = rl::load_module(path);
   module_.eval();
   positions(torch::zeros({2, StockTrading<int>::kFeatures}));  // the probe
 }

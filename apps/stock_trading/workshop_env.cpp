@@ -39,7 +39,7 @@ Eigen::VectorXf observation_scale(const WorkshopStockTradingParams& params) {
 void export_raw_input_policy(const fs::path& agent_policy, const Eigen::VectorXf& scale,
                              const fs::path& out) {
   torch::jit::Module module("rl.ScaledInputPolicy");
-  module.register_module("agent", torch::jit::load(agent_policy.string()));
+  module.register_module("agent", rl::load_module(agent_policy));
   module.register_buffer(
       "scale", torch::from_blob(const_cast<float*>(scale.data()), {scale.size()}).clone());
   module.define(

@@ -43,6 +43,7 @@
 #include "rl/diagnostics.hpp"
 #include "rl/files.hpp"
 #include "rl/plot.hpp"
+#include "rl/torch_files.hpp"
 
 namespace rl::app::windy_mountain_car {
 namespace {
@@ -133,8 +134,7 @@ Trained train_and_score(const WindyRunConfig& config, const Kwargs& kwargs,
     scores = &trainee.scores();
     trained.summary = training.train(trainee);
     trained.scores = trainee.scores();
-    const auto policy =
-        std::make_shared<LearnedPpo>(torch::jit::load((run_dir / "policy.pt").string()));
+    const auto policy = std::make_shared<LearnedPpo>(rl::load_module(run_dir / "policy.pt"));
     trained.act = [policy](const Eigen::VectorXf& obs) { return policy->act(obs); };
   } else {
     const auto probe = make();

@@ -28,6 +28,7 @@ endfunction()
 rl_add_fuzzer(config_fuzzer LIBS rl::core)
 rl_add_fuzzer(study_file_fuzzer LIBS rl::core)
 rl_add_fuzzer(checkpoint_manifest_fuzzer LIBS rl::core)
+rl_add_fuzzer(torchscript_file_fuzzer LIBS rl::core)
 rl_add_fuzzer(market_csv_fuzzer LIBS rl::envs)
 rl_add_fuzzer(env_keywords_fuzzer LIBS rl::envs)
 # The Q-table reader alone, without the rest of the agents (and LibTorch).
