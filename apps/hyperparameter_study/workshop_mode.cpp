@@ -13,6 +13,7 @@
 #include "rl/interrupt.hpp"
 #include "rl/plot.hpp"
 #include "rl/robust_stats.hpp"
+#include "rl/run_lock.hpp"
 #include "rl/stats.hpp"
 
 namespace rl::app::study {
@@ -295,6 +296,9 @@ nlohmann::json run_workshop_mode(const WorkshopOptions& options) {
   if (options.episodes < 1) throw std::invalid_argument("episodes must be at least 1");
   if (options.eval_episodes < 1) throw std::invalid_argument("eval_episodes must be at least 1");
   std::filesystem::create_directories(options.out);
+  // One comparison per folder (each trial's run locks its own). A study file's
+  // folder is not locked: commands that share its storage share it on purpose.
+  const RunLock lock(options.out);
   const auto& configs = workshop_configs();
   const int jobs = static_cast<int>(configs.size()) * options.seeds;
   if (!options.quiet) {

@@ -326,6 +326,7 @@ int run(int argc, char** argv) {
   fs::path report_dir = out;
   if (report_dir.empty()) report_dir = prepare_run_dir("", "workshop");
   fs::create_directories(report_dir);
+  const rl::RunLock lock(report_dir);  // one workshop per folder; each app locks its own
 
   Report report;
   report.seed = seed;

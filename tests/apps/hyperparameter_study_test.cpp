@@ -16,6 +16,7 @@
 #include "apps/hyperparameter_study/workers.hpp"
 #include "apps/hyperparameter_study/workshop_mode.hpp"
 #include "rl/files.hpp"
+#include "rl/run_lock.hpp"
 #include "tests/support/scratch.hpp"
 
 namespace rl::app::study {
@@ -128,6 +129,26 @@ TEST(WorkshopMode_App, ComparesTheFourConfigurationsOverSeeds) {
   const auto again = run_workshop_mode(options);
   EXPECT_EQ(fs::last_write_time(trial), written);
   EXPECT_EQ(again["configs"], summary["configs"]);
+}
+
+TEST(WorkshopMode_App, ASecondComparisonInTheSameFolderIsRefusedNamingTheFirst) {
+  WorkshopOptions options;
+  options.seeds = 1;
+  options.episodes = 5;
+  options.quiet = true;
+  options.out = testing::scratch_path("hyperparameter_study_test", "locked");
+  fs::remove_all(options.out);
+  fs::create_directories(options.out);
+  const RunLock first(options.out);  // as a comparison already running there would
+  try {
+    run_workshop_mode(options);
+    ADD_FAILURE() << "a second comparison ran in a locked folder";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("process " + std::to_string(getpid())),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_FALSE(fs::exists(options.out / "trials")) << "the refused comparison wrote";
 }
 
 TEST(WorkshopMode_App, TheFirstSeedIsTheSingleSeedRunAndKeepsItsPlots) {
