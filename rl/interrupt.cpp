@@ -18,7 +18,19 @@ extern "C" void on_interrupt(int) {
   (void)!write(STDERR_FILENO, kNote, sizeof kNote - 1);  // async-signal-safe, unlike stdio
 }
 
+extern "C" void on_worker_interrupt(int) { interrupts.store(1); }
+
 }  // namespace
+
+void install_worker_interrupt_handlers() {
+  interrupts.store(0);  // the command's count is its own
+  struct sigaction action {};
+  action.sa_handler = on_worker_interrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGTERM, &action, nullptr);
+  signal(SIGINT, SIG_IGN);
+}
 
 void install_interrupt_handlers() {
   struct sigaction action {};

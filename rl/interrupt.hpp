@@ -15,6 +15,12 @@ constexpr int kInterruptedStatus = 130;
 
 /// Installs the handlers (for SIGINT and SIGTERM); an app's main calls it once.
 void install_interrupt_handlers();
+/// For a worker process a command forks (its interrupts come from the command,
+/// rl::app::study::run_in_workers): SIGINT is ignored (a terminal's Ctrl-C
+/// reaches the whole process group, the command included), and SIGTERM only
+/// asks the worker to stop, however often it comes: the command's second
+/// interrupt ends its workers with it.
+void install_worker_interrupt_handlers();
 /// Whether an interrupt has asked the run to stop.
 bool interrupt_requested();
 

@@ -105,6 +105,7 @@ TensorBoardWriter::TensorBoardWriter(const std::filesystem::path& dir) {
   // The process id keeps two writers started in the same second apart.
   path_ = dir / fmt::format("events.out.tfevents.{}.rl.{}", static_cast<long long>(now_seconds()),
                             static_cast<long>(getpid()));
+  std::filesystem::remove(path_);  // a file of the same second and process is not ours to extend
   std::string first = event(now_seconds(), 0);
   put_bytes(first, 3, "brain.Event:2");
   append_event(first);
@@ -216,7 +217,9 @@ std::vector<ScalarEvent> read_scalar_events(const std::filesystem::path& path) {
         throw std::runtime_error("length CRC mismatch");
       }
       const auto length = fixed<std::uint64_t>(length_bytes);
-      if (file.data.size() - file.at < length + 4) break;  // a cut last record
+      if (length > file.data.size() - file.at || file.data.size() - file.at - length < 4) {
+        break;  // a cut last record
+      }
       const auto data = file.take(length);
       if (fixed<std::uint32_t>(file.take(4)) != masked(crc32c(data))) {
         throw std::runtime_error("data CRC mismatch");

@@ -50,12 +50,17 @@ std::optional<std::pair<std::uint64_t, std::uint32_t>> inflated_size_and_crc(
   z_stream stream{};
   if (inflateInit2(&stream, -MAX_WBITS) != Z_OK) return std::nullopt;  // raw deflate, as in zip
   std::vector<Bytef> out(64 * 1024);
-  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(compressed.data()));
-  stream.avail_in = static_cast<uInt>(compressed.size());
+  std::size_t fed = 0;  // zlib takes at most 4 GiB of input at a time
   uLong crc = crc32(0L, Z_NULL, 0);
   std::uint64_t size = 0;
   int status = Z_OK;
   while (status == Z_OK) {
+    if (stream.avail_in == 0 && fed < compressed.size()) {
+      const std::size_t chunk = std::min<std::size_t>(compressed.size() - fed, 1u << 30);
+      stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(compressed.data() + fed));
+      stream.avail_in = static_cast<uInt>(chunk);
+      fed += chunk;
+    }
     stream.next_out = out.data();
     stream.avail_out = static_cast<uInt>(out.size());
     status = inflate(&stream, Z_NO_FLUSH);
@@ -64,7 +69,7 @@ std::optional<std::pair<std::uint64_t, std::uint32_t>> inflated_size_and_crc(
     size += produced;
     if (size > at_most) status = Z_DATA_ERROR;  // more than it claims: stop now
   }
-  const bool whole = status == Z_STREAM_END && stream.avail_in == 0;
+  const bool whole = status == Z_STREAM_END && stream.avail_in == 0 && fed == compressed.size();
   inflateEnd(&stream);
   if (!whole) return std::nullopt;
   return std::pair{size, static_cast<std::uint32_t>(crc)};
@@ -248,8 +253,8 @@ std::vector<Record> read_records(const Bytes& file, const Directory& directory) 
   return records;
 }
 
-/// Finds each record's bytes through its local header and checks them.
-void check_record(const Bytes& file, const Directory& directory, Record& record) {
+/// Finds a record's bytes through its local header, inside the records.
+void locate_record(const Bytes& file, const Directory& directory, Record& record) {
   const auto& name = record.name;
   if (record.local + kLocalSize > directory.offset ||
       file.read<std::uint32_t>(record.local, "a local header") != kLocalHeader) {
@@ -281,6 +286,11 @@ void check_record(const Bytes& file, const Directory& directory, Record& record)
   }
   if (record.size > kMaxRecordBytes)
     file.fail(fmt::format("{} claims {} bytes", name, record.size));
+}
+
+/// Checks a located record's bytes against its CRC-32 (and sizes).
+void check_contents(const Bytes& file, const Record& record) {
+  const auto& name = record.name;
   if (record.method == kStored) {
     if (record.compressed != record.size) {
       file.fail(name + ": a stored record whose two sizes differ");
@@ -316,9 +326,10 @@ void check_torchscript_bytes(std::string_view bytes, const std::string& name) {
         record.name[folder.size()] != '/') {
       file.fail(fmt::format("record {} is outside the archive's folder '{}'", record.name, folder));
     }
-    check_record(file, directory, record);
+    locate_record(file, directory, record);
   }
-  // No two records share bytes.
+  // No two records share bytes; checked before any CRC, so that the work of
+  // the CRCs is bounded by the file's size.
   std::sort(records.begin(), records.end(),
             [](const Record& a, const Record& b) { return a.local < b.local; });
   for (std::size_t k = 1; k < records.size(); ++k) {
@@ -326,14 +337,18 @@ void check_torchscript_bytes(std::string_view bytes, const std::string& name) {
       file.fail(fmt::format("records {} and {} overlap", records[k - 1].name, records[k].name));
     }
   }
+  for (const auto& record : records) check_contents(file, record);
   const auto find = [&](const std::string& leaf) -> const Record* {
     for (const auto& record : records) {
       if (record.name == folder + "/" + leaf) return &record;
     }
     return nullptr;
   };
-  for (const char* leaf : {"data.pkl", "version"}) {
-    if (!find(leaf)) file.fail(fmt::format("no {}/{}: not a PyTorch archive", folder, leaf));
+  // Format versions from 6 on are written as .data/version, older ones as version.
+  const Record* version_record = find(".data/version");
+  if (!version_record) version_record = find("version");
+  if (!find("data.pkl") || !version_record) {
+    file.fail(fmt::format("no {}/data.pkl or no version record: not a PyTorch archive", folder));
   }
   if (!find("constants.pkl")) {
     file.fail(fmt::format(
@@ -341,7 +356,7 @@ void check_torchscript_bytes(std::string_view bytes, const std::string& name) {
         "with torch.jit.save of a scripted or traced module)",
         folder));
   }
-  const Record& version = *find("version");
+  const Record& version = *version_record;
   if (version.method != kStored || version.size > 16)
     file.fail("its version record is not a number");
   std::string text(file.slice(version.data, version.size, "the version"));

@@ -52,6 +52,12 @@ TrainingRun::TrainingRun(RunSetup setup, TrainingRunConfig config, RunCallbacks 
   config_.validate();
 }
 
+namespace {
+/// What to try when an env hands out a NaN or an infinity.
+constexpr const char* kNonFiniteEnvAdvice =
+    "Look for a division by zero, or a simulation that blew up, in the env.";
+}  // namespace
+
 nlohmann::json TrainingRun::train(Trainee& trainee) {
   const auto& dir = setup_.run_dir;
   const auto checkpoint_dir = dir / "checkpoint";
@@ -104,7 +110,11 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
     trainee.begin(derive_seed(seed, "env"));
   }
   setup_.seed = seed;
-  if (!tensorboard_) tensorboard_.emplace(dir / "tensorboard");
+  if (!tensorboard_) {
+    // A run started again in its folder replaces its events, as its other files.
+    if (!setup_.resuming) std::filesystem::remove_all(dir / "tensorboard");
+    tensorboard_.emplace(dir / "tensorboard");
+  }
   TensorBoardWriter& tensorboard = *tensorboard_;
 
   const auto start = std::chrono::steady_clock::now();
@@ -115,7 +125,14 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   std::int64_t checked_at = -1;  // budget used at the last check
   auto run_check = [&] {
     checked_at = trainee.budget_used();
-    const auto check = trainee.greedy_check(config_.check.episodes, checks.next_seed(seed));
+    Evaluation check;
+    try {
+      check = trainee.greedy_check(config_.check.episodes, checks.next_seed(seed));
+    } catch (const NonFiniteStep& bad) {  // the check's own envs
+      stop_for_non_finite(bad.quantity() + " of a greedy check", bad.value(), trainee.env_steps(),
+                          checks.count() > 0, kNonFiniteEnvAdvice);
+      return;
+    }
     if (checks.record(check, trainee.env_steps(), elapsed())) trainee.keep_best();
     if (callbacks_.on_check &&
         !callbacks_.on_check(mean_std(check.returns).mean, trainee.env_steps())) {
@@ -175,7 +192,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       // the summary so far; --resume continues as if nothing had happened.
       progress.flush();
       tensorboard.flush();
-      const bool resumable = trainee.keeps_checkpoints();
+      const bool resumable = setup_.resumable && trainee.keeps_checkpoints();
       if (resumable) trainee.save_checkpoint(checkpoint_dir, save_run_state);
       const nlohmann::json summary{{"app", setup_.app},
                                    {"interrupted", true},
@@ -210,7 +227,7 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       trainee.advance();
     } catch (const NonFiniteStep& bad) {  // from the envs: nothing after it can be trusted
       stop_for_non_finite(bad.quantity(), bad.value(), bad.env_step(), checks.count() > 0,
-                          "Look for a division by zero, or a simulation that blew up, in the env.");
+                          kNonFiniteEnvAdvice);
       break;
     }
     const std::int64_t steps = trainee.env_steps();

@@ -63,8 +63,11 @@ struct RunSetup {
   std::string app;    ///< "cartpole_dqn": the progress line and messages
   std::string title;  ///< "CartPole-v1 DQN": plots and the printed report
   std::filesystem::path run_dir;
-  std::uint64_t seed = 0;       ///< a resumed run takes its checkpoint's
-  bool resuming = false;        ///< continue from run_dir/checkpoint
+  std::uint64_t seed = 0;  ///< a resumed run takes its checkpoint's
+  bool resuming = false;   ///< continue from run_dir/checkpoint
+  /// Whether the app can resume this run (--resume): an interrupted run then
+  /// leaves a checkpoint, and says "resumable" in interrupted.json.
+  bool resumable = true;
   std::int64_t stop_after = 0;  ///< stop as if killed after this many env steps (0 = never)
   int plot_window = 100;        ///< episodes in the returns plot's moving average
   /// returns.png; off where returns are only 0 or 1 (a goal reached or not), which

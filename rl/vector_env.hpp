@@ -184,9 +184,9 @@ void VectorEnv<Act>::step(const std::vector<Act>& actions) {
       continue;
     }
     const StepStatus status = env(i).step(actions[k], row(observations_, i));
-    require_finite(i, status.reward);
-    ++total_steps_;
     rewards_[i] = static_cast<float>(status.reward);
+    require_finite(i, rewards_[i]);  // as stored: a double past a float's range is not finite
+    ++total_steps_;
     terminated_[k] = status.terminated;
     truncated_[k] = status.truncated;
     EpisodeRecord& episode = running_[k];

@@ -140,9 +140,8 @@ struct TrialOutcome {
 };
 
 /// Trains one trial's runs, or the rest of a resumed trial's (a seed whose run
-/// finished is read back, an interrupted one resumed). A new trial's runs
-/// start afresh, whatever their folders hold (another study's trial of the
-/// same number, in a study folder shared by several studies).
+/// finished is read back, an interrupted one resumed). A new trial's folder
+/// was emptied when it started.
 TrialOutcome run_trial(const StudyFile& file, const StudyOptions& options,
                        rl::study::StudyStorage& storage, int study_id, const StoredTrial& stored,
                        rl::study::Pruner* pruner) {
@@ -165,6 +164,8 @@ TrialOutcome run_trial(const StudyFile& file, const StudyOptions& options,
       request.callbacks.on_check = [&, step = resumed ? trial.last_step().value_or(0) : 0](
                                        double mean, std::int64_t) mutable {
         ++step;
+        // A run started again reaches steps decided before its interrupt (to go on).
+        if (trial.intermediate_values.count(step) > 0) return true;
         storage.report(stored.id, step, mean);
         trial.intermediate_values.emplace(step, mean);
         return !pruner->should_prune(trial, plain(storage.trials(study_id)), kCheckDirection);
@@ -233,7 +234,11 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
       if (!options.quiet)
         fmt::print("worker {}: trial {} went stale: failed, retried\n", worker, number);
     }
-    const auto history = plain(storage->trials(study_id));
+    // A paused trial is resumed before any is sampled: its grid point is not taken.
+    std::vector<Trial> history;
+    for (const auto& t : storage->trials(study_id)) {
+      if (!t.paused) history.push_back(t.trial);
+    }
     if (sampler->exhausted(file.params, history)) break;
     const auto started =
         storage->start_trial(study_id, name, file.trials, [&](const std::vector<Trial>& trials) {
@@ -242,8 +247,11 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
           return sampler->sample(file.params, trials, file.direction, rng);
         });
     if (!started) break;
-    storage->set_run_dir(started->id,
-                         (options.out / "trials" / std::to_string(started->trial.number)).string());
+    const auto trial_dir = options.out / "trials" / std::to_string(started->trial.number);
+    // A new trial owns its folder: what another study left there under the
+    // same number is not this trial's (a resumed trial's is).
+    if (!started->resumed) std::filesystem::remove_all(trial_dir);
+    storage->set_run_dir(started->id, trial_dir.string());
     TrialOutcome outcome;
     {
       // Four beats per stale period: one late beat does not fail a live trial.

@@ -25,16 +25,27 @@ void run_in_workers(int workers, int jobs, const std::function<void(int job)>& r
   }
   std::fflush(nullptr);  // or buffered output would be printed once per child
   const pid_t parent = getpid();
+  // Interrupts wait while workers are forked, until each has its handlers.
+  sigset_t interrupts, unblocked;
+  sigemptyset(&interrupts);
+  sigaddset(&interrupts, SIGINT);
+  sigaddset(&interrupts, SIGTERM);
+  sigprocmask(SIG_BLOCK, &interrupts, &unblocked);
   std::vector<pid_t> children;
   for (int worker = 0; worker < workers; ++worker) {
     const pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error("fork failed: cannot start a worker process");
+    if (pid < 0) {
+      for (const pid_t child : children) kill(child, SIGTERM);  // each checkpoints and stops
+      for (const pid_t child : children) waitpid(child, nullptr, 0);
+      sigprocmask(SIG_SETMASK, &unblocked, nullptr);
+      throw std::runtime_error("fork failed: cannot start a worker process");
+    }
     if (pid == 0) {
-      // Interrupts come from the parent, once each (a terminal's Ctrl-C reaches
-      // the whole process group, and a second one would quit the worker at
-      // once); a parent that quits at once takes its workers with it.
-      signal(SIGINT, SIG_IGN);
+      // Interrupts come from the parent (install_worker_interrupt_handlers);
+      // a parent that quits at once takes its workers with it.
+      install_worker_interrupt_handlers();
       prctl(PR_SET_PDEATHSIG, SIGKILL);
+      sigprocmask(SIG_SETMASK, &unblocked, nullptr);
       if (getppid() != parent) _exit(1);  // it quit before prctl
       int status = 0;
       try {
@@ -50,6 +61,7 @@ void run_in_workers(int workers, int jobs, const std::function<void(int job)>& r
     }
     children.push_back(pid);
   }
+  sigprocmask(SIG_SETMASK, &unblocked, nullptr);
   // Waits for every worker, passing an interrupt (Ctrl-C, SIGTERM) on to each
   // once as SIGTERM: each finishes its step, checkpoints and returns.
   std::vector<int> failed;

@@ -112,6 +112,7 @@ Trained train_and_score(const WindyRunConfig& config, const Kwargs& kwargs,
   setup.quiet = quiet;
   setup.threads = config.threads;
   setup.evaluation_kind = "greedy";
+  setup.resumable = false;         // runs of seconds: an interrupted one is run again
   const Scores* scores = nullptr;  // the trainee's, once it exists
   RunCallbacks callbacks = request.callbacks;
   callbacks.on_finish = [&, app_finish = request.callbacks.on_finish](nlohmann::json& summary,
@@ -133,6 +134,7 @@ Trained train_and_score(const WindyRunConfig& config, const Kwargs& kwargs,
         /*normalize_observation=*/true);
     scores = &trainee.scores();
     trained.summary = training.train(trainee);
+    if (trained.summary.value("interrupted", false)) return trained;  // no policy yet
     trained.scores = trainee.scores();
     const auto policy = std::make_shared<LearnedPpo>(rl::load_module(run_dir / "policy.pt"));
     trained.act = [policy](const Eigen::VectorXf& obs) { return policy->act(obs); };
@@ -201,6 +203,7 @@ nlohmann::json run_single(const WindyRunConfig& config, const RunRequest& reques
                           const std::filesystem::path& run_dir) {
   const Trained trained =
       train_and_score(config, config.env_kwargs, request, run_dir, request.quiet);
+  if (trained.summary.value("interrupted", false)) return trained.summary;
   if (request.plots) plot_policy(config, trained, request.options.seed, run_dir);
   if (!request.quiet) std::printf("  %s\n", trained.summary["finding"].get<std::string>().c_str());
   return trained.summary;
@@ -208,6 +211,7 @@ nlohmann::json run_single(const WindyRunConfig& config, const RunRequest& reques
 
 nlohmann::json run_sweep(const WindyRunConfig& config, const RunRequest& request,
                          const std::filesystem::path& run_dir) {
+  std::filesystem::remove(run_dir / "interrupted.json");  // a sweep run again goes on from none
   const CommonOptions& options = request.options;
   const bool quiet = request.quiet;
   CsvLog table(run_dir / "sweep.csv",
@@ -226,6 +230,11 @@ nlohmann::json run_sweep(const WindyRunConfig& config, const RunRequest& request
     const auto point_dir = run_dir / fmt::format("wind_{}", strength);
     std::filesystem::create_directories(point_dir);
     const Trained trained = train_and_score(config, kwargs, request, point_dir, /*quiet=*/true);
+    if (trained.summary.value("interrupted", false)) {
+      // The sweep stops with it; interrupted.json marks the sweep's folder too.
+      write_json_file(run_dir / "interrupted.json", trained.summary);
+      return trained.summary;
+    }
     const Scores& scores = trained.scores;
     const double seconds = trained.summary["train_seconds"].get<double>();
     const PolicyScore* all[3] = {&scores.learned, &scores.random, &scores.heuristic};

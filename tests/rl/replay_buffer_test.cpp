@@ -441,23 +441,23 @@ std::size_t resident_bytes() {
 TEST(ReplayBuffer_Unit, ItsMemoryIsItsCapacityTimesATransitionAllocatedOnceAndNeverMore) {
   // 84-float observations, a discrete action: 2 * 84 * 4 + 8 + 4 * 4 = 696 bytes.
   constexpr std::int64_t kCapacity = 100'000;
-  const std::size_t before = resident_bytes();
+  (void)torch::zeros({1024});  // LibTorch's own first allocations, outside the measure
+  const double before = static_cast<double>(resident_bytes());
   ReplayBuffer buffer(kCapacity, 84, 1);
   EXPECT_EQ(buffer.transition_bytes(), 696u);
   EXPECT_EQ(buffer.bytes(), kCapacity * buffer.transition_bytes());
-  const std::size_t made = resident_bytes();
+  const double made = static_cast<double>(resident_bytes());
   // Filled twice over (so every record is overwritten once): not a byte more.
   std::vector<float> observation(84, 0.5f), next(84, -0.5f);
   for (std::int64_t k = 0; k < 2 * kCapacity; ++k) {
     observation[0] = static_cast<float>(k);
     buffer.add(observation.data(), k % 4, 1.0f, next.data(), k % 100 == 0, false, 0.99f);
   }
-  const std::size_t filled = resident_bytes();
+  const double filled = static_cast<double>(resident_bytes());
   const double expected = static_cast<double>(buffer.bytes());
-  EXPECT_GT(static_cast<double>(made - before), 0.95 * expected) << "allocated lazily?";
-  EXPECT_LT(static_cast<double>(made - before), 1.2 * expected);  // ASan's shadow is 1/8
-  EXPECT_LT(static_cast<double>(filled) - static_cast<double>(made), 0.02 * expected)
-      << "adding transitions allocated memory";
+  EXPECT_GT(made - before, 0.95 * expected) << "allocated lazily?";
+  EXPECT_LT(made - before, 1.2 * expected);  // ASan's shadow adds 1/8
+  EXPECT_LT(filled - made, 0.02 * expected) << "adding transitions allocated memory";
 
   // The other layouts: float actions, several int64s, and the sum tree.
   EXPECT_EQ(ReplayBuffer(10, {3, 2}, ActionSpec::continuous(2), 1).transition_bytes(),
