@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <torch/serialize.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -428,6 +429,18 @@ TEST(PrioritizedReplay_Unit, WorksForImageObservationsAndContinuousActions) {
   expect_rows_exact(batch, 2);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kUnderAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kUnderAddressSanitizer = true;
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+#else
+constexpr bool kUnderAddressSanitizer = false;
+#endif
+
 /// This process's resident memory, in bytes.
 std::size_t resident_bytes() {
   std::ifstream status("/proc/self/status");
@@ -455,9 +468,15 @@ TEST(ReplayBuffer_Unit, ItsMemoryIsItsCapacityTimesATransitionAllocatedOnceAndNe
   }
   const double filled = static_cast<double>(resident_bytes());
   const double expected = static_cast<double>(buffer.bytes());
-  EXPECT_GT(made - before, 0.95 * expected) << "allocated lazily?";
-  EXPECT_LT(made - before, 1.2 * expected);  // ASan's shadow adds 1/8
-  EXPECT_LT(filled - made, 0.02 * expected) << "adding transitions allocated memory";
+  if (kUnderAddressSanitizer) {
+    // Its shadow memory and allocator grow as the buffer is touched, so
+    // resident memory says nothing of the buffer's own here.
+    std::printf("resident memory not compared under AddressSanitizer\n");
+  } else {
+    EXPECT_GT(made - before, 0.95 * expected) << "allocated lazily?";
+    EXPECT_LT(made - before, 1.1 * expected);
+    EXPECT_LT(filled - made, 0.02 * expected) << "adding transitions allocated memory";
+  }
 
   // The other layouts: float actions, several int64s, and the sum tree.
   EXPECT_EQ(ReplayBuffer(10, {3, 2}, ActionSpec::continuous(2), 1).transition_bytes(),
