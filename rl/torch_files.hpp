@@ -25,7 +25,7 @@ void save_archive(torch::serialize::OutputArchive& archive, const std::filesyste
 /// A TorchScript module into `path`.
 void save_module(const torch::jit::Module& module, const std::filesystem::path& path);
 
-/// The TorchScript module in `path`, read by check_torchscript_file() before
+/// The TorchScript module in `path`, read by check_torchscript_bytes() before
 /// LibTorch sees it (rl/torchscript_file.hpp). Throws PolicyFileError naming
 /// the file: the check's reason, or LibTorch's first line if it refuses a file
 /// the check let through.

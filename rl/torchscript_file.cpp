@@ -10,7 +10,6 @@
 #include <set>
 #include <vector>
 
-#include "rl/files.hpp"
 
 namespace rl {
 namespace {
@@ -371,20 +370,6 @@ void check_torchscript_bytes(std::string_view bytes, const std::string& name) {
     file.fail(fmt::format("format version '{}'; LibTorch 1.13 reads {} to {}", text,
                           kMinTorchScriptVersion, kMaxTorchScriptVersion));
   }
-}
-
-void check_torchscript_file(const std::filesystem::path& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    throw PolicyFileError(path.string() + ": no such file");
-  }
-  std::string bytes;
-  try {
-    bytes = read_text_file(path);
-  } catch (const std::exception& cause) {
-    throw PolicyFileError(cause.what());
-  }
-  check_torchscript_bytes(bytes, path.string());
 }
 
 }  // namespace rl

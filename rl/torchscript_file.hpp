@@ -15,7 +15,6 @@
 // the reason. What this does not judge is the meaning of whole, well-formed
 // records (the pickled objects and the code): those go to LibTorch's own checks.
 
-#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -31,11 +30,9 @@ class PolicyFileError : public std::runtime_error {
 inline constexpr int kMinTorchScriptVersion = 1;
 inline constexpr int kMaxTorchScriptVersion = 10;
 
-/// Checks the file at `path`; throws PolicyFileError "<path>: <reason>" unless
-/// it is a whole TorchScript archive (see above).
-void check_torchscript_file(const std::filesystem::path& path);
-
-/// The same checks on a file's bytes; `name` begins the messages.
+/// Checks a policy file's bytes; throws PolicyFileError "<name>: <reason>"
+/// unless they are a whole TorchScript archive (see above). rl::load_module
+/// reads a file once and checks what it read (rl/torch_files.hpp).
 void check_torchscript_bytes(std::string_view bytes, const std::string& name);
 
 }  // namespace rl
