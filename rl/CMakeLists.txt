@@ -45,6 +45,7 @@ add_library(rl_core
   stats.cpp
   tensorboard.cpp
   study/grid_sampler.cpp
+  study/heartbeat.cpp
   study/importance.cpp
   study/parzen_estimator.cpp
   study/pruner.cpp

@@ -5,11 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <mutex>
-#include <thread>
 
 #include "apps/common/app_runs.hpp"
 #include "apps/hyperparameter_study/study_report.hpp"
@@ -20,6 +16,7 @@
 #include "rl/random.hpp"
 #include "rl/robust_stats.hpp"
 #include "rl/stats.hpp"
+#include "rl/study/heartbeat.hpp"
 #include "rl/study/pruner.hpp"
 #include "rl/study/sampler.hpp"
 #include "rl/study/storage.hpp"
@@ -100,36 +97,6 @@ std::vector<Trial> plain(const std::vector<StoredTrial>& stored) {
 std::string storage_url(const StudyOptions& options) {
   return options.storage.empty() ? (options.out / "study.db").string() : options.storage;
 }
-
-/// Keeps a trial's heartbeat fresh from a thread of its own (with its own
-/// storage connection) while the trial trains, every `interval` seconds.
-class Heartbeat {
- public:
-  Heartbeat(const std::string& url, std::int64_t trial_id, double interval)
-      : thread_([this, url, trial_id, interval] {
-          const auto storage = rl::study::open_storage(url);
-          const auto period = std::chrono::duration<double>(interval);
-          std::unique_lock<std::mutex> lock(mutex_);
-          while (!stopped_) {
-            if (stop_.wait_for(lock, period, [&] { return stopped_; })) break;
-            storage->heartbeat(trial_id);
-          }
-        }) {}
-  ~Heartbeat() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopped_ = true;
-    }
-    stop_.notify_all();
-    thread_.join();
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable stop_;
-  bool stopped_ = false;
-  std::thread thread_;
-};
 
 /// How a trial's runs ended: its end state and value, or interrupted (Ctrl-C),
 /// its runs left to resume.
@@ -253,20 +220,50 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
     if (!started->resumed) std::filesystem::remove_all(trial_dir);
     storage->set_run_dir(started->id, trial_dir.string());
     TrialOutcome outcome;
+    // Another worker failed the trial as stale while this one ran it (this
+    // machine slept, or its heartbeat could not reach the storage): its retry
+    // runs elsewhere, so what this worker found is dropped.
+    bool lost = false;
+    std::string heartbeat_error;
     {
       // Four beats per stale period: one late beat does not fail a live trial.
-      Heartbeat heartbeat(url, started->id, options.stale_after_seconds / 4);
+      rl::study::Heartbeat heartbeat(url, started->id, options.stale_after_seconds / 4);
       try {
         outcome = run_trial(file, options, *storage, study_id, *started, pruner.get());
+      } catch (const rl::study::TrialNotRunning&) {
+        lost = true;
       } catch (const std::exception& error) {
         fmt::print(stderr, "worker {}: trial {} failed: {}\n", worker, started->trial.number,
                    error.what());
       }
+      lost = lost || heartbeat.lost();
+      heartbeat_error = heartbeat.last_error();
+    }
+    if (!lost) {
+      try {
+        // An interrupted trial's runs are checkpointed: the next start_trial,
+        // here or in another worker, resumes it under its own number.
+        if (outcome.interrupted) {
+          storage->pause(started->id);
+        } else {
+          storage->finish(started->id, outcome.state, outcome.value);
+        }
+      } catch (const rl::study::TrialNotRunning&) {
+        lost = true;
+      }
+    }
+    if (lost) {
+      fmt::print(stderr,
+                 "worker {}: trial {} was failed as stale by another worker while this one ran "
+                 "it{}; its retry runs there, and this result is dropped\n",
+                 worker, started->trial.number,
+                 heartbeat_error.empty()
+                     ? ""
+                     : fmt::format(" (its heartbeat failed: {})", heartbeat_error));
+      if (outcome.interrupted) break;
+      continue;
     }
     if (outcome.interrupted) {
-      // Its runs are checkpointed: the next start_trial, here or in another
-      // worker, resumes the trial under its own number.
-      storage->pause(started->id);
       if (!options.quiet) {
         fmt::print("worker {}: trial {} interrupted: paused, to be resumed\n", worker,
                    started->trial.number);
@@ -276,7 +273,6 @@ void work(const StudyFile& file, const StudyOptions& options, int worker) {
     }
     const TrialState state = outcome.state;
     const std::optional<double> value = outcome.value;
-    storage->finish(started->id, state, value);
     if (!options.quiet) {
       fmt::print("worker {}: trial {} {}{} {} {}\n", worker, started->trial.number,
                  rl::study::to_string(state),

@@ -18,6 +18,7 @@
 #include <set>
 #include <thread>
 
+#include "rl/study/heartbeat.hpp"
 #include "rl/study/sampler.hpp"
 #include "tests/support/postgres.hpp"
 #include "tests/support/scratch.hpp"
@@ -346,6 +347,69 @@ TEST_P(StudyStorage_Unit, AHeartbeatThreadMayShareTheStorageWithTheTrial) {
   beats.join();
   EXPECT_EQ(thread_error, "");
   EXPECT_EQ(storage->trials(study)[0].trial.intermediate_values.size(), 200u);
+}
+
+/// Polls `done` until it holds or ten seconds pass; whether it held.
+bool eventually(const std::function<bool()>& done) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+TEST_P(StudyStorage_Unit, AHeartbeatBeatsUntilDestroyedAndStopsQuietlyWhenItsTrialIsTaken) {
+  const auto url = fresh("heartbeat");
+  auto storage = open_storage(url);
+  const int study = storage->open_study("s", Direction::kMaximize, study_spec());
+  const auto trial = storage->start_trial(study, "w", 10, sample_seen);
+  const double first_beat = storage->trials(study)[0].heartbeat;
+  Heartbeat heartbeat(url, trial->id, 0.01);
+  ASSERT_TRUE(eventually([&] { return heartbeat.beats() >= 3; }));
+  EXPECT_GT(storage->trials(study)[0].heartbeat, first_beat);
+  // The trial reports beside its beats, on its own connection.
+  for (int step = 0; step < 20; ++step) storage->report(trial->id, step, 1.0 * step);
+  EXPECT_FALSE(heartbeat.lost());
+  // Another worker fails it (as fail_stale_trials does): the beats end there.
+  storage->finish(trial->id, TrialState::kFail, std::nullopt);
+  ASSERT_TRUE(eventually([&] { return heartbeat.lost(); }));
+  const int beats = heartbeat.beats();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(heartbeat.beats(), beats);
+  EXPECT_EQ(heartbeat.last_error(), "");
+  EXPECT_EQ(storage->trials(study)[0].trial.state, TrialState::kFail);
+}
+
+TEST(Heartbeat_Unit, AFailedBeatIsTriedAgainAndNeverTakesItsWorkerDown) {
+  // A storage that cannot be opened: every beat fails, none is lost.
+  const auto missing = testing::scratch_path("storage_test", "no_such_folder") / "study.db";
+  fs::remove_all(missing.parent_path());
+  Heartbeat heartbeat(missing.string(), 1, 0.01);
+  ASSERT_TRUE(eventually([&] { return !heartbeat.last_error().empty(); }));
+  EXPECT_NE(heartbeat.last_error().find(missing.string()), std::string::npos)
+      << heartbeat.last_error();
+  EXPECT_EQ(heartbeat.beats(), 0);
+  // Once the storage and its trial are there, the beats reach them.
+  fs::create_directories(missing.parent_path());
+  auto storage = open_storage(missing.string());
+  const int study = storage->open_study("s", Direction::kMaximize, study_spec());
+  const auto trial = storage->start_trial(study, "w", 10, sample_seen);
+  ASSERT_EQ(trial->id, 1);
+  const double first_beat = storage->trials(study)[0].heartbeat;
+  ASSERT_TRUE(eventually([&] { return storage->trials(study)[0].heartbeat > first_beat; }));
+  EXPECT_GT(heartbeat.beats(), 0);
+  EXPECT_FALSE(heartbeat.lost());
+}
+
+TEST(Heartbeat_Unit, RefusesAnIntervalThatIsNotPositiveAndStopsAtOnceWhenDestroyed) {
+  for (double interval : {0.0, -1.0, kNan, kInf}) {
+    EXPECT_THROW(Heartbeat("unused.db", 1, interval), std::invalid_argument) << interval;
+  }
+  // An hour between beats: the destructor does not wait for the first.
+  const auto started = std::chrono::steady_clock::now();
+  { Heartbeat hourly(fresh_db("hourly.db"), 1, 3600); }
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(60));
 }
 
 TEST_P(StudyStorage_Unit, FinishNeedsARunningTrialAndAValueThatFitsTheState) {
