@@ -20,7 +20,7 @@ void save_tensor_archive(const std::filesystem::path& file,
 std::vector<torch::Tensor> load_tensor_archive(const std::filesystem::path& file,
                                                const std::vector<std::string>& names) {
   torch::serialize::InputArchive archive;
-  archive.load_from(file.string());
+  load_archive(archive, file);
   std::vector<torch::Tensor> tensors(names.size());
   for (std::size_t i = 0; i < names.size(); ++i) archive.read(names[i], tensors[i]);
   return tensors;
@@ -54,7 +54,7 @@ void load_learner_state(const std::filesystem::path& dir, FlatParameters& parame
         fmt::format("{}: no checkpoint here (learner.pt is missing)", dir.string()));
   }
   torch::serialize::InputArchive archive;
-  archive.load_from(file.string());
+  load_archive(archive, file);
   torch::Tensor values, generator_state;
   archive.read("parameters", values);
   archive.read("generator", generator_state);
@@ -69,7 +69,7 @@ void load_learner_state(const std::filesystem::path& dir, FlatParameters& parame
     parameters.values().copy_(values);
   }
   generator.set_state(generator_state);
-  torch::load(optimizer, (dir / "optimizer.pt").string());
+  load_value(optimizer, dir / "optimizer.pt");
 }
 
 void write_agent_checkpoint(const std::filesystem::path& dir, const FlatParameters& parameters,

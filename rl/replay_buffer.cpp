@@ -311,7 +311,7 @@ void ReplayBuffer::save(const std::filesystem::path& path) const {
 
 void ReplayBuffer::load(const std::filesystem::path& path) {
   torch::serialize::InputArchive archive;
-  archive.load_from(path.string());
+  load_archive(archive, path);
   // What the file holds. Version 1 (no "format" entry) had flat observations and
   // discrete actions only.
   torch::Tensor format, observations, saved_shape, kind, dims;

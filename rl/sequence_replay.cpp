@@ -146,7 +146,7 @@ void SequenceReplay::save(const std::filesystem::path& path) const {
 
 void SequenceReplay::load(const std::filesystem::path& path) {
   torch::serialize::InputArchive archive;
-  archive.load_from(path.string());
+  load_archive(archive, path);
   torch::Tensor rows, actions, streams;
   archive.read("rows", rows);
   archive.read("actions", actions);

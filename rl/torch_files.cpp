@@ -16,22 +16,50 @@ void save_module(const torch::jit::Module& module, const std::filesystem::path& 
   write_file_atomically(path, bytes.str());
 }
 
-torch::jit::Module load_module(const std::filesystem::path& path) {
+namespace {
+
+/// The bytes of the LibTorch file at `path`, checked (one read: the bytes
+/// checked are the bytes LibTorch gets).
+std::string checked_bytes(const std::filesystem::path& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
-    throw PolicyFileError(path.string() + ": no such file");
+    throw TorchFileError(path.string() + ": no such file");
   }
-  // One read: the bytes checked are the bytes LibTorch gets.
-  const std::string bytes = read_text_file(path);
+  std::string bytes = read_text_file(path);
   check_torchscript_bytes(bytes, path.string());
+  return bytes;
+}
+
+/// LibTorch's refusal of a file the check let through, as TorchFileError
+/// naming the file (c10::Error's first line, or the TorchScript parser's).
+[[noreturn]] void rethrow_refusal(const std::exception& refused, const std::filesystem::path& path,
+                                  const char* what_it_is) {
+  const auto* torch_error = dynamic_cast<const c10::Error*>(&refused);
+  const std::string what = torch_error ? torch_error->what_without_backtrace() : refused.what();
+  throw TorchFileError(fmt::format("{}: LibTorch cannot load this {}: {}", path.string(),
+                                   what_it_is, what.substr(0, what.find('\n'))));
+}
+
+}  // namespace
+
+torch::jit::Module load_module(const std::filesystem::path& path) {
+  const std::string bytes = checked_bytes(path);
   std::istringstream in(bytes);
   try {
     return torch::jit::load(in);
-  } catch (const std::exception& refused) {  // c10::Error, or the TorchScript parser's own
-    const auto* torch_error = dynamic_cast<const c10::Error*>(&refused);
-    const std::string what = torch_error ? torch_error->what_without_backtrace() : refused.what();
-    throw PolicyFileError(fmt::format("{}: LibTorch cannot load this TorchScript file: {}",
-                                      path.string(), what.substr(0, what.find('\n'))));
+  } catch (const std::exception& refused) {
+    rethrow_refusal(refused, path, "TorchScript file");
+  }
+}
+
+void load_archive(torch::serialize::InputArchive& archive, const std::filesystem::path& path) {
+  // The file is in memory once, while LibTorch copies its tensors out (a
+  // replay buffer's archive is its size twice at the peak).
+  const std::string bytes = checked_bytes(path);
+  try {
+    archive.load_from(bytes.data(), bytes.size());
+  } catch (const std::exception& refused) {
+    rethrow_refusal(refused, path, "archive");
   }
 }
 

@@ -96,7 +96,7 @@ class Bytes {
     return data_.substr(static_cast<std::size_t>(at), static_cast<std::size_t>(length));
   }
   [[noreturn]] void fail(const std::string& reason) const {
-    throw PolicyFileError(fmt::format("{}: not a TorchScript file: {}", name_, reason));
+    throw TorchFileError(fmt::format("{}: not a TorchScript file: {}", name_, reason));
   }
 
  private:

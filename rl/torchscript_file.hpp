@@ -21,8 +21,8 @@
 
 namespace rl {
 
-/// A policy file that is not a TorchScript module LibTorch can read.
-class PolicyFileError : public std::runtime_error {
+/// A LibTorch file (a policy, a checkpoint's archive) that LibTorch cannot read.
+class TorchFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
@@ -30,7 +30,7 @@ class PolicyFileError : public std::runtime_error {
 inline constexpr int kMinTorchScriptVersion = 1;
 inline constexpr int kMaxTorchScriptVersion = 10;
 
-/// Checks a policy file's bytes; throws PolicyFileError "<name>: <reason>"
+/// Checks a policy file's bytes; throws TorchFileError "<name>: <reason>"
 /// unless they are a whole TorchScript archive (see above). rl::load_module
 /// reads a file once and checks what it read (rl/torch_files.hpp).
 void check_torchscript_bytes(std::string_view bytes, const std::string& name);

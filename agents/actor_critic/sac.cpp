@@ -292,9 +292,9 @@ void Sac::load_learner(const std::filesystem::path& folder, std::istream& state)
     log_ent_coef_.copy_(saved[3]);
   }
   generator_.set_state(saved[4]);
-  torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
-  torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
-  torch::load(*ent_coef_optimizer_, (folder / "ent_coef_optimizer.pt").string());
+  load_value(*actor_optimizer_, folder / "actor_optimizer.pt");
+  load_value(*critic_optimizer_, folder / "critic_optimizer.pt");
+  load_value(*ent_coef_optimizer_, folder / "ent_coef_optimizer.pt");
   state >> gradient_steps_done_;
   closed_form_state_ =
       read_closed_form_state(state, closed_form_.has_value(), (folder / "state.txt").string());

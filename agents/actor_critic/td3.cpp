@@ -363,8 +363,8 @@ void Td3::load_learner(const std::filesystem::path& folder, std::istream& state)
   }
   noise_state_.copy_(saved[5]);
   restore_flat(*perturbed_flat_, saved[6], file, "perturbed_actor");
-  torch::load(*actor_optimizer_, (folder / "actor_optimizer.pt").string());
-  torch::load(*critic_optimizer_, (folder / "critic_optimizer.pt").string());
+  load_value(*actor_optimizer_, folder / "actor_optimizer.pt");
+  load_value(*critic_optimizer_, folder / "critic_optimizer.pt");
   state >> critic_updates_;
   closed_form_state_ =
       read_closed_form_state(state, closed_form_.has_value(), (folder / "state.txt").string());

@@ -197,7 +197,7 @@ void RecurrentTeamQ::load_checkpoint(const std::filesystem::path& dir, MultiAgen
   read_checkpoint(dir, "recurrent_team_q", envs);
   replay_->load(dir / "replay.pt");
   torch::serialize::InputArchive archive;
-  archive.load_from((dir / "memory.pt").string());
+  load_archive(archive, dir / "memory.pt");
   torch::Tensor memory;
   archive.read("memory", memory);
   if (memory.sizes() != memory_.sizes()) {

@@ -199,7 +199,7 @@ void TeamValueLearner::read_checkpoint(const std::filesystem::path& dir, const s
   if (!state) throw std::runtime_error(dir.string() + "/state.txt is malformed");
   envs.load(state);
   torch::serialize::InputArchive archive;
-  archive.load_from((dir / "target.pt").string());
+  load_archive(archive, dir / "target.pt");
   torch::Tensor target;
   archive.read("target", target);
   if (target.numel() != target_flat_->size()) {

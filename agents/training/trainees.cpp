@@ -38,7 +38,7 @@ void BestParameters::save(const std::filesystem::path& dir) const {
 }
 
 void BestParameters::load(const std::filesystem::path& dir) {
-  if (std::filesystem::exists(dir / "best.pt")) torch::load(best_, (dir / "best.pt").string());
+  if (std::filesystem::exists(dir / "best.pt")) load_value(best_, dir / "best.pt");
 }
 
 template <class Agent, class Act>

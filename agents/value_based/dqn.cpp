@@ -351,7 +351,7 @@ void Dqn::save_learner(const std::filesystem::path& folder, std::ostream& state)
 
 void Dqn::load_learner(const std::filesystem::path& folder, std::istream& state) {
   torch::serialize::InputArchive networks;
-  networks.load_from((folder / "networks.pt").string());
+  load_archive(networks, folder / "networks.pt");
   torch::Tensor online, target;
   networks.read("online", online);
   networks.read("target", target);
@@ -365,7 +365,7 @@ void Dqn::load_learner(const std::filesystem::path& folder, std::istream& state)
     online_flat_->values().copy_(online);
     target_flat_->values().copy_(target);
   }
-  torch::load(*optimizer_, (folder / "optimizer.pt").string());
+  load_value(*optimizer_, folder / "optimizer.pt");
   if (config_.noisy) {
     noise_generator_.set_state(load_tensor_archive(folder / "noise.pt", {"generator"})[0]);
   }

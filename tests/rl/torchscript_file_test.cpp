@@ -7,9 +7,11 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <torch/optim/adam.h>
 #include <torch/script.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -36,7 +38,7 @@ std::string policy_bytes() {
 std::string refusal(const std::string& bytes) {
   try {
     check_torchscript_bytes(bytes, "policy.pt");
-  } catch (const PolicyFileError& error) {
+  } catch (const TorchFileError& error) {
     return error.what();
   }
   return "";
@@ -55,9 +57,62 @@ TEST(TorchScriptFile_Unit, ARealPolicyPassesAndLoadsThroughTheCheck) {
   try {
     load_module(missing);
     ADD_FAILURE() << "a missing file loaded";
-  } catch (const PolicyFileError& error) {
+  } catch (const TorchFileError& error) {
     EXPECT_NE(std::string(error.what()).find(missing.string()), std::string::npos);
   }
+}
+
+TEST(TorchScriptFile_Unit, ACheckpointsArchivesAreCheckedAsAPolicyIs) {
+  const auto dir = testing::scratch_path("torchscript_file_test", "checkpoint");
+  std::filesystem::create_directories(dir);
+  // An archive of tensors by name, and an optimizer's state: what checkpoints hold.
+  torch::serialize::OutputArchive networks;
+  networks.write("weights", torch::arange(64, torch::kFloat32));
+  save_archive(networks, dir / "networks.pt");
+  auto weight = torch::ones({4}, torch::requires_grad());
+  torch::optim::Adam adam({weight}, torch::optim::AdamOptions(1e-3));
+  weight.sum().backward();
+  adam.step();
+  save_value(adam, dir / "optimizer.pt");
+
+  torch::serialize::InputArchive read;
+  load_archive(read, dir / "networks.pt");
+  torch::Tensor weights;
+  read.read("weights", weights);
+  EXPECT_TRUE(torch::equal(weights, torch::arange(64, torch::kFloat32)));
+  auto other = torch::zeros({4}, torch::requires_grad());
+  torch::optim::Adam restored({other}, torch::optim::AdamOptions(1e-3));
+  load_value(restored, dir / "optimizer.pt");
+  EXPECT_EQ(restored.state().size(), 1u);
+
+  // A flipped byte in a tensor's record is refused by file and record name.
+  std::string bytes = read_text_file(dir / "networks.pt");
+  // Its data starts after the local header (30 bytes, then the name and the
+  // extra field, whose lengths are at 26 and 28).
+  const auto name = bytes.find("archive/data/0");
+  ASSERT_NE(name, std::string::npos);
+  ASSERT_GE(name, 30u);
+  const auto u16 = [&](std::size_t at) {
+    return static_cast<std::size_t>(static_cast<unsigned char>(bytes[at])) |
+           static_cast<std::size_t>(static_cast<unsigned char>(bytes[at + 1])) << 8;
+  };
+  const std::size_t header = name - 30;
+  ASSERT_EQ(bytes.substr(header, 4), std::string("PK\x03\x04", 4));
+  bytes.at(name + u16(header + 26) + u16(header + 28) + 5) ^= 0x01;
+  write_file_atomically(dir / "networks.pt", bytes);
+  try {
+    torch::serialize::InputArchive damaged;
+    load_archive(damaged, dir / "networks.pt");
+    ADD_FAILURE() << "a damaged archive loaded";
+  } catch (const TorchFileError& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find((dir / "networks.pt").string()), std::string::npos) << what;
+    EXPECT_NE(what.find("archive/data/0 fails its CRC-32"), std::string::npos) << what;
+  }
+  // A cut one too.
+  const std::string whole = read_text_file(dir / "optimizer.pt");
+  write_file_atomically(dir / "optimizer.pt", whole.substr(0, whole.size() / 2));
+  EXPECT_THROW(load_value(restored, dir / "optimizer.pt"), TorchFileError);
 }
 
 TEST(TorchScriptFile_Unit, ForeignFilesAreRefusedWithTheReason) {
