@@ -13,7 +13,10 @@ namespace rl {
 /// The exit status of an interrupted run: 128 + SIGINT, as shells report it.
 constexpr int kInterruptedStatus = 130;
 
-/// Installs the handlers (for SIGINT and SIGTERM); an app's main calls it once.
+/// Installs the handlers (for SIGINT and SIGTERM) and unblocks both signals;
+/// an app's main calls it once. A parent that starts the app with them
+/// blocked (the workshop does) holds an early interrupt back until then, when
+/// it is handled as any other.
 void install_interrupt_handlers();
 /// For a worker process a command forks (its interrupts come from the command,
 /// rl::app::study::run_in_workers): SIGINT is ignored (a terminal's Ctrl-C

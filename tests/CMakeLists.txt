@@ -107,7 +107,7 @@ if(RL_BUILD_APPS)
   rl_add_test(rl_apps_tests
     SOURCES apps/apps_test.cpp apps/stock_trading_test.cpp apps/multi_agent_test.cpp
             apps/diagnostics_test.cpp apps/continuous_control_test.cpp
-            apps/checkpoint_damage_test.cpp
+            apps/checkpoint_damage_test.cpp apps/workshop_test.cpp
     LIBS rl::envs rl::torch FFmpeg::FFmpeg)
   target_compile_definitions(rl_apps_tests PRIVATE
     RL_ENV_BIN="$<TARGET_FILE:rl_env>" FROZEN_LAKE_BIN="$<TARGET_FILE:frozen_lake>"
@@ -115,9 +115,10 @@ if(RL_BUILD_APPS)
     WINDY_MOUNTAIN_CAR_BIN="$<TARGET_FILE:windy_mountain_car>"
     STOCK_TRADING_BIN="$<TARGET_FILE:stock_trading>" RL_SYSTEM_PYTHON="${RL_SYSTEM_PYTHON}"
     MULTI_AGENT_BIN="$<TARGET_FILE:multi_agent>"
-    CONTINUOUS_CONTROL_BIN="$<TARGET_FILE:continuous_control>")
+    CONTINUOUS_CONTROL_BIN="$<TARGET_FILE:continuous_control>"
+    WORKSHOP_BIN="$<TARGET_FILE:workshop>")
   add_dependencies(rl_apps_tests rl_env frozen_lake cartpole_dqn lunar_lander windy_mountain_car
-                   stock_trading multi_agent continuous_control)
+                   stock_trading multi_agent continuous_control workshop)
   # The workshop's report page, opened in headless Chromium where it is
   # installed (the test says so and skips where it is not).
   rl_add_test(rl_workshop_report_tests

@@ -78,6 +78,22 @@ std::filesystem::path prepare_run_dir(const std::string& out, const std::string&
   return dir;
 }
 
+int exit_status(const nlohmann::json& summary) {
+  // An app of several runs may stop between them with {"stopped": true} alone.
+  const bool interrupted = summary.value("interrupted", false) ||
+                           (summary.value("stopped", false) && interrupt_requested());
+  return interrupted ? kInterruptedStatus : 0;
+}
+
+bool resumable_run(const std::filesystem::path& dir) {
+  const auto marker = dir / "interrupted.json";
+  if (!std::filesystem::exists(marker)) return false;
+  // A marker that cannot be read is no promise: the run starts again.
+  const auto read =
+      nlohmann::json::parse(read_text_file(marker), nullptr, /*allow_exceptions=*/false);
+  return read.is_object() && read.value("resumable", false) == true;
+}
+
 int guarded_main(const std::string& app, const std::function<int()>& body) {
   try {
     return body();
@@ -177,8 +193,7 @@ int run_main(int argc, char** argv, const std::string& description, const Shippe
     return cli.exit(error);
   }
   install_interrupt_handlers();
-  const nlohmann::json summary = run(request);
-  return summary.value("interrupted", false) ? kInterruptedStatus : 0;
+  return exit_status(run(request));
 }
 
 std::string chosen_algo(const RunRequest& request, const std::string& app,

@@ -49,6 +49,13 @@ std::filesystem::path prepare_run_dir(const std::string& out, const std::string&
 
 /// Runs `body`; an exception becomes "<app>: <reason>" on stderr and exit status 1.
 int guarded_main(const std::string& app, const std::function<int()>& body);
+/// An app's exit status for the summary its run returned: rl::kInterruptedStatus
+/// for a run interrupted (Ctrl-C) before its end, also for an app of several
+/// runs that stopped between two of them; else 0.
+int exit_status(const nlohmann::json& summary);
+/// Whether the run folder `dir` holds an interrupted run that can go on from
+/// a checkpoint (its interrupted.json says so; a run of seconds keeps none).
+bool resumable_run(const std::filesystem::path& dir);
 
 /// The number at a key of an app's summary.json, dotted for nested ones
 /// ("checks.steps_to_solve"); throws naming the key if it is missing or not a number.

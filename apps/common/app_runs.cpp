@@ -44,12 +44,6 @@ const AppRun& find_app_run(const std::string& name) {
   return found->second;
 }
 
-bool resumable_run(const std::filesystem::path& dir) {
-  const auto marker = dir / "interrupted.json";
-  if (!std::filesystem::exists(marker)) return false;
-  return nlohmann::json::parse(read_text_file(marker)).value("resumable", false);
-}
-
 nlohmann::json run_or_resume(const std::string& name, RunRequest request) {
   const std::filesystem::path dir = request.options.out;
   if (std::filesystem::exists(dir / "summary.json")) {

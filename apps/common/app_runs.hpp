@@ -20,9 +20,6 @@ namespace rl::app {
 const AppRun& find_app_run(const std::string& name);
 /// The names of the apps whose runs are here.
 std::vector<std::string> app_run_names();
-/// Whether the run folder `dir` holds an interrupted run that can go on from
-/// a checkpoint (its interrupted.json says so; a run of seconds keeps none).
-bool resumable_run(const std::filesystem::path& dir);
 
 /// The finished summary of the run `request` asks of app `name`, whatever its
 /// folder (request.options.out) already holds: a finished run's summary.json

@@ -2,6 +2,7 @@
 // on FrozenLake; the run itself is apps/frozen_lake/run.cpp.
 
 #include "apps/frozen_lake/run.hpp"
+#include "rl/interrupt.hpp"
 
 int main(int argc, char** argv) {
   using namespace rl::app;
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
     if (!eval_only && !request.eval_policy.empty()) {
       throw std::invalid_argument("--qtable FILE is evaluated with --eval-only only");
     }
-    frozen_lake::run(request);
-    return 0;
+    rl::install_interrupt_handlers();
+    return exit_status(frozen_lake::run(request));
   });
 }

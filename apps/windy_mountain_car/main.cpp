@@ -4,6 +4,7 @@
 // force_wind config by default.
 
 #include "apps/windy_mountain_car/run.hpp"
+#include "rl/interrupt.hpp"
 
 int main(int argc, char** argv) {
   using namespace rl::app;
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
       }
       request.options.sets.insert(request.options.sets.begin(), "sweep=true");
     }
-    windy_mountain_car::run(request);
-    return 0;
+    rl::install_interrupt_handlers();
+    return exit_status(windy_mountain_car::run(request));
   });
 }

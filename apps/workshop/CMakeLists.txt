@@ -5,7 +5,7 @@ target_link_libraries(rl_app_workshop PUBLIC fmt::fmt)
 target_include_directories(rl_app_workshop PUBLIC ${PROJECT_SOURCE_DIR})
 rl_target_warnings(rl_app_workshop)
 
-add_executable(workshop main.cpp)
+add_executable(workshop main.cpp app_process.cpp exercises.cpp)
 target_link_libraries(workshop PRIVATE rl_app_workshop rl_app_common)
 rl_target_warnings(workshop)
 rl_ship_configs(workshop workshop)
