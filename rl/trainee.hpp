@@ -59,6 +59,12 @@ class Trainee {
   virtual std::string budget_unit() const = 0;
   /// The agent's own numbers for progress.csv and TensorBoard, in a fixed order.
   virtual std::vector<Metric> metrics() const = 0;
+  /// Whether the numbers the last advance()'s updates left (losses, Q-values)
+  /// are all finite. Asked after every advance(), so that a NaN stops the run
+  /// at the step whose update made it, rather than at the next progress row
+  /// (which checks metrics() too); it must cost next to nothing. The default
+  /// leaves it to the rows.
+  virtual bool updates_finite() const { return true; }
   /// Called after each progress row: metrics that summarise the episodes since
   /// the last row (a tabular agent's largest TD error) start again.
   virtual void start_interval() {}

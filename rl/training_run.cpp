@@ -246,8 +246,10 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
     }
     if (stop_rule_due()) stop_mean_reached = reached_stop_mean();
     const double recent = trailing_mean(returns_, 100);
-    if (config_.log_every == 0 || trainee.budget_used() >= next_log) {
-      if (config_.log_every > 0) next_log += config_.log_every;
+    // An update gone non-finite gets its row now, which stops the run at its step.
+    const bool row_due = config_.log_every == 0 || trainee.budget_used() >= next_log;
+    if (row_due || !trainee.updates_finite()) {
+      if (row_due && config_.log_every > 0) next_log += config_.log_every;
       const double seconds = elapsed();
       std::vector<double> row{double(steps), double(returns_.size()), recent};
       const auto metrics = trainee.metrics();

@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -100,6 +101,9 @@ class DqnTrainee : public AgentTrainee<Dqn, int> {
   std::int64_t budget_used() const override { return agent_.env_steps(); }
   std::string budget_unit() const override { return "steps"; }
   std::vector<Metric> metrics() const override;
+  bool updates_finite() const override {
+    return std::isfinite(agent_.last_loss()) && std::isfinite(agent_.last_mean_q());
+  }
   bool checks_each_episode() const override { return true; }
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
   void export_policy(const std::filesystem::path& path) override { agent_.export_policy(path); }
@@ -126,6 +130,10 @@ class ActorCriticTrainee : public AgentTrainee<Agent, Eigen::VectorXf> {
   std::int64_t budget_used() const override { return this->agent_.env_steps(); }
   std::string budget_unit() const override { return "steps"; }
   std::vector<Metric> metrics() const override;
+  bool updates_finite() const override {
+    const auto& s = this->agent_.last_stats();
+    return std::isfinite(s.critic_loss) && std::isfinite(s.actor_loss) && std::isfinite(s.mean_q);
+  }
   DiagnosticRules diagnostic_rules() const override { return actor_critic_rules(); }
   bool checks_each_episode() const override { return true; }
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
@@ -160,6 +168,11 @@ class PolicyGradientTrainee : public AgentTrainee<Agent, Act> {
   /// policy_gradient_rules(), with this agent's settings.
   DiagnosticRules diagnostic_rules() const override;
   std::vector<Metric> metrics() const override;
+  bool updates_finite() const override {
+    const auto& s = this->agent_.last_stats();
+    return std::isfinite(s.policy_loss) && std::isfinite(s.value_loss) &&
+           std::isfinite(s.entropy) && std::isfinite(s.approx_kl);
+  }
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
   void export_policy(const std::filesystem::path& path) override;
   Evaluation evaluate_policy_file(const std::filesystem::path& path, int episodes,

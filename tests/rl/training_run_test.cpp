@@ -276,6 +276,51 @@ TEST(TrainingRun_Unit, ANonFiniteObservationStopsTheRunThereAndShipsTheLastFinit
   EXPECT_LE(summary["eval_mean_return"].get<double>(), 10.0);
 }
 
+/// A trainee whose update leaves a NaN loss at step 130, between two log rows
+/// (every 100 steps); `says_so`: its updates_finite() tells the run at once.
+class DivergingTrainee : public ScriptedTrainee {
+ public:
+  DivergingTrainee(std::int64_t budget, bool says_so)
+      : ScriptedTrainee(budget), says_so_(says_so) {}
+  void advance() override {
+    ScriptedTrainee::advance();
+    if (env_steps() == 130) loss_ = std::nan("");
+  }
+  std::vector<Metric> metrics() const override {
+    auto metrics = ScriptedTrainee::metrics();
+    metrics.push_back({"loss", "losses/loss", loss_});
+    return metrics;
+  }
+  bool updates_finite() const override { return !says_so_ || std::isfinite(loss_); }
+
+ private:
+  bool says_so_;
+  double loss_ = 1.0;
+};
+
+TEST(TrainingRun_Unit, ALossGoneNonFiniteStopsTheRunAtItsUpdateOrElseAtTheNextRow) {
+  for (const bool says_so : {true, false}) {
+    DivergingTrainee trainee(1000, says_so);
+    TrainingRunConfig config;
+    config.eval_episodes = 2;
+    config.log_every = 100;
+    const auto setup = setup_in(says_so ? "nan_loss_at_update" : "nan_loss_at_row");
+    const auto summary = TrainingRun(setup, config).train(trainee);
+    const int stop = says_so ? 130 : 200;
+    EXPECT_EQ(summary["env_steps"], stop) << says_so;
+    std::string message;
+    for (const auto& w : summary["warnings"]) {
+      if (w["code"] == "non_finite") message = w["message"].get<std::string>();
+    }
+    EXPECT_NE(message.find(fmt::format("loss became nan at step {}", stop)), std::string::npos)
+        << summary["warnings"].dump(2);
+    // The row that saw it is the last; the policy kept at the row of step 100 is shipped.
+    const std::string progress = read_text_file(setup.run_dir / "progress.csv");
+    EXPECT_NE(progress.find(fmt::format("\n{},", stop)), std::string::npos) << progress;
+    EXPECT_EQ(summary["eval_mean_return"].get<double>(), 10.0) << says_so;
+  }
+}
+
 TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   TrainingRunConfig config;
   config.checkpoint_every = 50;
