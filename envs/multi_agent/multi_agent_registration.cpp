@@ -8,7 +8,9 @@
 
 #include <limits>
 #include <memory>
-#include <regex>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "envs/multi_agent/coop_goal.hpp"
 #include "envs/multi_agent/level_based_foraging.hpp"
@@ -34,17 +36,59 @@ std::unique_ptr<MultiAgentEnv> build_coop_goal(const KwargReader& kw) {
   return std::make_unique<CoopGoal>(params);  // validates, naming the env
 }
 
+/// Reads an lbforaging ID from left to right, in one pass. (Not std::regex:
+/// libstdc++'s matcher recurses once per character of a digit run, and an ID
+/// of some thousands of digits overflowed the stack.)
+class IdReader {
+ public:
+  explicit IdReader(std::string_view id) : id_(id) {}
+  /// Whether `literal` comes next; if so, it is read.
+  bool literal(std::string_view literal) {
+    if (id_.substr(at_, literal.size()) != literal) return false;
+    at_ += literal.size();
+    return true;
+  }
+  /// The digits that come next, read; nullopt if none do.
+  std::optional<std::string> digits() {
+    const std::size_t start = at_;
+    while (at_ < id_.size() && id_[at_] >= '0' && id_[at_] <= '9') ++at_;
+    if (at_ == start) return std::nullopt;
+    return std::string(id_.substr(start, at_ - start));
+  }
+  bool at_end() const { return at_ == id_.size(); }
+
+ private:
+  std::string_view id_;
+  std::size_t at_ = 0;
+};
+
 /// The keywords an lbforaging ID fixes, or nullopt if `id` is not one.
 std::optional<Kwargs> foraging_preset(const std::string& id) {
-  static const std::regex pattern(
-      R"(Foraging(-([0-9]+)s)?-([0-9]+)x([0-9]+)-([0-9]+)p-([0-9]+)f(-coop)?-v3)");
-  std::smatch m;
-  if (!std::regex_match(id, m, pattern)) return std::nullopt;
-  Kwargs preset{{"players", m[5]},
-                {"field_size", fmt::format("{}x{}", m[3].str(), m[4].str())},
-                {"max_num_food", m[6]},
-                {"sight", m[1].matched ? m[2].str() : m[3].str()},
-                {"force_coop", m[7].matched ? "true" : "false"},
+  IdReader read(id);
+  if (!read.literal("Foraging-")) return std::nullopt;
+  auto first = read.digits();
+  if (!first) return std::nullopt;
+  std::optional<std::string> sight;
+  if (read.literal("s-")) {
+    sight = first;
+    first = read.digits();
+    if (!first) return std::nullopt;
+  }
+  const std::string rows = *first;
+  if (!read.literal("x")) return std::nullopt;
+  const auto cols = read.digits();
+  if (!cols || !read.literal("-")) return std::nullopt;
+  const auto players = read.digits();
+  if (!players || !read.literal("p-")) return std::nullopt;
+  const auto foods = read.digits();
+  if (!foods || !read.literal("f")) return std::nullopt;
+  const bool coop = read.literal("-coop");
+  if (!read.literal("-v3") || !read.at_end()) return std::nullopt;
+  Kwargs preset{{"players", *players},
+                {"field_size", fmt::format("{}x{}", rows, *cols)},
+                {"max_num_food", *foods},
+                {"sight", sight.value_or(rows)},
+                {"force_coop", coop ? "true" : "false"},
                 {"max_episode_steps", "50"}};
   return preset;
 }

@@ -121,6 +121,15 @@ TEST(LevelBasedForaging_Unit, IdsGiveTheRegisteredKeywords) {
   EXPECT_FALSE(sighted.params().force_coop);
   EXPECT_EQ(sighted.observation_space().size(), 3 * 3 + 3 * 3);
   EXPECT_THROW(make_multi_agent("Foraging-8x8-2p-2f-v2"), std::invalid_argument);
+  for (const char* not_an_id :
+       {"Foraging-8x8-2p-2f-coop", "Foraging-s-8x8-2p-2f-v3", "Foraging-8x-2p-2f-v3",
+        "Foraging-8x8-2p-2f-coop-v3 ", "Foraging-2s-8x8-2p-f-v3", "Foraging-8x8-2p-2f-v33"}) {
+    EXPECT_THROW(make_multi_agent(not_an_id), std::invalid_argument) << not_an_id;
+  }
+  // An ID of twenty thousand digits (the fuzzer's find: the regex that read
+  // IDs overflowed the stack) is read in one pass and refused by its field.
+  const std::string long_id = "Foraging-" + std::string(20'000, '8') + "x9-22p-41f-v3";
+  EXPECT_THROW(make_multi_agent(long_id), std::invalid_argument);
   EXPECT_THROW(make_multi_agent("Foraging-8x8-2p-2f-v3", {{"playres", "3"}}),
                std::invalid_argument);
   EXPECT_THROW(make_multi_agent("Foraging-8x8-2p-2f-v3", {{"field_size", "8by8"}}),
