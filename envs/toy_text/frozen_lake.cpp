@@ -210,15 +210,24 @@ bool has_path_to_goal(const std::vector<std::string>& desc) {
 }
 
 std::vector<std::string> generate_random_map(int size, double p, numpy::Generator& rng) {
-  if (size < 2)
+  if (size < 2 || size > kMaxRandomMapSize) {
     throw std::invalid_argument(
-        fmt::format("generate_random_map: size must be at least 2, got {}", size));
+        fmt::format("generate_random_map: size must be 2 to {}, got {}", kMaxRandomMapSize, size));
+  }
   if (!(p > 0.0 && p <= 1.0)) {
     throw std::invalid_argument(fmt::format("generate_random_map: p must be in (0, 1], got {}", p));
   }
   std::vector<std::string> board(static_cast<std::size_t>(size),
                                  std::string(static_cast<std::size_t>(size), 'F'));
+  const std::int64_t tiles = static_cast<std::int64_t>(size) * size;
+  std::int64_t drawn = 0;
   do {
+    if (drawn + tiles > std::max(kMaxRandomMapTiles, tiles)) {
+      throw std::invalid_argument(fmt::format(
+          "generate_random_map: {} maps of size {} with p = {} had no path from S to G; raise p",
+          drawn / tiles, size, p));
+    }
+    drawn += tiles;
     // np_random.choice(["F", "H"], (size, size), p=[p, 1 - p]): a draw a tile, row by row.
     for (auto& row : board) {
       for (char& tile : row) tile = rng.choice({p, 1 - p}) == 0 ? 'F' : 'H';

@@ -16,6 +16,7 @@
 // Gymnasium's; a reset without a seed continues the stream.
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -78,9 +79,18 @@ class FrozenLake final : public DiscreteEnv {
   int position_ = 0;
 };
 
+/// The largest side of a random map (a million tiles, a million states).
+inline constexpr int kMaxRandomMapSize = 1024;
+/// How many tiles generate_random_map draws at most, over all its redraws,
+/// before it gives up on a `p` too low to leave a path.
+inline constexpr std::int64_t kMaxRandomMapTiles = 20'000'000;
+
 /// A random square map of side `size` whose tiles are frozen with probability `p`,
 /// redrawn until a path leads from S (top left) to G (bottom right), as Gymnasium's
 /// generate_random_map(size, p, seed) draws it from numpy's default_rng(seed).
+/// Gymnasium draws for as long as it takes; this throws std::invalid_argument
+/// naming size and p once kMaxRandomMapTiles tiles gave no path (p = 0.8 on
+/// 8 x 8 needs a handful of draws), and for a size outside 2 to kMaxRandomMapSize.
 std::vector<std::string> generate_random_map(int size, double p, numpy::Generator& rng);
 
 /// True if G can be reached from the top-left tile through non-hole tiles.

@@ -186,6 +186,24 @@ TEST(FrozenLake_Reference, ASeededSlipperyEpisodeSlidesAsGymnasiums) {
   EXPECT_EQ(states, (std::vector<int>{0, 4, 0, 0, 0, 1, 1, 2, 6, 5}));
 }
 
+TEST(RandomMap_Unit, RefusesASizeOutOfRangeAndAPTooLowToLeaveAPath) {
+  numpy::Generator rng(5);
+  // 2,166,661 was the fuzzer's find: its map would have taken 4.7 TB.
+  for (int size : {1, kMaxRandomMapSize + 1, 2'166'661}) {
+    EXPECT_THROW(generate_random_map(size, 0.8, rng), std::invalid_argument) << size;
+  }
+  // Gymnasium would draw 8 x 8 maps with 5 % frozen tiles for ever.
+  try {
+    generate_random_map(8, 0.05, rng);
+    ADD_FAILURE() << "a map with a path at p = 0.05";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("had no path from S to G; raise p"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(generate_random_map(kMaxRandomMapSize, 0.8, rng).size(),
+            static_cast<std::size_t>(kMaxRandomMapSize));
+}
+
 TEST(RandomMap_Unit, AlwaysHasAPathAndFollowsP) {
   numpy::Generator rng(9);
   int holes = 0, tiles = 0;
