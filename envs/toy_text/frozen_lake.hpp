@@ -79,11 +79,12 @@ class FrozenLake final : public DiscreteEnv {
   int position_ = 0;
 };
 
-/// The largest side of a random map (a million tiles, a million states).
-inline constexpr int kMaxRandomMapSize = 1024;
+/// The largest side of a random map (65,536 tiles: as many states for a Q-table).
+inline constexpr int kMaxRandomMapSize = 256;
 /// How many tiles generate_random_map draws at most, over all its redraws,
-/// before it gives up on a `p` too low to leave a path.
-inline constexpr std::int64_t kMaxRandomMapTiles = 20'000'000;
+/// before it gives up on a `p` too low to leave a path: 78,125 maps of 8 x 8,
+/// where p = 0.3 leaves a path about once in 10,000.
+inline constexpr std::int64_t kMaxRandomMapTiles = 5'000'000;
 
 /// A random square map of side `size` whose tiles are frozen with probability `p`,
 /// redrawn until a path leads from S (top left) to G (bottom right), as Gymnasium's

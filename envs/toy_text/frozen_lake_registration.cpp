@@ -47,7 +47,7 @@ std::vector<KeywordSpec> frozen_lake_keywords() {
       {"is_slippery", "true", "move sideways with probability 1 - success_rate"},
       {"success_rate", "0.333333", "probability of the intended move on slippery ice"},
       {"reward_schedule", "1,0,0", "rewards for entering goal, hole, frozen tile"},
-      {"size", "8", "side of a random map, 2 to 1024 (map_name=random)"},
+      {"size", "8", "side of a random map, 2 to 256 (map_name=random)"},
       {"p", "0.8", "probability that a tile of a random map is frozen (map_name=random)"},
       {"map_seed", "", "seed of the random map (map_name=random); unset: fresh entropy"},
   };
