@@ -219,6 +219,7 @@ std::vector<std::string> generate_random_map(int size, double p, numpy::Generato
   }
   std::vector<std::string> board(static_cast<std::size_t>(size),
                                  std::string(static_cast<std::size_t>(size), 'F'));
+  const double frozen_below = p / (p + (1 - p));  // cumsum([p, 1 - p]) / its last
   const std::int64_t tiles = static_cast<std::int64_t>(size) * size;
   std::int64_t drawn = 0;
   do {
@@ -228,9 +229,11 @@ std::vector<std::string> generate_random_map(int size, double p, numpy::Generato
           drawn / tiles, size, p));
     }
     drawn += tiles;
-    // np_random.choice(["F", "H"], (size, size), p=[p, 1 - p]): a draw a tile, row by row.
+    // np_random.choice(["F", "H"], (size, size), p=[p, 1 - p]): one uniform a
+    // tile, row by row, frozen below the first entry of the normalised cdf
+    // (searchsorted side="right"), computed once as numpy computes it.
     for (auto& row : board) {
-      for (char& tile : row) tile = rng.choice({p, 1 - p}) == 0 ? 'F' : 'H';
+      for (char& tile : row) tile = rng.random() < frozen_below ? 'F' : 'H';
     }
     board.front().front() = 'S';
     board.back().back() = 'G';
