@@ -10,7 +10,6 @@
 #include <set>
 #include <vector>
 
-
 namespace rl {
 namespace {
 
