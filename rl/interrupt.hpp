@@ -8,6 +8,8 @@
 // The hyperparameter study pauses its trials the same way. The second exits
 // at once, losing only what came after the last checkpoint.
 
+#include <csignal>
+
 namespace rl {
 
 /// The exit status of an interrupted run: 128 + SIGINT, as shells report it.
@@ -24,6 +26,9 @@ void install_interrupt_handlers();
 /// asks the worker to stop, however often it comes: the command's second
 /// interrupt ends its workers with it.
 void install_worker_interrupt_handlers();
+/// {SIGINT, SIGTERM}: the signals to block while processes that will handle
+/// them are forked.
+sigset_t interrupt_signals();
 /// Whether an interrupt has asked the run to stop.
 bool interrupt_requested();
 

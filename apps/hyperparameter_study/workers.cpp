@@ -26,10 +26,8 @@ void run_in_workers(int workers, int jobs, const std::function<void(int job)>& r
   std::fflush(nullptr);  // or buffered output would be printed once per child
   const pid_t parent = getpid();
   // Interrupts wait while workers are forked, until each has its handlers.
-  sigset_t interrupts, unblocked;
-  sigemptyset(&interrupts);
-  sigaddset(&interrupts, SIGINT);
-  sigaddset(&interrupts, SIGTERM);
+  const sigset_t interrupts = interrupt_signals();
+  sigset_t unblocked;
   sigprocmask(SIG_BLOCK, &interrupts, &unblocked);
   std::vector<pid_t> children;
   for (int worker = 0; worker < workers; ++worker) {

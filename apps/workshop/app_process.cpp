@@ -30,10 +30,8 @@ int run_app_process(const std::vector<std::string>& argv, const std::filesystem:
   // The app starts with interrupts blocked, so one that comes before its
   // handlers are in (LibTorch takes a while to load) waits for them instead of
   // killing it; install_interrupt_handlers() unblocks them.
-  sigset_t interrupts, unblocked;
-  sigemptyset(&interrupts);
-  sigaddset(&interrupts, SIGINT);
-  sigaddset(&interrupts, SIGTERM);
+  const sigset_t interrupts = interrupt_signals();
+  sigset_t unblocked;
   sigprocmask(SIG_BLOCK, &interrupts, &unblocked);
   const pid_t child = fork();
   if (child < 0) {
