@@ -47,6 +47,20 @@ std::function<void(const std::string&, const std::string&)> assigner(const std::
   };
 }
 
+// A list's items. `--set` writes a list as `64,64`; the YAML flow form
+// `[64, 64]` is taken too, since that is how a config file spells the value.
+std::vector<std::string> list_items(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return {};
+  const auto last = text.find_last_not_of(" \t");
+  std::string body = text.substr(first, last - first + 1);
+  if (body.size() >= 2 && body.front() == '[' && body.back() == ']') {
+    body = body.substr(1, body.size() - 2);
+    if (body.find_first_not_of(" \t") == std::string::npos) return {};
+  }
+  return split_list(body);
+}
+
 }  // namespace
 
 void Config::add(Field field) {
@@ -110,7 +124,11 @@ void Config::bind(const std::string& key, std::vector<int>* field, std::string h
   add({key, std::move(help), false,
        [key, field](const std::string& text, const std::string& where) {
          std::vector<int> values;
-         for (const auto& item : split_list(text)) {
+         const auto items = list_items(text);
+         if (items.empty()) {
+           throw ConfigError(fmt::format("{}: {} = '{}' is an empty list", where, key, text));
+         }
+         for (const auto& item : items) {
            const auto value = parse_int(item);
            if (!value || *value < INT32_MIN || *value > INT32_MAX) {
              throw ConfigError(
@@ -127,8 +145,7 @@ void Config::bind(const std::string& key, std::vector<double>* field, std::strin
   add({key, std::move(help), false,
        [key, field](const std::string& text, const std::string& where) {
          std::vector<double> values;
-         const bool empty = text.find_first_not_of(" \t") == std::string::npos;
-         for (const auto& item : empty ? std::vector<std::string>{} : split_list(text)) {
+         for (const auto& item : list_items(text)) {
            const auto value = parse_double(item);
            if (!value || !std::isfinite(*value)) {
              throw ConfigError(

@@ -43,7 +43,8 @@ class Config {
   /// A string restricted to `choices`.
   void bind_choice(const std::string& key, std::string* field, std::vector<std::string> choices,
                    std::string help);
-  /// A list of integers: `key: [64, 64]` in YAML, `key=64,64` with set().
+  /// A list of integers: `key: [64, 64]` in YAML, `key=64,64` (or `key=[64,64]`) with
+  /// set(). An empty list is refused.
   void bind(const std::string& key, std::vector<int>* field, std::string help);
   void bind(const std::string& key, std::vector<double>* field, std::string help);
   /// A map of strings (env keywords): `key: {a: 1}` in YAML, `key.a=1` with set().

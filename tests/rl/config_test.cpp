@@ -13,6 +13,8 @@ struct Sample {
   bool verbose = false;
   std::string algorithm = "q_learning";
   Kwargs env_kwargs;
+  std::vector<int> hidden{64, 64};
+  std::vector<double> weights;
 };
 
 class Config_Unit : public ::testing::Test {
@@ -23,6 +25,8 @@ class Config_Unit : public ::testing::Test {
     config.bind("verbose", &sample.verbose, "talk");
     config.bind_choice("algorithm", &sample.algorithm, {"q_learning", "sarsa"}, "algorithm");
     config.bind("env_kwargs", &sample.env_kwargs, "env keywords");
+    config.bind("hidden", &sample.hidden, "layer widths");
+    config.bind("weights", &sample.weights, "weights");
   }
   // The message of the ConfigError that `action` throws.
   template <class F>
@@ -79,6 +83,25 @@ TEST_F(Config_Unit, BadValuesNameTheKey) {
   EXPECT_EQ(sample.episodes, 10) << "a failed load must not half-apply a bad value";
 }
 
+TEST_F(Config_Unit, ListsReadFromYamlAndFromSetInEitherSpelling) {
+  config.load_string("hidden: [32, 16]\nweights: [0.5, 2]\n", "a.yaml");
+  EXPECT_EQ(sample.hidden, (std::vector<int>{32, 16}));
+  EXPECT_EQ(sample.weights, (std::vector<double>{0.5, 2.0}));
+  config.set("hidden=8,4,2");
+  EXPECT_EQ(sample.hidden, (std::vector<int>{8, 4, 2}));
+  config.set("hidden= [ 128, 128 ] ");
+  EXPECT_EQ(sample.hidden, (std::vector<int>{128, 128}));
+  config.set("weights=[]");
+  EXPECT_TRUE(sample.weights.empty());
+  EXPECT_NE(error_of([&] { config.set("hidden=[]"); }).find("hidden = '[]' is an empty list"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { config.set("hidden=[64,x]"); }).find("is not a list of integers"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { config.set("hidden=[64,64"); }).find("is not a list of integers"),
+            std::string::npos);
+  EXPECT_EQ(sample.hidden, (std::vector<int>{128, 128})) << "a refused value must not half-apply";
+}
+
 TEST_F(Config_Unit, MalformedYamlIsAnErrorWithALine) {
   const auto message =
       error_of([&] { config.load_string("episodes: [1, 2\nverbose: true\n", "bad.yaml"); });
@@ -125,6 +148,7 @@ TEST_F(Config_Unit, YamlOutputReadsBackToTheSameValues) {
   config.set("agent.alpha=0.75");
   config.set("episodes=99");
   config.set("env_kwargs.map_name=8x8");
+  config.set("hidden=[32,16]");
   const std::string yaml = config.to_yaml();
   Sample other;
   Config reader("sample");
@@ -133,10 +157,15 @@ TEST_F(Config_Unit, YamlOutputReadsBackToTheSameValues) {
   reader.bind("verbose", &other.verbose, "");
   reader.bind_choice("algorithm", &other.algorithm, {"q_learning", "sarsa"}, "");
   reader.bind("env_kwargs", &other.env_kwargs, "");
+  reader.bind("hidden", &other.hidden, "");
+  other.weights = {1.0};
+  reader.bind("weights", &other.weights, "");
   reader.load_string(yaml, "round trip");
   EXPECT_DOUBLE_EQ(other.alpha, 0.75);
   EXPECT_EQ(other.episodes, 99);
   EXPECT_EQ(other.env_kwargs.at("map_name"), "8x8");
+  EXPECT_EQ(other.hidden, (std::vector<int>{32, 16}));
+  EXPECT_TRUE(other.weights.empty()) << "an empty list must read back as empty\n" << yaml;
 }
 
 }  // namespace
