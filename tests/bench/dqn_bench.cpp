@@ -15,6 +15,7 @@
 #include "agents/torch_runtime.hpp"
 #include "agents/value_based/dqn.hpp"
 #include "envs/registry.hpp"
+#include "mlp_gemms.hpp"
 
 namespace {
 
@@ -44,46 +45,13 @@ void BM_DqnUpdate(benchmark::State& state) {
 BENCHMARK(BM_DqnUpdate)->DenseRange(0, 1)->ArgName("closed_form")->Unit(benchmark::kMicrosecond);
 
 void BM_DqnUpdateGemms(benchmark::State& state) {
-  rl::set_torch_threads(1);
   const auto config = bench_config();
-  const std::int64_t rows = config.batch_size;
   std::vector<std::int64_t> widths{4};
   for (const int h : config.hidden) widths.push_back(h);
   widths.push_back(2);
-  const auto layers = widths.size() - 1;
-  std::vector<torch::Tensor> weights, biases, activations, weight_grads, input_grads;
-  activations.push_back(torch::randn({rows, widths[0]}));
-  for (std::size_t k = 0; k < layers; ++k) {
-    weights.push_back(torch::randn({widths[k + 1], widths[k]}));
-    biases.push_back(torch::randn({widths[k + 1]}));
-    activations.push_back(torch::empty({rows, widths[k + 1]}));
-    weight_grads.push_back(torch::empty({widths[k + 1], widths[k]}));
-    input_grads.push_back(torch::empty({rows, widths[k]}));
-  }
-  double flops = 0;
-  for (std::size_t k = 0; k < layers; ++k) {
-    const double layer = 2.0 * static_cast<double>(rows * widths[k] * widths[k + 1]);
-    flops += 3 * layer;         // the online, online-next and target passes
-    flops += layer;             // the weight gradient
-    if (k > 0) flops += layer;  // the input gradient (none for the observations)
-  }
-  const auto forward = [&] {
-    for (std::size_t k = 0; k < layers; ++k) {
-      at::addmm_out(activations[k + 1], biases[k], activations[k], weights[k].t());
-    }
-  };
-  for (auto _ : state) {
-    for (int pass = 0; pass < 3; ++pass) forward();
-    for (std::size_t k = layers; k-- > 0;) {
-      const auto& d_out = activations[k + 1];  // stands in for d loss / d output
-      at::mm_out(weight_grads[k], d_out.t(), activations[k]);
-      if (k > 0) at::mm_out(input_grads[k], d_out, weights[k]);
-    }
-    benchmark::DoNotOptimize(input_grads[1].data_ptr<float>());
-  }
-  state.counters["MFLOP"] = flops / 1e6;
-  state.counters["GFLOP/s"] =
-      benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  // The online, online-next and target passes, then one backward pass.
+  std::vector<rl::bench::MlpGemms> network{{widths, config.batch_size, 3}};
+  rl::bench::time_gemms(state, network);
 }
 BENCHMARK(BM_DqnUpdateGemms)->Unit(benchmark::kMicrosecond);
 

@@ -2,7 +2,8 @@
 // and critic, minibatches of 256), pinned to one core and one thread:
 //   taskset -c 0 build/tests/bench/rl_bench --benchmark_filter=Ppo
 // BM_PpoMinibatchGradient: one minibatch's loss gradient, through autograd
-// (arg 0) or in closed form (arg 1); BM_PpoOptimizerStep: clipping and Adam on
+// (arg 0) or in closed form (arg 1); BM_PpoMinibatchGemms: its matrix
+// products alone, the arithmetic limit; BM_PpoOptimizerStep: clipping and Adam on
 // the flat parameters; BM_PpoSelect: gathering a shuffled minibatch;
 // BM_PpoCollect: one rollout of 8 envs x 32 steps (sampling, storing, values).
 #include <benchmark/benchmark.h>
@@ -10,6 +11,7 @@
 #include "agents/policy_gradient/ppo.hpp"
 #include "agents/torch_runtime.hpp"
 #include "envs/registry.hpp"
+#include "mlp_gemms.hpp"
 
 namespace {
 
@@ -56,6 +58,24 @@ void BM_PpoMinibatchGradient(benchmark::State& state) {
   for (auto _ : state) collected.agent.gradient_on(batch, state.range(0) == 1);
 }
 BENCHMARK(BM_PpoMinibatchGradient)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The same minibatch's matrix products alone (one forward and one backward
+// pass of the actor, 4-64-64-2, and of the critic, 4-64-64-1): the arithmetic
+// limit BM_PpoMinibatchGradient/1 is measured against.
+void BM_PpoMinibatchGemms(benchmark::State& state) {
+  const auto config = cartpole_config();
+  std::vector<std::int64_t> actor{4}, critic{4};
+  for (const int h : config.hidden) {
+    actor.push_back(h);
+    critic.push_back(h);
+  }
+  actor.push_back(2);
+  critic.push_back(1);
+  std::vector<rl::bench::MlpGemms> networks{{actor, config.batch_size, 1},
+                                            {critic, config.batch_size, 1}};
+  rl::bench::time_gemms(state, networks);
+}
+BENCHMARK(BM_PpoMinibatchGemms)->Unit(benchmark::kMicrosecond);
 
 void BM_PpoOptimizerStep(benchmark::State& state) {
   CollectedAgent collected;
