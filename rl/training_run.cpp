@@ -185,6 +185,13 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
   // check.every: checks at whole multiples of it, counted in the budget's unit.
   const std::int64_t every = checks.enabled() ? config_.check.every : 0;
   std::int64_t next_every = every > 0 ? (trainee.budget_used() / every + 1) * every : -1;
+  // The policy to ship should the very first updates go non-finite, before any
+  // row keeps one: the initial (or the resumed) one. Once, so outside the time
+  // budget of keep_finite_policy(), which still keeps at the first row.
+  if (checks.count() == 0) {
+    trainee.keep_best();
+    last_good_step_ = trainee.env_steps();
+  }
   while (trainee.budget_used() < trainee.budget() && episodes_left() && !checks.stops_training() &&
          !stop_mean_reached && !pruned_ && !non_finite_) {
     if (interrupt_requested()) {
@@ -272,7 +279,8 @@ nlohmann::json TrainingRun::train(Trainee& trainee) {
       next_every = (trainee.budget_used() / every + 1) * every;
       run_check();
     }
-    if (next_checkpoint > 0 && steps >= next_checkpoint) {
+    // A non-finite step has ended the run: its numbers must not replace the last checkpoint.
+    if (!non_finite_ && next_checkpoint > 0 && steps >= next_checkpoint) {
       next_checkpoint += config_.checkpoint_every;
       progress.flush();
       tensorboard.flush();

@@ -321,6 +321,19 @@ TEST(TrainingRun_Unit, ALossGoneNonFiniteStopsTheRunAtItsUpdateOrElseAtTheNextRo
   }
 }
 
+TEST(TrainingRun_Unit, TheStepThatWentNonFiniteWritesNoCheckpoint) {
+  DivergingTrainee trainee(1000, /*says_so=*/true);
+  TrainingRunConfig config;
+  config.eval_episodes = 2;
+  config.log_every = 100;
+  config.checkpoint_every = 65;  // written at step 70, then due at 130: the NaN step
+  const auto setup = setup_in("nan_no_checkpoint");
+  const auto summary = TrainingRun(setup, config).train(trainee);
+  EXPECT_EQ(summary["env_steps"], 130);
+  const std::string state = read_text_file(setup.run_dir / "checkpoint" / "state.txt");
+  EXPECT_EQ(state.substr(0, state.find(' ')), "70") << "the checkpoint of step 70 must stay";
+}
+
 TEST(TrainingRun_Unit, AStoppedRunResumesToTheSameSummary) {
   TrainingRunConfig config;
   config.checkpoint_every = 50;
