@@ -145,7 +145,7 @@ double TabularAgent::next_value(int next_state, int /*next_action*/) const {
 double TabularAgent::move_toward(Eigen::MatrixXd& table, int state, int action, double target) {
   const double td_error = target - table(state, action);
   table(state, action) += alpha() * td_error;
-  max_td_error_ = std::max(max_td_error_, std::abs(td_error));
+  max_td_error_ = max_keeping_nan(max_td_error_, std::abs(td_error));
   return td_error;
 }
 

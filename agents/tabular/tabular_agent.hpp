@@ -12,7 +12,10 @@
 // terminal state, so the value of the last state still counts.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -61,6 +64,12 @@ struct Transition {
   bool terminated;
 };
 
+/// The larger of `a` and `b`, or NaN if either is: a running maximum that
+/// keeps a NaN instead of skipping it, as std::max does.
+inline double max_keeping_nan(double a, double b) {
+  return std::isnan(a) || std::isnan(b) ? std::numeric_limits<double>::quiet_NaN() : std::max(a, b);
+}
+
 class TabularAgent {
  public:
   TabularAgent(int num_states, int num_actions, TabularConfig config, std::uint64_t seed);
@@ -98,7 +107,9 @@ class TabularAgent {
   std::int64_t episodes_done() const { return episodes_; }
   /// The state the last training episode ended in (-1 before any).
   int last_state() const { return last_state_; }
-  /// The largest |TD error| seen since the last call: shows when learning has stalled.
+  /// The largest |TD error| seen since the last call: shows when learning has
+  /// stalled. NaN if any of them was (a NaN reward), so that the training run's
+  /// check of the numbers sees it.
   double take_max_td_error();
 
   int num_states() const { return static_cast<int>(q_.rows()); }

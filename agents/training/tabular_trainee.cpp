@@ -21,7 +21,7 @@ TabularTrainee::TabularTrainee(TabularAgent& agent, EnvMaker make_env, int episo
 void TabularTrainee::advance() {
   const EpisodeRecord episode = agent_.train_episode(*env_, next_reset_seed());
   record(episode, episode.terminated && is_success_(agent_.last_state()));
-  interval_td_error_ = std::max(interval_td_error_, agent_.take_max_td_error());
+  interval_td_error_ = max_keeping_nan(interval_td_error_, agent_.take_max_td_error());
 }
 
 std::vector<Metric> TabularTrainee::metrics() const {

@@ -6,6 +6,7 @@
 // evaluation play the greedy policy on envs of their own.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -33,6 +34,9 @@ class TabularTrainee : public EpisodicTrainee {
   /// and over the episodes since the last progress row: the share that reached
   /// it, the mean length, the largest |TD error|.
   std::vector<Metric> metrics() const override;
+  /// Whether every TD error since the last row was finite: a NaN or infinite
+  /// reward stops the run at the episode that met it.
+  bool updates_finite() const override { return std::isfinite(interval_td_error_); }
   void start_interval() override;
 
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;

@@ -66,6 +66,14 @@ class TeamTrainee : public Trainee {
   std::int64_t budget_used() const override { return agent_.env_steps(); }
   std::string budget_unit() const override { return "steps"; }
   std::vector<Metric> metrics() const override { return agent_.metrics(); }
+  /// The team agents' metrics are their last update's numbers (a few losses and
+  /// statistics), cheap enough to look at after every advance().
+  bool updates_finite() const override {
+    for (const Metric& metric : agent_.metrics()) {
+      if (!std::isfinite(metric.value)) return false;
+    }
+    return true;
+  }
   bool checks_each_episode() const override { return Agent::kChecksEachEpisode; }
 
   Evaluation greedy_check(int episodes, std::uint64_t seed) override {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "agents/tabular/q_learning.hpp"
@@ -96,6 +97,41 @@ TEST(TabularTrainee_Learning, ACheckCallbackPrunesTheRun) {
   EXPECT_TRUE(summary["pruned"].get<bool>());
   EXPECT_LT(summary["episodes"].get<int>(), 1000);
   EXPECT_GE(checked_at[1] - checked_at[0], 300);
+}
+
+/// Q-learning whose bootstrap value turns NaN from its 300th step on, as a
+/// NaN reward of a user's env would make it.
+class PoisonedQLearning : public QLearning {
+ public:
+  using QLearning::QLearning;
+  std::int64_t poisoned_from = 300;
+
+ protected:
+  double next_value(int next_state, int next_action) const override {
+    return steps_done() >= poisoned_from ? std::nan("")
+                                         : QLearning::next_value(next_state, next_action);
+  }
+};
+
+TEST(TabularTrainee_Unit, ANanTdErrorStopsTheRunAtItsEpisodeNotAtTheNextRow) {
+  PoisonedQLearning agent(16, 4, tuned_deterministic(), /*seed=*/3);
+  TabularTrainee trainee(agent, deterministic_lake(), /*episodes=*/1000, at_goal);
+  TrainingRunConfig config;
+  config.eval_episodes = 10;
+  config.log_every = 500;  // episodes: far more than the poisoned step takes
+  const auto summary = TrainingRun(setup_in("nan"), config).train(trainee);
+  std::string message;
+  for (const auto& w : summary["warnings"]) {
+    if (w["code"] == "non_finite") message = w["message"].get<std::string>();
+  }
+  EXPECT_NE(message.find("max_td_error became nan"), std::string::npos)
+      << summary["warnings"].dump(2);
+  // It stops within the episode that made the NaN: a few steps past it.
+  const auto steps = summary["env_steps"].get<std::int64_t>();
+  EXPECT_GT(steps, agent.poisoned_from);
+  EXPECT_LE(steps, agent.poisoned_from + 100) << "FrozenLake's episodes end within 100 steps";
+  EXPECT_LT(summary["episodes"].get<int>(), 500) << "stopped before the first row";
+  EXPECT_TRUE(std::isfinite(summary["eval_mean_return"].get<double>()));
 }
 
 TEST(TabularTrainee_Unit, HasNoCheckpoints) {
