@@ -1,12 +1,14 @@
 // The workshop app as a user runs it: Ctrl-C, and the same command again.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "rl/files.hpp"
+#include "rl/run_lock.hpp"
 #include "tests/support/app_process.hpp"
 #include "tests/support/interrupted_run.hpp"
 #include "tests/support/scratch.hpp"
@@ -85,6 +87,19 @@ TEST(Workshop_App, AnUnknownRunNameIsRefusedNamingTheKnownOnes) {
   const auto result = run_command(kWorkshop + " --only cartpole --out " + dir.string());
   EXPECT_NE(result.status, 0);
   EXPECT_TRUE(contains(result.output, "cartpole_dqn_tuned")) << result.output;
+  EXPECT_FALSE(fs::exists(dir / "REPORT.md"));
+}
+
+TEST(Workshop_App, AFolderInUseIsRefusedNamingTheProcessThatHoldsIt) {
+  const auto dir = scratch("in_use");
+  fs::create_directories(dir);
+  const rl::RunLock held(dir);  // this test process stands for a workshop in progress
+  const auto refused =
+      run_command(kWorkshop + " --only frozen_lake_deterministic --out " + dir.string());
+  EXPECT_EQ(refused.status, 1) << refused.output;
+  EXPECT_TRUE(contains(refused.output, "is in use")) << refused.output;
+  EXPECT_TRUE(contains(refused.output, "process " + std::to_string(getpid()))) << refused.output;
+  EXPECT_FALSE(fs::exists(dir / "frozen_lake_deterministic")) << "no run was started";
   EXPECT_FALSE(fs::exists(dir / "REPORT.md"));
 }
 
