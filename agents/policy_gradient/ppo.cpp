@@ -92,12 +92,18 @@ void Ppo::learn() {
   GradientNorms norms(config_.max_grad_norm);
   int batches = 0, epochs = 0;
   bool kl_stop = false;
+  // A minibatch as large as the rollout is the whole rollout in every epoch:
+  // its loss is a mean over rows, which no order changes, so it is neither
+  // shuffled nor gathered.
+  const bool whole_rollout = config_.batch_size >= rows;
+  const RolloutBatch everything = whole_rollout ? rollout_->all() : RolloutBatch{};
   for (int epoch = 0; epoch < config_.n_epochs && !kl_stop; ++epoch) {
-    const auto order = torch::randperm(rows, generator_, torch::kLong);
+    const auto order =
+        whole_rollout ? torch::Tensor() : torch::randperm(rows, generator_, torch::kLong);
     for (std::int64_t start = 0; start < rows; start += config_.batch_size) {
-      const auto indices =
-          order.narrow(0, start, std::min<std::int64_t>(config_.batch_size, rows - start));
-      compute_gradient(rollout_->select(indices), batch_stats);
+      const auto size = std::min<std::int64_t>(config_.batch_size, rows - start);
+      compute_gradient(whole_rollout ? everything : rollout_->select(order.narrow(0, start, size)),
+                       batch_stats);
       if (config_.target_kl > 0 && batch_stats.approx_kl > 1.5 * config_.target_kl) {
         kl_stop = true;  // this minibatch's step is not taken
         break;
