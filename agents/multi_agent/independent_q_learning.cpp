@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <istream>
 #include <ostream>
@@ -59,6 +60,12 @@ double IndependentQLearning::epsilon() const {
   return config_.tabular.epsilon.value(env_steps_, episodes_, progress);
 }
 
+double IndependentQLearning::take_max_td_error() {
+  const double largest = max_td_error_;
+  max_td_error_ = 0.0;
+  return largest;
+}
+
 int IndependentQLearning::greedy(int agent, const float* observation, Rng& rng) {
   const auto& row = values(agent, observation);
   return argmax(row.data(), num_actions_, 1, config_.tabular.tie_break, rng);
@@ -96,8 +103,10 @@ EpisodeRecord IndependentQLearning::train_episode(MultiAgentEnv& env,
     const auto status = env.step(actions);
     ++env_steps_;
     for (int i = 0; i < num_agents_; ++i) {
-      learn(i, {observations.row(i).data(), actions[static_cast<std::size_t>(i)], env.rewards()[i],
-                env.observations().row(i).data(), status.terminated});
+      const double td_error =
+          learn(i, {observations.row(i).data(), actions[static_cast<std::size_t>(i)],
+                    env.rewards()[i], env.observations().row(i).data(), status.terminated});
+      max_td_error_ = max_keeping_nan(max_td_error_, std::abs(td_error));
     }
     record.episode_return += env.rewards().sum();
     ++record.length;

@@ -81,6 +81,9 @@ class IndependentQLearning {
   std::vector<double>& values(int agent, const float* observation);
 
   double epsilon() const;
+  /// The largest |TD error| that learn() returned since the last call (NaN if
+  /// one was NaN), and starts the next such maximum.
+  double take_max_td_error();
   std::int64_t env_steps() const { return env_steps_; }
   std::int64_t episodes_done() const { return episodes_; }
   /// Observations in the agent's table.
@@ -106,6 +109,7 @@ class IndependentQLearning {
   std::vector<Table> tables_;
   Rng rng_;
   std::int64_t env_steps_ = 0, episodes_ = 0;
+  double max_td_error_ = 0.0;
 };
 
 }  // namespace rl

@@ -17,6 +17,12 @@ IqlTrainee::IqlTrainee(IndependentQLearning& agent, EnvMaker make_env)
 void IqlTrainee::advance() {
   const EpisodeRecord episode = agent_.train_episode(*env_, next_reset_seed());
   record(episode, episode.terminated);
+  interval_td_error_ = max_keeping_nan(interval_td_error_, agent_.take_max_td_error());
+}
+
+void IqlTrainee::start_interval() {
+  EpisodicTrainee::start_interval();
+  interval_td_error_ = 0.0;
 }
 
 std::vector<Metric> IqlTrainee::metrics() const {
@@ -25,6 +31,7 @@ std::vector<Metric> IqlTrainee::metrics() const {
       {"success_rate_100", "charts/success_rate", trailing_mean(successes(), 100)},
       {"states_seen", "charts/states_seen", static_cast<double>(agent_.states_seen(0))}};
   for (auto& metric : interval_metrics()) metrics.push_back(std::move(metric));
+  metrics.push_back({"max_td_error", "losses/max_td_error", interval_td_error_});
   return metrics;
 }
 

@@ -4,6 +4,7 @@
 // when the task terminates (CoopGoal-v0: all agents on the goal together);
 // the policy file is the agents' Q-tables as text (q_tables.txt).
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -23,7 +24,14 @@ class IqlTrainee : public EpisodicTrainee {
   void advance() override;
   std::int64_t env_steps() const override { return agent_.env_steps(); }
   std::int64_t updates() const override { return agent_.env_steps(); }
+  /// epsilon, the share of the last 100 episodes that reached the goal, the
+  /// states seen, and over the episodes since the last progress row: the share
+  /// that reached it, the mean length, the largest |TD error|.
   std::vector<Metric> metrics() const override;
+  /// Whether every TD error since the last row was finite: a NaN or infinite
+  /// reward stops the run at the episode that met it.
+  bool updates_finite() const override { return std::isfinite(interval_td_error_); }
+  void start_interval() override;
 
   /// Greedy episodes; each one's return is the team's (the agents' sum).
   Evaluation greedy_check(int episodes, std::uint64_t seed) override;
@@ -44,6 +52,7 @@ class IqlTrainee : public EpisodicTrainee {
   EnvMaker make_env_;
   std::unique_ptr<MultiAgentEnv> env_, check_env_;
   std::optional<std::string> best_;  ///< the tables as text
+  double interval_td_error_ = 0.0;   ///< the largest |TD error| since the last row
 };
 
 }  // namespace rl

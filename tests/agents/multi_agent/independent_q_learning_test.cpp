@@ -1,14 +1,19 @@
 // Tabular independent Q-learning: its update on hand-computed numbers, one
 // table per agent or a shared one, tables saved and loaded, and learning the
-// workshop's cooperative task with the team reward.
+// workshop's cooperative task with the team reward, and a NaN update stopping
+// the run.
 #include "agents/multi_agent/independent_q_learning.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "agents/training/iql_trainee.hpp"
 #include "envs/registry.hpp"
+#include "rl/training_run.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace rl {
 namespace {
@@ -69,6 +74,49 @@ TEST(IndependentQLearning_Learning, TeamRewardTeachesTheAgentsToMeetOnTheGoal) {
   double together = 0;
   for (auto t : evaluation.terminated) together += t;
   EXPECT_GE(together / 200, 0.95);
+}
+
+/// Independent Q-learning whose update turns NaN from its 300th env step on, as
+/// a NaN reward of a user's env would make it (through the learn() hook).
+class PoisonedIql : public IndependentQLearning {
+ public:
+  using IndependentQLearning::IndependentQLearning;
+  std::int64_t poisoned_from = 300;
+
+  double learn(int agent, const AgentTransition& transition) override {
+    const double error = IndependentQLearning::learn(agent, transition);
+    return env_steps() >= poisoned_from ? std::nan("") : error;
+  }
+};
+
+TEST(IqlTrainee_Unit, ANanTdErrorStopsTheRunAtItsEpisodeNotAtTheNextRow) {
+  IqlConfig config;
+  config.episodes = 2000;
+  const auto make_env = [] { return make_multi_agent("CoopGoal-v0", {{"size", "4"}}); };
+  PoisonedIql agent(2, 4, make_env()->observation_space().size(), config, 3);
+  IqlTrainee trainee(agent, make_env);
+  RunSetup setup;
+  setup.app = "independent_q_learning_test";
+  setup.title = "CoopGoal-v0";
+  setup.run_dir = testing::scratch_path("independent_q_learning_test", "nan");
+  std::filesystem::create_directories(setup.run_dir);
+  setup.seed = 3;
+  setup.quiet = true;
+  TrainingRunConfig run;
+  run.eval_episodes = 10;
+  run.log_every = 1000;  // episodes: far more than the poisoned step takes
+  const auto summary = TrainingRun(setup, run).train(trainee);
+  std::string message;
+  for (const auto& w : summary["warnings"]) {
+    if (w["code"] == "non_finite") message = w["message"].get<std::string>();
+  }
+  EXPECT_NE(message.find("max_td_error became nan"), std::string::npos)
+      << summary["warnings"].dump(2);
+  const auto steps = summary["env_steps"].get<std::int64_t>();
+  EXPECT_GT(steps, agent.poisoned_from);
+  EXPECT_LE(steps, agent.poisoned_from + 50) << "CoopGoal's episodes end within 50 steps";
+  EXPECT_LT(summary["episodes"].get<int>(), 1000) << "stopped before the first row";
+  EXPECT_TRUE(std::isfinite(summary["eval_mean_return"].get<double>()));
 }
 
 }  // namespace
