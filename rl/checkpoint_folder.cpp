@@ -131,6 +131,18 @@ void swap_in(const fs::path& fresh, const fs::path& dir, const fs::path& previou
       "{} {}: the checkpoint is damaged or incomplete and cannot be resumed", file.string(), why));
 }
 
+/// A manifest number that must be a whole number >= 0. JSON also writes 1e37,
+/// -3 or 1.5 there, and converting those to an integer is undefined.
+std::uintmax_t whole_number(const nlohmann::json& entry, const char* key,
+                            const fs::path& manifest_file) {
+  const auto& value = entry.at(key);
+  if (!value.is_number_unsigned()) {
+    refuse(manifest_file, fmt::format("gives \"{}\" as {}, not a whole number", key,
+                                      value.is_number() ? value.dump() : value.type_name()));
+  }
+  return value.get<std::uintmax_t>();
+}
+
 }  // namespace
 
 void write_checkpoint_folder(const fs::path& dir,
@@ -164,13 +176,12 @@ void verify_checkpoint_folder(const fs::path& dir) {
   nlohmann::json manifest;
   try {
     manifest = nlohmann::json::parse(read_text_file(manifest_file));
-    if (manifest.at("format").get<int>() != 1) {
-      refuse(manifest_file,
-             fmt::format("has format {}, this build reads 1", manifest.at("format").get<int>()));
-    }
+    const auto format = whole_number(manifest, "format", manifest_file);
+    if (format != 1)
+      refuse(manifest_file, fmt::format("has format {}, this build reads 1", format));
     for (const auto& entry : manifest.at("files")) {
       const fs::path name = entry.at("file").get<std::string>();
-      const auto bytes = entry.at("bytes").get<std::uintmax_t>();
+      const auto bytes = whole_number(entry, "bytes", manifest_file);
       const auto crc = entry.at("crc32c").get<std::string>();
       if (name.empty() || name.is_absolute() || name.lexically_normal() != name ||
           *name.begin() == "..") {

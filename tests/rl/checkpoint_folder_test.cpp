@@ -101,6 +101,18 @@ TEST(CheckpointFolder_Unit, AMissingOrMalformedManifestIsRefused) {
     std::ofstream(manifest, std::ios::trunc) << bad;
     EXPECT_NE(refusal(dir).find("manifest.json"), std::string::npos) << bad << ": " << refusal(dir);
   }
+  // Numbers JSON allows but no size or format is; converting them was
+  // undefined behaviour (found by checkpoint_manifest_fuzzer).
+  for (const std::string bad :
+       {R"({"format": 1, "files": [{"file": "state.txt", "bytes": 1.4e37, "crc32c": "0"}]})",
+        R"({"format": 1, "files": [{"file": "state.txt", "bytes": -14, "crc32c": "0"}]})",
+        R"({"format": 1, "files": [{"file": "state.txt", "bytes": 14.5, "crc32c": "0"}]})",
+        R"({"format": 1e300, "files": []})", R"({"format": "1", "files": []})"}) {
+    std::ofstream(manifest, std::ios::trunc) << bad;
+    const std::string why = refusal(dir);
+    EXPECT_NE(why.find("manifest.json gives"), std::string::npos) << bad << ": " << why;
+    EXPECT_NE(why.find("not a whole number"), std::string::npos) << bad << ": " << why;
+  }
   fs::remove(manifest);
   EXPECT_NE(refusal(dir).find("manifest.json is missing"), std::string::npos) << refusal(dir);
 }
