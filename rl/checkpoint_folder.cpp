@@ -131,18 +131,6 @@ void swap_in(const fs::path& fresh, const fs::path& dir, const fs::path& previou
       "{} {}: the checkpoint is damaged or incomplete and cannot be resumed", file.string(), why));
 }
 
-/// A manifest number that must be a whole number >= 0. JSON also writes 1e37,
-/// -3 or 1.5 there, and converting those to an integer is undefined.
-std::uintmax_t whole_number(const nlohmann::json& entry, const char* key,
-                            const fs::path& manifest_file) {
-  const auto& value = entry.at(key);
-  if (!value.is_number_unsigned()) {
-    refuse(manifest_file, fmt::format("gives \"{}\" as {}, not a whole number", key,
-                                      value.is_number() ? value.dump() : value.type_name()));
-  }
-  return value.get<std::uintmax_t>();
-}
-
 }  // namespace
 
 void write_checkpoint_folder(const fs::path& dir,
@@ -174,14 +162,21 @@ void verify_checkpoint_folder(const fs::path& dir) {
   if (!fs::exists(dir)) throw std::runtime_error(dir.string() + ": no checkpoint here");
   if (!fs::exists(manifest_file)) refuse(manifest_file, "is missing");
   nlohmann::json manifest;
+  const auto number = [&](const nlohmann::json& object, const char* key) {
+    try {
+      return whole_number(object, key);
+    } catch (const std::invalid_argument& error) {
+      refuse(manifest_file, fmt::format("is malformed ({})", error.what()));
+    }
+  };
   try {
     manifest = nlohmann::json::parse(read_text_file(manifest_file));
-    const auto format = whole_number(manifest, "format", manifest_file);
+    const auto format = number(manifest, "format");
     if (format != 1)
       refuse(manifest_file, fmt::format("has format {}, this build reads 1", format));
     for (const auto& entry : manifest.at("files")) {
       const fs::path name = entry.at("file").get<std::string>();
-      const auto bytes = whole_number(entry, "bytes", manifest_file);
+      const auto bytes = number(entry, "bytes");
       const auto crc = entry.at("crc32c").get<std::string>();
       if (name.empty() || name.is_absolute() || name.lexically_normal() != name ||
           *name.begin() == "..") {

@@ -66,4 +66,15 @@ std::string read_text_file(const fs::path& path) {
   return content.str();
 }
 
+std::uint64_t whole_number(const nlohmann::json& object, const std::string& key) {
+  const auto& value = object.at(key);
+  if (!value.is_number_unsigned()) {
+    throw std::invalid_argument(
+        "\"" + key + "\" is " +
+        (value.is_number() ? value.dump() : std::string(value.type_name())) +
+        ", not a whole number");
+  }
+  return value.get<std::uint64_t>();
+}
+
 }  // namespace rl

@@ -3,6 +3,7 @@
 // renamed over it, so a run killed at any moment leaves either the old file or the
 // new one, never half of one.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
@@ -25,5 +26,12 @@ void write_json_file(const std::filesystem::path& path, const nlohmann::json& va
 
 /// The whole file as text; throws std::runtime_error naming the file if unreadable.
 std::string read_text_file(const std::filesystem::path& path);
+
+/// `object[key]` as a whole number >= 0 (a seed, a size, a format number) from
+/// a JSON file on the user's disk. JSON also writes 1e37, -3 or 1.5 there, and
+/// converting those to an integer is undefined, so they throw
+/// std::invalid_argument ("\"seed\" is 1e+37, not a whole number"); a missing
+/// key throws nlohmann's out_of_range. Callers name the file.
+std::uint64_t whole_number(const nlohmann::json& object, const std::string& key);
 
 }  // namespace rl

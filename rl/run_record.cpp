@@ -18,10 +18,11 @@ void RunRecord::save(const std::filesystem::path& dir) const {
 
 RunRecord RunRecord::load(const std::filesystem::path& dir) {
   const auto file = dir / "run.json";
+  const std::string text = read_text_file(file);
   try {
-    const auto json = nlohmann::json::parse(read_text_file(file));
+    const auto json = nlohmann::json::parse(text);
     RunRecord record;
-    record.seed = json.at("seed").get<std::uint64_t>();
+    record.seed = whole_number(json, "seed");
     record.episode_returns = json.at("episode_returns").get<std::vector<double>>();
     record.episode_end_steps = json.at("episode_end_steps").get<std::vector<double>>();
     record.checks = json.at("checks");
@@ -29,7 +30,7 @@ RunRecord RunRecord::load(const std::filesystem::path& dir) {
     record.train_seconds = json.at("train_seconds").get<double>();
     record.extra = json.at("extra");
     return record;
-  } catch (const nlohmann::json::exception& error) {
+  } catch (const std::exception& error) {  // nlohmann's, or a seed that is no whole number
     throw std::runtime_error(file.string() + " is malformed: " + error.what());
   }
 }

@@ -163,7 +163,11 @@ std::uint64_t persisted_seed(const RunRequest& request, const std::filesystem::p
   if (!std::filesystem::exists(path)) {
     throw std::invalid_argument(run_dir.string() + " has no " + file + ": not " + what);
   }
-  return nlohmann::json::parse(read_text_file(path)).at("seed").get<std::uint64_t>();
+  try {
+    return rl::whole_number(nlohmann::json::parse(read_text_file(path)), "seed");
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(path.string() + " is malformed: " + error.what());
+  }
 }
 
 RunSetup run_setup(const RunRequest& request, const std::string& app, std::string title,

@@ -73,7 +73,12 @@ void check_report_seed(const fs::path& report_dir, std::uint64_t seed) {
     write_json_file(record, {{"seed", seed}});
     return;
   }
-  const auto started = json::parse(read_text_file(record)).at("seed").get<std::uint64_t>();
+  std::uint64_t started = 0;
+  try {
+    started = rl::whole_number(json::parse(read_text_file(record)), "seed");
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(record.string() + " is malformed: " + error.what());
+  }
   if (started != seed) {
     throw std::invalid_argument(
         fmt::format("{} holds the workshop of seed {}: go on with --seed {}, or give another --out",

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -101,6 +102,18 @@ TEST(Workshop_App, AFolderInUseIsRefusedNamingTheProcessThatHoldsIt) {
   EXPECT_TRUE(contains(refused.output, "process " + std::to_string(getpid()))) << refused.output;
   EXPECT_FALSE(fs::exists(dir / "frozen_lake_deterministic")) << "no run was started";
   EXPECT_FALSE(fs::exists(dir / "REPORT.md"));
+}
+
+TEST(Workshop_App, ASeedRecordThatIsNoWholeNumberIsRefusedNamingTheFile) {
+  const auto dir = scratch("bad_seed");
+  fs::create_directories(dir);
+  std::ofstream(dir / "workshop.json") << R"({"seed": 1e300})";
+  const auto refused =
+      run_command(kWorkshop + " --only frozen_lake_deterministic --out " + dir.string());
+  EXPECT_EQ(refused.status, 1) << refused.output;
+  EXPECT_TRUE(contains(refused.output, "workshop.json is malformed")) << refused.output;
+  EXPECT_TRUE(contains(refused.output, "not a whole number")) << refused.output;
+  EXPECT_FALSE(fs::exists(dir / "frozen_lake_deterministic")) << "no run was started";
 }
 
 }  // namespace

@@ -110,7 +110,7 @@ TEST(CheckpointFolder_Unit, AMissingOrMalformedManifestIsRefused) {
         R"({"format": 1e300, "files": []})", R"({"format": "1", "files": []})"}) {
     std::ofstream(manifest, std::ios::trunc) << bad;
     const std::string why = refusal(dir);
-    EXPECT_NE(why.find("manifest.json gives"), std::string::npos) << bad << ": " << why;
+    EXPECT_NE(why.find("manifest.json is malformed"), std::string::npos) << bad << ": " << why;
     EXPECT_NE(why.find("not a whole number"), std::string::npos) << bad << ": " << why;
   }
   fs::remove(manifest);

@@ -58,6 +58,24 @@ TEST(Json_Unit, WrittenFileParsesBack) {
   EXPECT_EQ(parsed["seed"], 3);
 }
 
+TEST(Json_Unit, AWholeNumberIsOnlyANonNegativeInteger) {
+  const auto object = nlohmann::json::parse(
+      R"({"seed": 18446744073709551615, "huge": 1.4e37, "negative": -3, "half": 1.5, "text": "7"})");
+  EXPECT_EQ(whole_number(object, "seed"), 18446744073709551615u);
+  for (const char* key : {"huge", "negative", "half", "text"}) {
+    try {
+      whole_number(object, key);
+      ADD_FAILURE() << key << " was taken as a whole number";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(std::string("\"") + key + "\" is "),
+                std::string::npos)
+          << error.what();
+      EXPECT_NE(std::string(error.what()).find("not a whole number"), std::string::npos);
+    }
+  }
+  EXPECT_THROW(whole_number(object, "missing"), nlohmann::json::out_of_range);
+}
+
 TEST(Stats_Unit, MeanStdAndTrailingMean) {
   const auto ms = mean_std({1, 2, 3, 4});
   EXPECT_DOUBLE_EQ(ms.mean, 2.5);
