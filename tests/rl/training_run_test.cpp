@@ -16,6 +16,7 @@
 #include "rl/non_finite.hpp"
 #include "rl/tensorboard.hpp"
 #include "tests/support/scratch.hpp"
+#include "tests/support/summary_warnings.hpp"
 
 namespace rl {
 namespace {
@@ -308,10 +309,7 @@ TEST(TrainingRun_Unit, ALossGoneNonFiniteStopsTheRunAtItsUpdateOrElseAtTheNextRo
     const auto summary = TrainingRun(setup, config).train(trainee);
     const int stop = says_so ? 130 : 200;
     EXPECT_EQ(summary["env_steps"], stop) << says_so;
-    std::string message;
-    for (const auto& w : summary["warnings"]) {
-      if (w["code"] == "non_finite") message = w["message"].get<std::string>();
-    }
+    const std::string message = testing::warning_message(summary, "non_finite");
     EXPECT_NE(message.find(fmt::format("loss became nan at step {}", stop)), std::string::npos)
         << summary["warnings"].dump(2);
     // The row that saw it is the last; the policy kept at the row of step 100 is shipped.
@@ -396,10 +394,7 @@ std::pair<nlohmann::json, std::string> filmed_run(Trainee& trainee, const std::s
   TrainingRunConfig config;
   config.eval_episodes = 2;
   const auto summary = TrainingRun(setup, config).train(trainee);
-  std::string warning;
-  for (const auto& w : summary["warnings"]) {
-    if (w["code"] == "no_video") warning = w["message"].get<std::string>();
-  }
+  const std::string warning = testing::warning_message(summary, "no_video");
   return {summary["videos"], warning};
 }
 

@@ -14,6 +14,7 @@
 #include "envs/registry.hpp"
 #include "rl/training_run.hpp"
 #include "tests/support/scratch.hpp"
+#include "tests/support/summary_warnings.hpp"
 
 namespace rl {
 namespace {
@@ -106,10 +107,7 @@ TEST(IqlTrainee_Unit, ANanTdErrorStopsTheRunAtItsEpisodeNotAtTheNextRow) {
   run.eval_episodes = 10;
   run.log_every = 1000;  // episodes: far more than the poisoned step takes
   const auto summary = TrainingRun(setup, run).train(trainee);
-  std::string message;
-  for (const auto& w : summary["warnings"]) {
-    if (w["code"] == "non_finite") message = w["message"].get<std::string>();
-  }
+  const std::string message = testing::warning_message(summary, "non_finite");
   EXPECT_NE(message.find("max_td_error became nan"), std::string::npos)
       << summary["warnings"].dump(2);
   const auto steps = summary["env_steps"].get<std::int64_t>();

@@ -12,6 +12,7 @@
 #include "envs/registry.hpp"
 #include "rl/training_run.hpp"
 #include "tests/support/scratch.hpp"
+#include "tests/support/summary_warnings.hpp"
 
 namespace rl {
 namespace {
@@ -120,10 +121,7 @@ TEST(TabularTrainee_Unit, ANanTdErrorStopsTheRunAtItsEpisodeNotAtTheNextRow) {
   config.eval_episodes = 10;
   config.log_every = 500;  // episodes: far more than the poisoned step takes
   const auto summary = TrainingRun(setup_in("nan"), config).train(trainee);
-  std::string message;
-  for (const auto& w : summary["warnings"]) {
-    if (w["code"] == "non_finite") message = w["message"].get<std::string>();
-  }
+  const std::string message = testing::warning_message(summary, "non_finite");
   EXPECT_NE(message.find("max_td_error became nan"), std::string::npos)
       << summary["warnings"].dump(2);
   // It stops within the episode that made the NaN: a few steps past it.
